@@ -1,0 +1,3 @@
+//! File input and output: OpenFOAM format and VTK.
+
+pub mod foam;

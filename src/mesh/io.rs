@@ -1,0 +1,638 @@
+//! Reading and writing `constant/polyMesh` (points, faces, owner, neighbour, boundary,
+//! cellZones, faceZones, pointZones) in ASCII, binary and gzip form, with topology checks
+//! whose errors name the file and line.
+
+use super::poly_mesh::{Label, Patch, PolyMesh, Vec3, Zone};
+use crate::io::foam::file::{read_bytes, resolve};
+use crate::io::foam::{
+    file_bytes, write_atomic, Dict, FoamError, FoamFile, Format, Header, Item, List,
+    ParseOptions,
+};
+use std::path::{Path, PathBuf};
+use thiserror::Error;
+
+/// Errors of the mesh layer.
+#[derive(Debug, Error)]
+pub enum MeshError {
+    /// A file-level error (syntax, I/O).
+    #[error(transparent)]
+    Foam(#[from] FoamError),
+    /// A mesh whose contents are inconsistent.
+    #[error("{location}: {msg}")]
+    Invalid {
+        /// `file:line` (or the file) where the problem is.
+        location: String,
+        /// What is wrong and what was expected.
+        msg: String,
+    },
+}
+
+/// Line of the `idx`-th element of the `list_no`-th top-level list of an ASCII file
+/// (for error messages; `None` for binary or when not found).
+pub fn element_line(bytes: &[u8], list_no: usize, idx: usize) -> Option<usize> {
+    // skip the header dictionary
+    let start = bytes.windows(8).position(|w| w == b"FoamFile").unwrap_or(0);
+    let mut i = start;
+    let mut brace = 0i32;
+    let mut seen_header = start == 0 && !bytes.starts_with(b"FoamFile");
+    let mut line = 1 + bytes[..i].iter().filter(|&&c| c == b'\n').count();
+    let mut depth = 0i32;
+    let mut list_seen = 0usize;
+    let mut count = 0usize;
+    let mut after_number = false;
+    while i < bytes.len() {
+        let c = bytes[i];
+        if c == b'\n' {
+            line += 1;
+        }
+        if c == b'/' && bytes.get(i + 1) == Some(&b'/') {
+            while i < bytes.len() && bytes[i] != b'\n' {
+                i += 1;
+            }
+            continue;
+        }
+        if c == b'/' && bytes.get(i + 1) == Some(&b'*') {
+            i += 2;
+            while i + 1 < bytes.len() && !(bytes[i] == b'*' && bytes[i + 1] == b'/') {
+                if bytes[i] == b'\n' {
+                    line += 1;
+                }
+                i += 1;
+            }
+            i += 2;
+            continue;
+        }
+        if !seen_header {
+            if c == b'{' {
+                brace += 1;
+            } else if c == b'}' {
+                brace -= 1;
+                if brace == 0 {
+                    seen_header = true;
+                }
+            }
+            i += 1;
+            continue;
+        }
+        match c {
+            b'(' => {
+                if depth == 1 && !after_number {
+                    if list_seen == list_no && count == idx {
+                        return Some(line);
+                    }
+                    count += 1;
+                }
+                depth += 1;
+                after_number = false;
+            }
+            b')' => {
+                depth -= 1;
+                if depth == 0 {
+                    list_seen += 1;
+                    count = 0;
+                }
+            }
+            b'0'..=b'9' | b'-' | b'.' => {
+                let s = i;
+                while i < bytes.len() && !bytes[i].is_ascii_whitespace() && bytes[i] != b'(' && bytes[i] != b')' {
+                    i += 1;
+                }
+                if depth == 1 && s < i {
+                    if list_seen == list_no && count == idx {
+                        return Some(line);
+                    }
+                    count += 1;
+                    after_number = true;
+                } else {
+                    after_number = false;
+                }
+                continue;
+            }
+            c if c.is_ascii_whitespace() => {}
+            _ => after_number = false,
+        }
+        i += 1;
+    }
+    None
+}
+
+struct Src {
+    path: PathBuf,
+    file: FoamFile,
+    bytes: Vec<u8>,
+}
+
+impl Src {
+    fn read(path: &Path) -> Result<Src, MeshError> {
+        let p = resolve(path);
+        let bytes = read_bytes(&p)?;
+        let file = crate::io::foam::file::parse_bytes(&bytes, &p, &ParseOptions::default())?;
+        Ok(Src {
+            path: p,
+            file,
+            bytes,
+        })
+    }
+    fn name(&self) -> String {
+        self.path.display().to_string()
+    }
+    fn at(&self, list_no: usize, idx: usize) -> String {
+        match (self.file.header.format, element_line(&self.bytes, list_no, idx)) {
+            (Format::Ascii, Some(l)) => format!("{}:{l}", self.name()),
+            _ => self.name(),
+        }
+    }
+    fn invalid(&self, list_no: usize, idx: usize, msg: String) -> MeshError {
+        MeshError::Invalid {
+            location: self.at(list_no, idx),
+            msg,
+        }
+    }
+    fn lists(&self) -> Vec<&List> {
+        self.file.body.iter().filter_map(|i| i.as_list()).collect()
+    }
+    fn one_list(&self, what: &str) -> Result<&List, MeshError> {
+        let l = self.lists();
+        if l.is_empty() {
+            return Err(MeshError::Invalid {
+                location: self.name(),
+                msg: format!("expected a list of {what} after the header, found none"),
+            });
+        }
+        Ok(l[0])
+    }
+}
+
+fn to_labels(src: &Src, l: &List, list_no: usize, what: &str) -> Result<Vec<Label>, MeshError> {
+    let conv = |i: usize, x: i64| -> Result<Label, MeshError> {
+        if x < 0 || x > Label::MAX as i64 {
+            Err(src.invalid(list_no, i, format!("{what} {i}: invalid label {x} (must be >= 0)")))
+        } else {
+            Ok(x as Label)
+        }
+    };
+    match l {
+        List::Labels(v) => v.iter().enumerate().map(|(i, &x)| conv(i, x)).collect(),
+        List::Items(v) if v.is_empty() => Ok(vec![]),
+        List::Uniform { len, value } => match value.as_ref() {
+            Item::Label(x) => Ok(vec![conv(0, *x)?; *len]),
+            _ => Err(src.invalid(list_no, 0, format!("expected a list of labels for {what}"))),
+        },
+        _ => Err(MeshError::Invalid {
+            location: src.name(),
+            msg: format!("expected a list of integer labels for {what}, found another kind of list"),
+        }),
+    }
+}
+
+fn read_points(path: &Path) -> Result<Vec<Vec3>, MeshError> {
+    let src = Src::read(path)?;
+    let l = src.one_list("points")?;
+    match l {
+        List::Tuples { width: 3, data } => Ok(data.chunks_exact(3).map(|c| Vec3::new(c[0], c[1], c[2])).collect()),
+        List::Tuples { width, .. } => Err(src.invalid(0, 0, format!("points must have 3 components, found {width}"))),
+        List::Items(v) if v.is_empty() => Ok(vec![]),
+        List::Items(v) => {
+            let mut out = Vec::with_capacity(v.len());
+            for (i, it) in v.iter().enumerate() {
+                let p = it
+                    .as_list()
+                    .and_then(|l| match l {
+                        List::Labels(x) if x.len() == 3 => Some(Vec3::new(x[0] as f64, x[1] as f64, x[2] as f64)),
+                        List::Scalars(x) if x.len() == 3 => Some(Vec3::new(x[0], x[1], x[2])),
+                        _ => None,
+                    })
+                    .ok_or_else(|| src.invalid(0, i, format!("point {i}: expected (x y z)")))?;
+                out.push(p);
+            }
+            Ok(out)
+        }
+        _ => Err(src.invalid(0, 0, "expected a list of points (x y z)".into())),
+    }
+}
+
+fn read_faces(path: &Path) -> Result<(Vec<usize>, Vec<Label>, Src), MeshError> {
+    let src = Src::read(path)?;
+    let lists = src.lists();
+    let compact = src.file.header.class == "faceCompactList" || (lists.len() == 2 && matches!(lists[0], List::Labels(_)));
+    if compact {
+        if lists.len() != 2 {
+            return Err(MeshError::Invalid {
+                location: src.name(),
+                msg: format!("faceCompactList needs two lists (offsets, point labels), found {}", lists.len()),
+            });
+        }
+        let off = to_labels(&src, lists[0], 0, "face offset")?;
+        let pts = to_labels(&src, lists[1], 1, "face point")?;
+        if off.first().copied().unwrap_or(0) != 0 {
+            return Err(src.invalid(0, 0, "the first face offset must be 0".into()));
+        }
+        for (i, w) in off.windows(2).enumerate() {
+            if w[1] < w[0] {
+                return Err(src.invalid(0, i + 1, format!("face offsets decrease at face {i}")));
+            }
+        }
+        if *off.last().unwrap_or(&0) as usize != pts.len() {
+            return Err(src.invalid(
+                0,
+                off.len().saturating_sub(1),
+                format!("last face offset {} does not match the {} point labels", off.last().unwrap_or(&0), pts.len()),
+            ));
+        }
+        let off: Vec<usize> = if off.is_empty() { vec![0] } else { off.iter().map(|&x| x as usize).collect() };
+        return Ok((off, pts, src));
+    }
+    let l = src.one_list("faces")?;
+    let mut offsets = vec![0usize];
+    let mut data: Vec<Label> = Vec::new();
+    match l {
+        List::LabelLists { offsets: o, data: d } => {
+            data.reserve(d.len());
+            for (i, &x) in d.iter().enumerate() {
+                if x < 0 || x > Label::MAX as i64 {
+                    let f = o.partition_point(|&s| s <= i) - 1;
+                    return Err(src.invalid(0, f, format!("face {f}: invalid point label {x}")));
+                }
+                data.push(x as Label);
+            }
+            offsets = o.clone();
+        }
+        List::Items(v) => {
+            for (i, it) in v.iter().enumerate() {
+                match it.as_list() {
+                    Some(List::Labels(x)) => {
+                        for &p in x {
+                            if p < 0 {
+                                return Err(src.invalid(0, i, format!("face {i}: invalid point label {p}")));
+                            }
+                            data.push(p as Label);
+                        }
+                        offsets.push(data.len());
+                    }
+                    _ => return Err(src.invalid(0, i, format!("face {i}: expected a list of point labels like 4(0 1 2 3)"))),
+                }
+            }
+        }
+        _ => return Err(src.invalid(0, 0, "expected a list of faces like 4(0 1 2 3)".into())),
+    }
+    Ok((offsets, data, src))
+}
+
+fn stream_label(d: &Dict, key: &str, loc: &str) -> Result<usize, MeshError> {
+    match d.label(key) {
+        Some(x) if x >= 0 => Ok(x as usize),
+        Some(x) => Err(MeshError::Invalid {
+            location: d.location(key),
+            msg: format!("{key} must be >= 0, found {x}"),
+        }),
+        None => Err(MeshError::Invalid {
+            location: if d.contains(key) { d.location(key) } else { loc.to_string() },
+            msg: format!("missing or non-integer '{key}'"),
+        }),
+    }
+}
+
+/// Name + dictionary pairs of a list file (boundary, zones).
+fn named_dicts(src: &Src) -> Result<Vec<(String, Dict)>, MeshError> {
+    let l = src.one_list("entries")?;
+    let items = match l {
+        List::Items(v) => v,
+        l if l.is_empty() => return Ok(vec![]),
+        _ => {
+            return Err(MeshError::Invalid {
+                location: src.name(),
+                msg: "expected a list of 'name { ... }' entries".into(),
+            })
+        }
+    };
+    let mut out = vec![];
+    let mut it = items.iter();
+    while let Some(a) = it.next() {
+        let name = a.as_word().ok_or_else(|| MeshError::Invalid {
+            location: src.name(),
+            msg: "expected an entry name".into(),
+        })?;
+        match it.next() {
+            Some(Item::Dict(d)) => out.push((name.to_string(), d.clone())),
+            _ => {
+                return Err(MeshError::Invalid {
+                    location: src.name(),
+                    msg: format!("entry '{name}' must be followed by a dictionary {{ ... }}"),
+                })
+            }
+        }
+    }
+    Ok(out)
+}
+
+fn read_boundary(path: &Path, n_faces: usize, n_internal: usize) -> Result<Vec<Patch>, MeshError> {
+    let src = Src::read(path)?;
+    let mut patches = vec![];
+    let mut expect = n_internal;
+    for (name, mut d) in named_dicts(&src)? {
+        let loc = format!("{} (patch {name})", src.name());
+        let patch_type = d.word("type").ok_or_else(|| MeshError::Invalid {
+            location: loc.clone(),
+            msg: format!("patch '{name}' has no 'type'"),
+        })?;
+        let size = stream_label(&d, "nFaces", &loc)?;
+        let start = stream_label(&d, "startFace", &loc)?;
+        if start != expect {
+            return Err(MeshError::Invalid {
+                location: d.location("startFace"),
+                msg: format!(
+                    "patch '{name}': startFace {start} but the previous patch ends at face {expect} (patches must be contiguous, starting after the {n_internal} internal faces)"
+                ),
+            });
+        }
+        expect = start + size;
+        if expect > n_faces {
+            return Err(MeshError::Invalid {
+                location: d.location("nFaces"),
+                msg: format!("patch '{name}': faces {start}..{expect} run past the {n_faces} faces of the mesh"),
+            });
+        }
+        for k in ["type", "nFaces", "startFace"] {
+            d.remove(k);
+        }
+        d.file = None;
+        patches.push(Patch {
+            name,
+            patch_type,
+            start,
+            size,
+            extra: d,
+        });
+    }
+    if expect != n_faces {
+        return Err(MeshError::Invalid {
+            location: src.name(),
+            msg: format!("the patches cover faces up to {expect}, but the mesh has {n_faces} faces"),
+        });
+    }
+    Ok(patches)
+}
+
+fn read_zones(path: &Path, key: &str, limit: usize) -> Result<Vec<Zone>, MeshError> {
+    let src = Src::read(path)?;
+    let mut zones = vec![];
+    for (name, mut d) in named_dicts(&src)? {
+        let labels = match d.stream(key).and_then(|s| s.iter().find_map(|i| i.as_list())) {
+            Some(l) => to_labels(&src, l, 0, key).map_err(|_| MeshError::Invalid {
+                location: d.location(key),
+                msg: format!("zone '{name}': '{key}' must be a list of labels"),
+            })?,
+            None => {
+                return Err(MeshError::Invalid {
+                    location: src.name(),
+                    msg: format!("zone '{name}' has no '{key}' list"),
+                })
+            }
+        };
+        if let Some(&bad) = labels.iter().find(|&&x| x as usize >= limit) {
+            return Err(MeshError::Invalid {
+                location: d.location(key),
+                msg: format!("zone '{name}': label {bad} is out of range (only {limit} available)"),
+            });
+        }
+        let flip_map = match d.stream("flipMap").and_then(|s| s.iter().find_map(|i| i.as_list())) {
+            Some(List::Labels(v)) => v.iter().map(|&x| x != 0).collect(),
+            Some(List::Items(v)) => v.iter().map(|i| matches!(i, Item::Word(w) if w == "true" || w == "on" || w == "yes")).collect(),
+            Some(List::Uniform { len, value }) => vec![matches!(value.as_ref(), Item::Label(1)); *len],
+            _ => vec![],
+        };
+        if !flip_map.is_empty() && flip_map.len() != labels.len() {
+            return Err(MeshError::Invalid {
+                location: d.location("flipMap"),
+                msg: format!("zone '{name}': flipMap has {} entries for {} faces", flip_map.len(), labels.len()),
+            });
+        }
+        d.remove(key);
+        d.remove("flipMap");
+        d.file = None;
+        zones.push(Zone {
+            name,
+            labels,
+            flip_map,
+            extra: d,
+        });
+    }
+    Ok(zones)
+}
+
+fn exists(p: &Path) -> bool {
+    resolve(p).exists()
+}
+
+/// Read the mesh in `dir` (a `polyMesh` directory).
+pub fn read_poly_mesh_dir(dir: &Path) -> Result<PolyMesh, MeshError> {
+    for f in ["points", "faces", "owner", "boundary"] {
+        if !exists(&dir.join(f)) {
+            return Err(MeshError::Invalid {
+                location: dir.display().to_string(),
+                msg: format!("polyMesh file '{f}' not found (is this a case with a mesh? run blockMesh or granfoam mesh first)"),
+            });
+        }
+    }
+    let points = read_points(&dir.join("points"))?;
+    let (face_offsets, face_points, fsrc) = read_faces(&dir.join("faces"))?;
+    let n_faces = face_offsets.len() - 1;
+    let np = points.len();
+    for f in 0..n_faces {
+        let s = &face_points[face_offsets[f]..face_offsets[f + 1]];
+        if s.len() < 3 {
+            return Err(fsrc.invalid(0, f, format!("face {f} has {} points (at least 3 needed)", s.len())));
+        }
+        if let Some(&p) = s.iter().find(|&&p| p as usize >= np) {
+            return Err(fsrc.invalid(
+                0,
+                f,
+                format!("face {f} refers to point {p}, but the mesh has only {np} points"),
+            ));
+        }
+    }
+    drop(fsrc);
+    let osrc = Src::read(&dir.join("owner"))?;
+    let owner = to_labels(&osrc, osrc.one_list("owner cells")?, 0, "owner")?;
+    if owner.len() != n_faces {
+        return Err(MeshError::Invalid {
+            location: osrc.name(),
+            msg: format!("owner has {} entries but there are {n_faces} faces", owner.len()),
+        });
+    }
+    let neighbour = if exists(&dir.join("neighbour")) {
+        let nsrc = Src::read(&dir.join("neighbour"))?;
+        let nb = to_labels(&nsrc, nsrc.one_list("neighbour cells")?, 0, "neighbour")?;
+        if nb.len() > n_faces {
+            return Err(MeshError::Invalid {
+                location: nsrc.name(),
+                msg: format!("neighbour has {} entries but there are only {n_faces} faces", nb.len()),
+            });
+        }
+        for (f, (&o, &n)) in owner.iter().zip(&nb).enumerate() {
+            if n <= o {
+                return Err(nsrc.invalid(
+                    0,
+                    f,
+                    format!("internal face {f}: neighbour {n} is not greater than owner {o} (owner/neighbour inconsistent or not upper-triangular)"),
+                ));
+            }
+        }
+        nb
+    } else {
+        vec![]
+    };
+    let n_cells = owner
+        .iter()
+        .chain(neighbour.iter())
+        .map(|&c| c as usize + 1)
+        .max()
+        .unwrap_or(0);
+    // every cell must have at least 4 faces
+    let mut nf = vec![0u32; n_cells];
+    for &c in owner.iter().chain(neighbour.iter()) {
+        nf[c as usize] += 1;
+    }
+    if let Some(c) = nf.iter().position(|&n| n < 4) {
+        return Err(MeshError::Invalid {
+            location: osrc.name(),
+            msg: format!("cell {c} has {} faces (a closed cell needs at least 4): owner/neighbour are inconsistent", nf[c]),
+        });
+    }
+    let patches = read_boundary(&dir.join("boundary"), n_faces, neighbour.len())?;
+    let cell_zones = if exists(&dir.join("cellZones")) { read_zones(&dir.join("cellZones"), "cellLabels", n_cells)? } else { vec![] };
+    let face_zones = if exists(&dir.join("faceZones")) { read_zones(&dir.join("faceZones"), "faceLabels", n_faces)? } else { vec![] };
+    let point_zones = if exists(&dir.join("pointZones")) { read_zones(&dir.join("pointZones"), "pointLabels", np)? } else { vec![] };
+    Ok(PolyMesh {
+        points,
+        face_offsets,
+        face_points,
+        owner,
+        neighbour,
+        n_cells,
+        patches,
+        cell_zones,
+        face_zones,
+        point_zones,
+    })
+}
+
+/// Read the mesh of a case (`CASE/constant/polyMesh`).
+pub fn read_poly_mesh(case: &Path) -> Result<PolyMesh, MeshError> {
+    read_poly_mesh_dir(&case.join("constant").join("polyMesh"))
+}
+
+fn header(format: Format, class: &str, object: &str, note: Option<String>) -> Header {
+    Header {
+        format,
+        class: class.into(),
+        object: object.into(),
+        location: Some("constant/polyMesh".into()),
+        note,
+    }
+}
+
+fn labels(v: &[Label]) -> Item {
+    Item::List(List::Labels(v.iter().map(|&x| x as i64).collect()))
+}
+
+fn zones_body(zones: &[Zone], key: &str, ztype: &str, faces: bool) -> Vec<Item> {
+    let mut items = vec![];
+    for z in zones {
+        let mut d = Dict::new();
+        d.set_stream("type", vec![Item::Word(ztype.into())]);
+        for e in &z.extra.entries {
+            if e.key != "type" {
+                d.entries.push(e.clone());
+            }
+        }
+        d.set_stream(key, vec![Item::Word("List<label>".into()), labels(&z.labels)]);
+        if faces {
+            let fm: Vec<i64> = if z.flip_map.is_empty() { vec![0; z.labels.len()] } else { z.flip_map.iter().map(|&b| b as i64).collect() };
+            d.set_stream("flipMap", vec![Item::Word("List<bool>".into()), Item::List(List::Labels(fm))]);
+        }
+        items.push(Item::Word(z.name.clone()));
+        items.push(Item::Dict(d));
+    }
+    vec![Item::List(List::Items(items))]
+}
+
+/// Write the mesh into `dir` (a `polyMesh` directory), each file atomically.
+pub fn write_poly_mesh_dir(dir: &Path, mesh: &PolyMesh, format: Format, gzip: bool) -> Result<(), MeshError> {
+    let empty = Dict::new();
+    let pts: Vec<f64> = mesh.points.iter().flat_map(|p| [p.x, p.y, p.z]).collect();
+    let w = |name: &str, h: Header, body: Vec<Item>| -> Result<(), MeshError> {
+        write_atomic(&dir.join(name), &file_bytes(&h, &empty, &body), gzip)?;
+        Ok(())
+    };
+    w(
+        "points",
+        header(format, "vectorField", "points", None),
+        vec![Item::List(List::Tuples { width: 3, data: pts })],
+    )?;
+    match format {
+        Format::Binary => w(
+            "faces",
+            header(format, "faceCompactList", "faces", None),
+            vec![
+                Item::List(List::Labels(mesh.face_offsets.iter().map(|&x| x as i64).collect())),
+                labels(&mesh.face_points),
+            ],
+        )?,
+        Format::Ascii => w(
+            "faces",
+            header(format, "faceList", "faces", None),
+            vec![Item::List(List::LabelLists {
+                offsets: mesh.face_offsets.clone(),
+                data: mesh.face_points.iter().map(|&x| x as i64).collect(),
+            })],
+        )?,
+    }
+    let note = format!(
+        "nPoints:{}  nCells:{}  nFaces:{}  nInternalFaces:{}",
+        mesh.n_points(),
+        mesh.n_cells,
+        mesh.n_faces(),
+        mesh.n_internal_faces()
+    );
+    w("owner", header(format, "labelList", "owner", Some(note.clone())), vec![labels(&mesh.owner)])?;
+    w("neighbour", header(format, "labelList", "neighbour", Some(note)), vec![labels(&mesh.neighbour)])?;
+    let mut b = vec![];
+    for p in &mesh.patches {
+        let mut d = Dict::new();
+        d.set_stream("type", vec![Item::Word(p.patch_type.clone())]);
+        for e in &p.extra.entries {
+            d.entries.push(e.clone());
+        }
+        d.set_stream("nFaces", vec![Item::Label(p.size as i64)]);
+        d.set_stream("startFace", vec![Item::Label(p.start as i64)]);
+        b.push(Item::Word(p.name.clone()));
+        b.push(Item::Dict(d));
+    }
+    // boundary is always ASCII in OpenFOAM
+    w("boundary", header(Format::Ascii, "polyBoundaryMesh", "boundary", None), vec![Item::List(List::Items(b))])?;
+    let zfiles = [
+        ("cellZones", &mesh.cell_zones, "cellLabels", "cellZone", false),
+        ("faceZones", &mesh.face_zones, "faceLabels", "faceZone", true),
+        ("pointZones", &mesh.point_zones, "pointLabels", "pointZone", false),
+    ];
+    for (name, zones, key, ztype, faces) in zfiles {
+        let path = dir.join(name);
+        if zones.is_empty() {
+            // a stale zone file from an earlier mesh would not match this one
+            for p in [path.clone(), PathBuf::from(format!("{}.gz", path.display()))] {
+                if p.exists() {
+                    let _ = std::fs::remove_file(p);
+                }
+            }
+            continue;
+        }
+        w(name, header(format, "regIOobject", name, None), zones_body(zones, key, ztype, faces))?;
+    }
+    Ok(())
+}
+
+/// Write the mesh of a case (`CASE/constant/polyMesh`).
+pub fn write_poly_mesh(case: &Path, mesh: &PolyMesh, format: Format) -> Result<(), MeshError> {
+    write_poly_mesh_dir(&case.join("constant").join("polyMesh"), mesh, format, false)
+}
