@@ -4,6 +4,10 @@
 //! See `ARCHITECTURE.md` for the module map and the data flow of a time step.
 #![warn(missing_docs)]
 
+pub mod app;
+pub mod case;
+pub mod fields;
 pub mod io;
 pub mod mesh;
+/// Mesh generators (drum) and importers.
 pub mod meshgen;

@@ -1,1 +1,159 @@
-fn main(){}
+//! The `granfoam` command: a thin front end over `granfoam::app`.
+
+use clap::{Parser, Subcommand};
+use granfoam::app::{self, AppError};
+use granfoam::io::foam::Format;
+use granfoam::meshgen::drum::{DrumParams, EndCaps};
+use std::path::PathBuf;
+
+#[derive(Parser)]
+#[command(
+    name = "granfoam",
+    version,
+    about = "Dense gas-particle flows in rotating equipment, on OpenFOAM cases"
+)]
+struct Cli {
+    /// Case directory (OpenFOAM's -case DIR is accepted too).
+    #[arg(long = "case", global = true, default_value = ".")]
+    case: PathBuf,
+    #[command(subcommand)]
+    cmd: Cmd,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// Report mesh statistics and quality as OpenFOAM's checkMesh does (exit 1 if a check fails).
+    CheckMesh {
+        /// Machine-readable JSON output.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Rewrite the mesh and all fields in ASCII or binary (like foamFormatConvert).
+    Convert {
+        /// ascii or binary.
+        #[arg(long)]
+        format: Format,
+    },
+    /// Mesh generation and import.
+    Mesh {
+        #[command(subcommand)]
+        cmd: MeshCmd,
+    },
+}
+
+#[derive(Subcommand)]
+enum MeshCmd {
+    /// The rotating-drum mesh of the V1/V2 cases (rotor crown + stator, non-conformal pair).
+    Drum {
+        /// Single conformal mesh (sliding-wall variant), no interface patches.
+        #[arg(long)]
+        conformal: bool,
+        /// Drum radius [m].
+        #[arg(long, default_value_t = 0.12)]
+        radius: f64,
+        /// Joining (rotor/stator) radius [m].
+        #[arg(long)]
+        joining_radius: Option<f64>,
+        /// Length along z [m] (thickness of a 2-D drum).
+        #[arg(long)]
+        length: Option<f64>,
+        /// Cell layers along z (more than 1 makes a 3-D drum with wall end caps).
+        #[arg(long, default_value_t = 1)]
+        layers: usize,
+        /// Cells along each side of the core square (stator has 4x this on the interface).
+        #[arg(long)]
+        n_core: Option<usize>,
+        /// Radial cells of the stator ring.
+        #[arg(long)]
+        n_ring: Option<usize>,
+        /// Tangential cells of the crown.
+        #[arg(long)]
+        n_crown_tangential: Option<usize>,
+        /// Radial cells of the crown.
+        #[arg(long)]
+        n_crown_radial: Option<usize>,
+        /// Refinement factor applied to all cell counts (2 = four times the cells in 2-D).
+        #[arg(long, default_value_t = 1)]
+        refine: usize,
+        /// Output format.
+        #[arg(long, default_value = "ascii")]
+        format: Format,
+    },
+    /// Build a polyMesh from a cell interchange JSON file (converters/granfoam_convert.py).
+    Import {
+        /// The JSON file.
+        file: PathBuf,
+        /// Output format.
+        #[arg(long, default_value = "ascii")]
+        format: Format,
+    },
+}
+
+/// Accept OpenFOAM's single-dash options.
+fn foam_args() -> Vec<String> {
+    std::env::args()
+        .map(|a| match a.as_str() {
+            "-case" => "--case".into(),
+            "-latestTime" => "--latest".into(),
+            "-time" => "--time".into(),
+            "-json" => "--json".into(),
+            _ => a,
+        })
+        .collect()
+}
+
+fn run(cli: Cli) -> Result<i32, AppError> {
+    let case = cli.case;
+    match cli.cmd {
+        Cmd::CheckMesh { json } => app::mesh_cmds::check_mesh(&app::case_dir(&case)?, json),
+        Cmd::Convert { format } => app::convert::convert(&app::case_dir(&case)?, format),
+        Cmd::Mesh { cmd } => match cmd {
+            MeshCmd::Drum {
+                conformal,
+                radius,
+                joining_radius,
+                length,
+                layers,
+                n_core,
+                n_ring,
+                n_crown_tangential,
+                n_crown_radial,
+                refine,
+                format,
+            } => {
+                let mut p = if conformal {
+                    DrumParams::conformal()
+                } else {
+                    DrumParams::default()
+                };
+                p.radius = radius;
+                p.joining_radius = joining_radius.unwrap_or(p.joining_radius * radius / 0.12);
+                if let Some(l) = length {
+                    p.length = l;
+                }
+                p.layers = layers;
+                if layers > 1 {
+                    p.end_caps = EndCaps::Wall;
+                }
+                let r = refine.max(1);
+                p.n_core = n_core.unwrap_or(p.n_core * r);
+                p.n_ring = n_ring.unwrap_or(p.n_ring * r);
+                p.n_crown_tangential = n_crown_tangential.unwrap_or(p.n_crown_tangential * r);
+                p.n_crown_radial = n_crown_radial.unwrap_or(p.n_crown_radial * r);
+                app::mesh_cmds::mesh_drum(&case, &p, format)
+            }
+            MeshCmd::Import { file, format } => app::mesh_cmds::mesh_import(&case, &file, format),
+        },
+    }
+}
+
+fn main() {
+    let cli = Cli::parse_from(foam_args());
+    match run(cli) {
+        Ok(code) => std::process::exit(code),
+        Err(e) => {
+            eprintln!("granfoam: error: {e}");
+            std::process::exit(1);
+        }
+    }
+}

@@ -41,23 +41,66 @@ fn compare(case: &str, mesh: &PolyMesh, what: &str) {
     let geo = Geometry::new(mesh);
     let r = check(mesh, &geo);
     let st = &g["mesh_stats"];
-    assert_eq!(r.points as u64, st["points"].as_u64().unwrap(), "{case} {what} points");
-    assert_eq!(r.faces as u64, st["faces"].as_u64().unwrap(), "{case} {what} faces");
-    assert_eq!(r.internal_faces as u64, st["internal_faces"].as_u64().unwrap(), "{case} {what}");
-    assert_eq!(r.cells as u64, st["cells"].as_u64().unwrap(), "{case} {what} cells");
-    assert_eq!(r.patches.len() as u64, st["boundary_patches"].as_u64().unwrap());
+    assert_eq!(
+        r.points as u64,
+        st["points"].as_u64().unwrap(),
+        "{case} {what} points"
+    );
+    assert_eq!(
+        r.faces as u64,
+        st["faces"].as_u64().unwrap(),
+        "{case} {what} faces"
+    );
+    assert_eq!(
+        r.internal_faces as u64,
+        st["internal_faces"].as_u64().unwrap(),
+        "{case} {what}"
+    );
+    assert_eq!(
+        r.cells as u64,
+        st["cells"].as_u64().unwrap(),
+        "{case} {what} cells"
+    );
+    assert_eq!(
+        r.patches.len() as u64,
+        st["boundary_patches"].as_u64().unwrap()
+    );
     let ct = &g["cell_types"];
-    assert_eq!(r.cell_types.hexahedra as u64, ct["hexahedra"].as_u64().unwrap(), "{case} hex");
-    assert_eq!(r.cell_types.polyhedra as u64, ct["polyhedra"].as_u64().unwrap(), "{case} poly");
-    assert_eq!(r.cell_types.prisms as u64, ct["prisms"].as_u64().unwrap(), "{case} prisms");
-    assert_eq!(r.cell_types.tetrahedra as u64, ct["tetrahedra"].as_u64().unwrap());
+    assert_eq!(
+        r.cell_types.hexahedra as u64,
+        ct["hexahedra"].as_u64().unwrap(),
+        "{case} hex"
+    );
+    assert_eq!(
+        r.cell_types.polyhedra as u64,
+        ct["polyhedra"].as_u64().unwrap(),
+        "{case} poly"
+    );
+    assert_eq!(
+        r.cell_types.prisms as u64,
+        ct["prisms"].as_u64().unwrap(),
+        "{case} prisms"
+    );
+    assert_eq!(
+        r.cell_types.tetrahedra as u64,
+        ct["tetrahedra"].as_u64().unwrap()
+    );
     for (p, gp) in r.patches.iter().zip(g["patches"].as_array().unwrap()) {
         assert_eq!(p.0, gp["name"].as_str().unwrap());
-        assert_eq!(p.2 as u64, gp["faces"].as_u64().unwrap(), "{case} patch {}", p.0);
+        assert_eq!(
+            p.2 as u64,
+            gp["faces"].as_u64().unwrap(),
+            "{case} patch {}",
+            p.0
+        );
     }
     let geo_g = &g["geometry"];
     let tv = geo_g["total_volume"].as_f64().unwrap();
-    assert!(rel(r.total_volume, tv) < 1e-12, "{case} {what} total volume {} vs {tv}", r.total_volume);
+    assert!(
+        rel(r.total_volume, tv) < 1e-12,
+        "{case} {what} total volume {} vs {tv}",
+        r.total_volume
+    );
     let v = golden_volumes(case);
     assert_eq!(v.len(), geo.cell_volumes.len());
     let worst = v
@@ -65,18 +108,42 @@ fn compare(case: &str, mesh: &PolyMesh, what: &str) {
         .zip(&geo.cell_volumes)
         .map(|(a, b)| rel(*b, *a))
         .fold(0.0, f64::max);
-    assert!(worst < 1e-12, "{case} {what}: worst cell volume relative difference {worst:e}");
+    assert!(
+        worst < 1e-12,
+        "{case} {what}: worst cell volume relative difference {worst:e}"
+    );
     let no = geo_g["max_non_orthogonality"].as_f64().unwrap();
-    assert!((r.max_non_orthogonality - no).abs() < 1e-9, "{case} non-orth {} vs {no}", r.max_non_orthogonality);
+    assert!(
+        (r.max_non_orthogonality - no).abs() < 1e-9,
+        "{case} non-orth {} vs {no}",
+        r.max_non_orthogonality
+    );
     let avg = geo_g["average_non_orthogonality"].as_f64().unwrap();
-    assert!((r.average_non_orthogonality - avg).abs() < 1e-9, "{case} avg non-orth {} vs {avg}", r.average_non_orthogonality);
+    assert!(
+        (r.average_non_orthogonality - avg).abs() < 1e-9,
+        "{case} avg non-orth {} vs {avg}",
+        r.average_non_orthogonality
+    );
     let sk = geo_g["max_skewness"].as_f64().unwrap();
-    assert!((r.max_skewness - sk).abs() < 1e-9 * sk.max(1.0), "{case} skewness {} vs {sk}", r.max_skewness);
+    assert!(
+        (r.max_skewness - sk).abs() < 1e-9 * sk.max(1.0),
+        "{case} skewness {} vs {sk}",
+        r.max_skewness
+    );
     let ar = geo_g["max_aspect_ratio"].as_f64().unwrap();
-    assert!(rel(r.max_aspect_ratio, ar) < 1e-9, "{case} aspect ratio {} vs {ar}", r.max_aspect_ratio);
+    assert!(
+        rel(r.max_aspect_ratio, ar) < 1e-9,
+        "{case} aspect ratio {} vs {ar}",
+        r.max_aspect_ratio
+    );
     let fa = geo_g["min_face_area"].as_f64().unwrap();
     assert!(rel(r.min_face_area, fa) < 1e-9, "{case} min face area");
-    assert_eq!(r.ok(), g["mesh_ok"].as_bool().unwrap(), "{case} mesh ok: {:?}", r.failed);
+    assert_eq!(
+        r.ok(),
+        g["mesh_ok"].as_bool().unwrap(),
+        "{case} mesh ok: {:?}",
+        r.failed
+    );
 }
 
 #[test]
@@ -98,7 +165,10 @@ fn zones_are_read() {
         assert_eq!(z.labels.len() as u64, gz["cells"].as_u64().unwrap());
     }
     assert_eq!(mesh.face_zones.len(), 1);
-    assert_eq!(mesh.face_zones[0].flip_map.len(), mesh.face_zones[0].labels.len());
+    assert_eq!(
+        mesh.face_zones[0].flip_map.len(),
+        mesh.face_zones[0].labels.len()
+    );
     let inlet = &mesh.patches[mesh.patch_index("inlet").unwrap()];
     assert_eq!(inlet.groups(), vec!["inflow".to_string()]);
 }

@@ -10,7 +10,9 @@ use std::path::{Path, PathBuf};
 const ROOT: &str = "/usr/share/doc/openfoam-examples/examples";
 
 fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
-    let Ok(rd) = std::fs::read_dir(dir) else { return };
+    let Ok(rd) = std::fs::read_dir(dir) else {
+        return;
+    };
     let mut v: Vec<_> = rd.flatten().map(|e| e.path()).collect();
     v.sort();
     for p in v {
@@ -28,7 +30,11 @@ fn application(file: &Path) -> Option<String> {
     let text = std::fs::read_to_string(case.join("system/controlDict")).ok()?;
     text.lines()
         .find_map(|l| l.trim().strip_prefix("application"))
-        .map(|r| r.trim().trim_end_matches(|c: char| c == ';' || c.is_whitespace()).to_string())
+        .map(|r| {
+            r.trim()
+                .trim_end_matches(|c: char| c == ';' || c.is_whitespace())
+                .to_string()
+        })
         .map(|r| r.split(';').next().unwrap_or("").trim().to_string())
 }
 
@@ -42,13 +48,21 @@ fn openfoam_rejects(file: &Path) -> Option<bool> {
     // run in a copy of the case so relative includes resolve as in the tutorial
     let case = granfoam::io::foam::parser::find_case_dir(file);
     let rel = file.strip_prefix(&case).ok()?;
-    let st = std::process::Command::new("cp").arg("-r").arg(&case).arg(&tmp).status().ok()?;
+    let st = std::process::Command::new("cp")
+        .arg("-r")
+        .arg(&case)
+        .arg(&tmp)
+        .status()
+        .ok()?;
     if !st.success() {
         return None;
     }
     let mut target = tmp.join(rel);
     if target.extension().map_or(false, |e| e == "gz") {
-        let _ = std::process::Command::new("gunzip").arg("-f").arg(&target).status();
+        let _ = std::process::Command::new("gunzip")
+            .arg("-f")
+            .arg(&target)
+            .status();
         target.set_extension("");
     }
     let out = std::process::Command::new("foamDictionary")
@@ -59,7 +73,8 @@ fn openfoam_rejects(file: &Path) -> Option<bool> {
         .output()
         .ok()?;
     let _ = std::fs::remove_dir_all(&tmp);
-    let text = String::from_utf8_lossy(&out.stdout).to_string() + &String::from_utf8_lossy(&out.stderr);
+    let text =
+        String::from_utf8_lossy(&out.stdout).to_string() + &String::from_utf8_lossy(&out.stderr);
     Some(!out.status.success() || text.contains("FOAM FATAL"))
 }
 
@@ -111,7 +126,10 @@ fn tutorials_multiphase_and_incompressible_parse() {
     for r in &rejected_by_both {
         eprintln!("  rejected by OpenFOAM's foamDictionary too: {r}");
     }
-    assert!(rejected_by_both.len() <= 3, "too many files rejected: {rejected_by_both:?}");
+    assert!(
+        rejected_by_both.len() <= 3,
+        "too many files rejected: {rejected_by_both:?}"
+    );
     eprintln!(
         "{} dictionary files: {} parsed, {} refused for code-running directives",
         files.len(),
@@ -121,6 +139,15 @@ fn tutorials_multiphase_and_incompressible_parse() {
     for r in &refused {
         eprintln!("  refused: {r}");
     }
-    assert!(files.len() > 1000, "expected the full tutorial set, found {} files", files.len());
-    assert!(failures.is_empty(), "{} files failed:\n{}", failures.len(), failures.join("\n"));
+    assert!(
+        files.len() > 1000,
+        "expected the full tutorial set, found {} files",
+        files.len()
+    );
+    assert!(
+        failures.is_empty(),
+        "{} files failed:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
 }

@@ -78,14 +78,29 @@ const HEX_FACES: [&[usize]; 6] = [
     &[0, 3, 2, 1],
     &[4, 5, 6, 7],
 ];
-const PRISM_FACES: [&[usize]; 5] = [&[0, 2, 1], &[3, 4, 5], &[0, 3, 5, 2], &[1, 2, 5, 4], &[0, 1, 4, 3]];
-const PYR_FACES: [&[usize]; 5] = [&[0, 3, 2, 1], &[0, 1, 4], &[1, 2, 4], &[2, 3, 4], &[3, 0, 4]];
+const PRISM_FACES: [&[usize]; 5] = [
+    &[0, 2, 1],
+    &[3, 4, 5],
+    &[0, 3, 5, 2],
+    &[1, 2, 5, 4],
+    &[0, 1, 4, 3],
+];
+const PYR_FACES: [&[usize]; 5] = [
+    &[0, 3, 2, 1],
+    &[0, 1, 4],
+    &[1, 2, 4],
+    &[2, 3, 4],
+    &[3, 0, 4],
+];
 const TET_FACES: [&[usize]; 4] = [&[1, 2, 3], &[0, 3, 2], &[0, 1, 3], &[0, 2, 1]];
 
 /// Faces of a cell shape as point lists (orientation not yet fixed).
 pub fn shape_faces(shape: &CellShape) -> Vec<Vec<Label>> {
     fn pick(v: &[Label], table: &[&[usize]]) -> Vec<Vec<Label>> {
-        table.iter().map(|f| f.iter().map(|&i| v[i]).collect()).collect()
+        table
+            .iter()
+            .map(|f| f.iter().map(|&i| v[i]).collect())
+            .collect()
     }
     match shape {
         CellShape::Hex(v) => pick(v, &HEX_FACES),
@@ -151,7 +166,10 @@ pub fn build(
         let mut nc = 0.0;
         for f in &faces {
             if f.len() < 3 {
-                return Err(BuildError::DegenerateFace { cell: ci, n: f.len() });
+                return Err(BuildError::DegenerateFace {
+                    cell: ci,
+                    n: f.len(),
+                });
             }
             for &p in f {
                 if p as usize >= np {

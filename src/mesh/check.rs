@@ -140,9 +140,21 @@ pub fn check(mesh: &PolyMesh, g: &Geometry) -> MeshReport {
             _ => r.cell_types.polyhedra += 1,
         }
     }
-    r.patches = mesh.patches.iter().map(|p| (p.name.clone(), p.patch_type.clone(), p.size)).collect();
-    r.cell_zones = mesh.cell_zones.iter().map(|z| (z.name.clone(), z.labels.len())).collect();
-    r.face_zones = mesh.face_zones.iter().map(|z| (z.name.clone(), z.labels.len())).collect();
+    r.patches = mesh
+        .patches
+        .iter()
+        .map(|p| (p.name.clone(), p.patch_type.clone(), p.size))
+        .collect();
+    r.cell_zones = mesh
+        .cell_zones
+        .iter()
+        .map(|z| (z.name.clone(), z.labels.len()))
+        .collect();
+    r.face_zones = mesh
+        .face_zones
+        .iter()
+        .map(|z| (z.name.clone(), z.labels.len()))
+        .collect();
     let mut lo = Vec3::repeat(f64::INFINITY);
     let mut hi = Vec3::repeat(f64::NEG_INFINITY);
     for p in &mesh.points {
@@ -217,7 +229,8 @@ pub fn check(mesh: &PolyMesh, g: &Geometry) -> MeshReport {
         let mut ar = mx / (mn + ROOTVSMALL);
         if n_dims == 3 {
             let v = g.cell_volumes[c].max(ROOTVSMALL);
-            ar = ar.max(1.0 / 6.0 * (sum_mag[c].x + sum_mag[c].y + sum_mag[c].z) / v.powf(2.0 / 3.0));
+            ar = ar
+                .max(1.0 / 6.0 * (sum_mag[c].x + sum_mag[c].y + sum_mag[c].z) / v.powf(2.0 / 3.0));
         }
         r.max_aspect_ratio = r.max_aspect_ratio.max(ar);
     }
@@ -225,7 +238,11 @@ pub fn check(mesh: &PolyMesh, g: &Geometry) -> MeshReport {
     r.min_face_area = mags.iter().cloned().fold(f64::INFINITY, f64::min);
     r.max_face_area = mags.iter().cloned().fold(0.0, f64::max);
     r.min_volume = g.cell_volumes.iter().cloned().fold(f64::INFINITY, f64::min);
-    r.max_volume = g.cell_volumes.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    r.max_volume = g
+        .cell_volumes
+        .iter()
+        .cloned()
+        .fold(f64::NEG_INFINITY, f64::max);
     r.total_volume = g.cell_volumes.iter().sum();
     r.negative_volumes = g.cell_volumes.iter().filter(|&&v| v <= 0.0).count();
     // non-orthogonality
@@ -271,20 +288,29 @@ pub fn check(mesh: &PolyMesh, g: &Geometry) -> MeshReport {
         r.max_skewness = r.max_skewness.max(skew);
     }
     if r.open_cells > 0 {
-        r.failed.push(format!("{} open cells (max openness {:e} > 1e-6)", r.open_cells, r.max_cell_openness));
+        r.failed.push(format!(
+            "{} open cells (max openness {:e} > 1e-6)",
+            r.open_cells, r.max_cell_openness
+        ));
     }
     let bnorm = r.boundary_openness.norm();
     if bnorm > 1e-6 {
-        r.failed.push(format!("boundary not closed (openness {bnorm:e} > 1e-6)"));
+        r.failed
+            .push(format!("boundary not closed (openness {bnorm:e} > 1e-6)"));
     }
     if r.negative_volumes > 0 {
-        r.failed.push(format!("{} cells with zero or negative volume", r.negative_volumes));
+        r.failed.push(format!(
+            "{} cells with zero or negative volume",
+            r.negative_volumes
+        ));
     }
     if min_cos <= 1e-15 && ni > 0 {
-        r.failed.push("faces with non-orthogonality of 90 degrees or more".into());
+        r.failed
+            .push("faces with non-orthogonality of 90 degrees or more".into());
     }
     if r.highly_skew_faces > 0 {
-        r.failed.push(format!("{} highly skew faces (> 4)", r.highly_skew_faces));
+        r.failed
+            .push(format!("{} highly skew faces (> 4)", r.highly_skew_faces));
     }
     r
 }
@@ -358,17 +384,33 @@ impl MeshReport {
             s += &format!("    cellZone {n:<20} {c:>7} cells\n");
         }
         s += "\nChecking geometry...\n";
-        s += &format!("    Overall domain bounding box ({} {} {}) ({} {} {})\n", lo.x, lo.y, lo.z, hi.x, hi.y, hi.z);
-        s += &format!("    Mesh has {} solution (non-empty) directions ({} {} {})\n",
+        s += &format!(
+            "    Overall domain bounding box ({} {} {}) ({} {} {})\n",
+            lo.x, lo.y, lo.z, hi.x, hi.y, hi.z
+        );
+        s += &format!(
+            "    Mesh has {} solution (non-empty) directions ({} {} {})\n",
             self.solution_directions.iter().filter(|&&d| d == 1).count(),
-            self.solution_directions[0], self.solution_directions[1], self.solution_directions[2]);
+            self.solution_directions[0],
+            self.solution_directions[1],
+            self.solution_directions[2]
+        );
         let bo = &self.boundary_openness;
         s += &format!("    Boundary openness ({:e} {:e} {:e})\n", bo.x, bo.y, bo.z);
         s += &format!("    Max cell openness = {:e}\n", self.max_cell_openness);
         s += &format!("    Max aspect ratio = {}\n", self.max_aspect_ratio);
-        s += &format!("    Minimum face area = {:e}. Maximum face area = {:e}.\n", self.min_face_area, self.max_face_area);
-        s += &format!("    Min volume = {:e}. Max volume = {:e}.  Total volume = {:.17e}.\n", self.min_volume, self.max_volume, self.total_volume);
-        s += &format!("    Mesh non-orthogonality Max: {} average: {}\n", self.max_non_orthogonality, self.average_non_orthogonality);
+        s += &format!(
+            "    Minimum face area = {:e}. Maximum face area = {:e}.\n",
+            self.min_face_area, self.max_face_area
+        );
+        s += &format!(
+            "    Min volume = {:e}. Max volume = {:e}.  Total volume = {:.17e}.\n",
+            self.min_volume, self.max_volume, self.total_volume
+        );
+        s += &format!(
+            "    Mesh non-orthogonality Max: {} average: {}\n",
+            self.max_non_orthogonality, self.average_non_orthogonality
+        );
         s += &format!("    Max skewness = {}\n\n", self.max_skewness);
         if self.ok() {
             s += "Mesh OK.\n";

@@ -29,7 +29,11 @@ fn dot(a: &Vec3, b: &Vec3) -> f64 {
 }
 #[inline]
 fn cross(a: &Vec3, b: &Vec3) -> Vec3 {
-    Vec3::new(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x)
+    Vec3::new(
+        a.y * b.z - a.z * b.y,
+        a.z * b.x - a.x * b.z,
+        a.x * b.y - a.y * b.x,
+    )
 }
 #[inline]
 fn mag(a: &Vec3) -> f64 {
@@ -107,7 +111,11 @@ impl CellFaces {
             faces[fill[n as usize]] = f as u32;
             fill[n as usize] += 1;
         }
-        CellFaces { offsets: count, faces, n_owned }
+        CellFaces {
+            offsets: count,
+            faces,
+            n_owned,
+        }
     }
     /// Faces of cell `c`.
     #[inline]
@@ -184,12 +192,20 @@ impl Geometry {
                 let cf = &face_centres[f];
                 let co = &cell_centres[mesh.owner[f] as usize];
                 let ms = mag(s);
-                let n = if ms > ROOTVSMALL { s / ms } else { Vec3::zeros() };
+                let n = if ms > ROOTVSMALL {
+                    s / ms
+                } else {
+                    Vec3::zeros()
+                };
                 if f < ni {
                     let cn = &cell_centres[mesh.neighbour[f] as usize];
                     let sfd_own = dot(s, &(cf - co)).abs();
                     let sfd_nei = dot(s, &(cn - cf)).abs();
-                    let w = if sfd_own + sfd_nei > VSMALL { sfd_nei / (sfd_own + sfd_nei) } else { 0.5 };
+                    let w = if sfd_own + sfd_nei > VSMALL {
+                        sfd_nei / (sfd_own + sfd_nei)
+                    } else {
+                        0.5
+                    };
                     let d = cn - co;
                     let dc = 1.0 / mag(&d);
                     let nodc = 1.0 / dot(&n, &d).max(0.05 * mag(&d));

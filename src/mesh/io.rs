@@ -5,8 +5,7 @@
 use super::poly_mesh::{Label, Patch, PolyMesh, Vec3, Zone};
 use crate::io::foam::file::{read_bytes, resolve};
 use crate::io::foam::{
-    file_bytes, write_atomic, Dict, FoamError, FoamFile, Format, Header, Item, List,
-    ParseOptions,
+    file_bytes, write_atomic, Dict, FoamError, FoamFile, Format, Header, Item, List, ParseOptions,
 };
 use std::path::{Path, PathBuf};
 use thiserror::Error;
@@ -94,7 +93,11 @@ pub fn element_line(bytes: &[u8], list_no: usize, idx: usize) -> Option<usize> {
             }
             b'0'..=b'9' | b'-' | b'.' => {
                 let s = i;
-                while i < bytes.len() && !bytes[i].is_ascii_whitespace() && bytes[i] != b'(' && bytes[i] != b')' {
+                while i < bytes.len()
+                    && !bytes[i].is_ascii_whitespace()
+                    && bytes[i] != b'('
+                    && bytes[i] != b')'
+                {
                     i += 1;
                 }
                 if depth == 1 && s < i {
@@ -137,7 +140,10 @@ impl Src {
         self.path.display().to_string()
     }
     fn at(&self, list_no: usize, idx: usize) -> String {
-        match (self.file.header.format, element_line(&self.bytes, list_no, idx)) {
+        match (
+            self.file.header.format,
+            element_line(&self.bytes, list_no, idx),
+        ) {
             (Format::Ascii, Some(l)) => format!("{}:{l}", self.name()),
             _ => self.name(),
         }
@@ -166,7 +172,11 @@ impl Src {
 fn to_labels(src: &Src, l: &List, list_no: usize, what: &str) -> Result<Vec<Label>, MeshError> {
     let conv = |i: usize, x: i64| -> Result<Label, MeshError> {
         if x < 0 || x > Label::MAX as i64 {
-            Err(src.invalid(list_no, i, format!("{what} {i}: invalid label {x} (must be >= 0)")))
+            Err(src.invalid(
+                list_no,
+                i,
+                format!("{what} {i}: invalid label {x} (must be >= 0)"),
+            ))
         } else {
             Ok(x as Label)
         }
@@ -180,7 +190,9 @@ fn to_labels(src: &Src, l: &List, list_no: usize, what: &str) -> Result<Vec<Labe
         },
         _ => Err(MeshError::Invalid {
             location: src.name(),
-            msg: format!("expected a list of integer labels for {what}, found another kind of list"),
+            msg: format!(
+                "expected a list of integer labels for {what}, found another kind of list"
+            ),
         }),
     }
 }
@@ -189,8 +201,15 @@ fn read_points(path: &Path) -> Result<Vec<Vec3>, MeshError> {
     let src = Src::read(path)?;
     let l = src.one_list("points")?;
     match l {
-        List::Tuples { width: 3, data } => Ok(data.chunks_exact(3).map(|c| Vec3::new(c[0], c[1], c[2])).collect()),
-        List::Tuples { width, .. } => Err(src.invalid(0, 0, format!("points must have 3 components, found {width}"))),
+        List::Tuples { width: 3, data } => Ok(data
+            .chunks_exact(3)
+            .map(|c| Vec3::new(c[0], c[1], c[2]))
+            .collect()),
+        List::Tuples { width, .. } => Err(src.invalid(
+            0,
+            0,
+            format!("points must have 3 components, found {width}"),
+        )),
         List::Items(v) if v.is_empty() => Ok(vec![]),
         List::Items(v) => {
             let mut out = Vec::with_capacity(v.len());
@@ -198,7 +217,9 @@ fn read_points(path: &Path) -> Result<Vec<Vec3>, MeshError> {
                 let p = it
                     .as_list()
                     .and_then(|l| match l {
-                        List::Labels(x) if x.len() == 3 => Some(Vec3::new(x[0] as f64, x[1] as f64, x[2] as f64)),
+                        List::Labels(x) if x.len() == 3 => {
+                            Some(Vec3::new(x[0] as f64, x[1] as f64, x[2] as f64))
+                        }
                         List::Scalars(x) if x.len() == 3 => Some(Vec3::new(x[0], x[1], x[2])),
                         _ => None,
                     })
@@ -214,12 +235,16 @@ fn read_points(path: &Path) -> Result<Vec<Vec3>, MeshError> {
 fn read_faces(path: &Path) -> Result<(Vec<usize>, Vec<Label>, Src), MeshError> {
     let src = Src::read(path)?;
     let lists = src.lists();
-    let compact = src.file.header.class == "faceCompactList" || (lists.len() == 2 && matches!(lists[0], List::Labels(_)));
+    let compact = src.file.header.class == "faceCompactList"
+        || (lists.len() == 2 && matches!(lists[0], List::Labels(_)));
     if compact {
         if lists.len() != 2 {
             return Err(MeshError::Invalid {
                 location: src.name(),
-                msg: format!("faceCompactList needs two lists (offsets, point labels), found {}", lists.len()),
+                msg: format!(
+                    "faceCompactList needs two lists (offsets, point labels), found {}",
+                    lists.len()
+                ),
             });
         }
         let off = to_labels(&src, lists[0], 0, "face offset")?;
@@ -236,17 +261,28 @@ fn read_faces(path: &Path) -> Result<(Vec<usize>, Vec<Label>, Src), MeshError> {
             return Err(src.invalid(
                 0,
                 off.len().saturating_sub(1),
-                format!("last face offset {} does not match the {} point labels", off.last().unwrap_or(&0), pts.len()),
+                format!(
+                    "last face offset {} does not match the {} point labels",
+                    off.last().unwrap_or(&0),
+                    pts.len()
+                ),
             ));
         }
-        let off: Vec<usize> = if off.is_empty() { vec![0] } else { off.iter().map(|&x| x as usize).collect() };
+        let off: Vec<usize> = if off.is_empty() {
+            vec![0]
+        } else {
+            off.iter().map(|&x| x as usize).collect()
+        };
         return Ok((off, pts, src));
     }
     let l = src.one_list("faces")?;
     let mut offsets = vec![0usize];
     let mut data: Vec<Label> = Vec::new();
     match l {
-        List::LabelLists { offsets: o, data: d } => {
+        List::LabelLists {
+            offsets: o,
+            data: d,
+        } => {
             data.reserve(d.len());
             for (i, &x) in d.iter().enumerate() {
                 if x < 0 || x > Label::MAX as i64 {
@@ -263,13 +299,23 @@ fn read_faces(path: &Path) -> Result<(Vec<usize>, Vec<Label>, Src), MeshError> {
                     Some(List::Labels(x)) => {
                         for &p in x {
                             if p < 0 {
-                                return Err(src.invalid(0, i, format!("face {i}: invalid point label {p}")));
+                                return Err(src.invalid(
+                                    0,
+                                    i,
+                                    format!("face {i}: invalid point label {p}"),
+                                ));
                             }
                             data.push(p as Label);
                         }
                         offsets.push(data.len());
                     }
-                    _ => return Err(src.invalid(0, i, format!("face {i}: expected a list of point labels like 4(0 1 2 3)"))),
+                    _ => {
+                        return Err(src.invalid(
+                            0,
+                            i,
+                            format!("face {i}: expected a list of point labels like 4(0 1 2 3)"),
+                        ))
+                    }
                 }
             }
         }
@@ -286,7 +332,11 @@ fn stream_label(d: &Dict, key: &str, loc: &str) -> Result<usize, MeshError> {
             msg: format!("{key} must be >= 0, found {x}"),
         }),
         None => Err(MeshError::Invalid {
-            location: if d.contains(key) { d.location(key) } else { loc.to_string() },
+            location: if d.contains(key) {
+                d.location(key)
+            } else {
+                loc.to_string()
+            },
             msg: format!("missing or non-integer '{key}'"),
         }),
     }
@@ -367,7 +417,9 @@ fn read_boundary(path: &Path, n_faces: usize, n_internal: usize) -> Result<Vec<P
     if expect != n_faces {
         return Err(MeshError::Invalid {
             location: src.name(),
-            msg: format!("the patches cover faces up to {expect}, but the mesh has {n_faces} faces"),
+            msg: format!(
+                "the patches cover faces up to {expect}, but the mesh has {n_faces} faces"
+            ),
         });
     }
     Ok(patches)
@@ -377,7 +429,10 @@ fn read_zones(path: &Path, key: &str, limit: usize) -> Result<Vec<Zone>, MeshErr
     let src = Src::read(path)?;
     let mut zones = vec![];
     for (name, mut d) in named_dicts(&src)? {
-        let labels = match d.stream(key).and_then(|s| s.iter().find_map(|i| i.as_list())) {
+        let labels = match d
+            .stream(key)
+            .and_then(|s| s.iter().find_map(|i| i.as_list()))
+        {
             Some(l) => to_labels(&src, l, 0, key).map_err(|_| MeshError::Invalid {
                 location: d.location(key),
                 msg: format!("zone '{name}': '{key}' must be a list of labels"),
@@ -395,16 +450,28 @@ fn read_zones(path: &Path, key: &str, limit: usize) -> Result<Vec<Zone>, MeshErr
                 msg: format!("zone '{name}': label {bad} is out of range (only {limit} available)"),
             });
         }
-        let flip_map = match d.stream("flipMap").and_then(|s| s.iter().find_map(|i| i.as_list())) {
+        let flip_map = match d
+            .stream("flipMap")
+            .and_then(|s| s.iter().find_map(|i| i.as_list()))
+        {
             Some(List::Labels(v)) => v.iter().map(|&x| x != 0).collect(),
-            Some(List::Items(v)) => v.iter().map(|i| matches!(i, Item::Word(w) if w == "true" || w == "on" || w == "yes")).collect(),
-            Some(List::Uniform { len, value }) => vec![matches!(value.as_ref(), Item::Label(1)); *len],
+            Some(List::Items(v)) => v
+                .iter()
+                .map(|i| matches!(i, Item::Word(w) if w == "true" || w == "on" || w == "yes"))
+                .collect(),
+            Some(List::Uniform { len, value }) => {
+                vec![matches!(value.as_ref(), Item::Label(1)); *len]
+            }
             _ => vec![],
         };
         if !flip_map.is_empty() && flip_map.len() != labels.len() {
             return Err(MeshError::Invalid {
                 location: d.location("flipMap"),
-                msg: format!("zone '{name}': flipMap has {} entries for {} faces", flip_map.len(), labels.len()),
+                msg: format!(
+                    "zone '{name}': flipMap has {} entries for {} faces",
+                    flip_map.len(),
+                    labels.len()
+                ),
             });
         }
         d.remove(key);
@@ -441,7 +508,11 @@ pub fn read_poly_mesh_dir(dir: &Path) -> Result<PolyMesh, MeshError> {
     for f in 0..n_faces {
         let s = &face_points[face_offsets[f]..face_offsets[f + 1]];
         if s.len() < 3 {
-            return Err(fsrc.invalid(0, f, format!("face {f} has {} points (at least 3 needed)", s.len())));
+            return Err(fsrc.invalid(
+                0,
+                f,
+                format!("face {f} has {} points (at least 3 needed)", s.len()),
+            ));
         }
         if let Some(&p) = s.iter().find(|&&p| p as usize >= np) {
             return Err(fsrc.invalid(
@@ -457,7 +528,10 @@ pub fn read_poly_mesh_dir(dir: &Path) -> Result<PolyMesh, MeshError> {
     if owner.len() != n_faces {
         return Err(MeshError::Invalid {
             location: osrc.name(),
-            msg: format!("owner has {} entries but there are {n_faces} faces", owner.len()),
+            msg: format!(
+                "owner has {} entries but there are {n_faces} faces",
+                owner.len()
+            ),
         });
     }
     let neighbour = if exists(&dir.join("neighbour")) {
@@ -466,7 +540,10 @@ pub fn read_poly_mesh_dir(dir: &Path) -> Result<PolyMesh, MeshError> {
         if nb.len() > n_faces {
             return Err(MeshError::Invalid {
                 location: nsrc.name(),
-                msg: format!("neighbour has {} entries but there are only {n_faces} faces", nb.len()),
+                msg: format!(
+                    "neighbour has {} entries but there are only {n_faces} faces",
+                    nb.len()
+                ),
             });
         }
         for (f, (&o, &n)) in owner.iter().zip(&nb).enumerate() {
@@ -500,9 +577,21 @@ pub fn read_poly_mesh_dir(dir: &Path) -> Result<PolyMesh, MeshError> {
         });
     }
     let patches = read_boundary(&dir.join("boundary"), n_faces, neighbour.len())?;
-    let cell_zones = if exists(&dir.join("cellZones")) { read_zones(&dir.join("cellZones"), "cellLabels", n_cells)? } else { vec![] };
-    let face_zones = if exists(&dir.join("faceZones")) { read_zones(&dir.join("faceZones"), "faceLabels", n_faces)? } else { vec![] };
-    let point_zones = if exists(&dir.join("pointZones")) { read_zones(&dir.join("pointZones"), "pointLabels", np)? } else { vec![] };
+    let cell_zones = if exists(&dir.join("cellZones")) {
+        read_zones(&dir.join("cellZones"), "cellLabels", n_cells)?
+    } else {
+        vec![]
+    };
+    let face_zones = if exists(&dir.join("faceZones")) {
+        read_zones(&dir.join("faceZones"), "faceLabels", n_faces)?
+    } else {
+        vec![]
+    };
+    let point_zones = if exists(&dir.join("pointZones")) {
+        read_zones(&dir.join("pointZones"), "pointLabels", np)?
+    } else {
+        vec![]
+    };
     Ok(PolyMesh {
         points,
         face_offsets,
@@ -546,10 +635,23 @@ fn zones_body(zones: &[Zone], key: &str, ztype: &str, faces: bool) -> Vec<Item> 
                 d.entries.push(e.clone());
             }
         }
-        d.set_stream(key, vec![Item::Word("List<label>".into()), labels(&z.labels)]);
+        d.set_stream(
+            key,
+            vec![Item::Word("List<label>".into()), labels(&z.labels)],
+        );
         if faces {
-            let fm: Vec<i64> = if z.flip_map.is_empty() { vec![0; z.labels.len()] } else { z.flip_map.iter().map(|&b| b as i64).collect() };
-            d.set_stream("flipMap", vec![Item::Word("List<bool>".into()), Item::List(List::Labels(fm))]);
+            let fm: Vec<i64> = if z.flip_map.is_empty() {
+                vec![0; z.labels.len()]
+            } else {
+                z.flip_map.iter().map(|&b| b as i64).collect()
+            };
+            d.set_stream(
+                "flipMap",
+                vec![
+                    Item::Word("List<bool>".into()),
+                    Item::List(List::Labels(fm)),
+                ],
+            );
         }
         items.push(Item::Word(z.name.clone()));
         items.push(Item::Dict(d));
@@ -558,7 +660,12 @@ fn zones_body(zones: &[Zone], key: &str, ztype: &str, faces: bool) -> Vec<Item> 
 }
 
 /// Write the mesh into `dir` (a `polyMesh` directory), each file atomically.
-pub fn write_poly_mesh_dir(dir: &Path, mesh: &PolyMesh, format: Format, gzip: bool) -> Result<(), MeshError> {
+pub fn write_poly_mesh_dir(
+    dir: &Path,
+    mesh: &PolyMesh,
+    format: Format,
+    gzip: bool,
+) -> Result<(), MeshError> {
     let empty = Dict::new();
     let pts: Vec<f64> = mesh.points.iter().flat_map(|p| [p.x, p.y, p.z]).collect();
     let w = |name: &str, h: Header, body: Vec<Item>| -> Result<(), MeshError> {
@@ -568,14 +675,19 @@ pub fn write_poly_mesh_dir(dir: &Path, mesh: &PolyMesh, format: Format, gzip: bo
     w(
         "points",
         header(format, "vectorField", "points", None),
-        vec![Item::List(List::Tuples { width: 3, data: pts })],
+        vec![Item::List(List::Tuples {
+            width: 3,
+            data: pts,
+        })],
     )?;
     match format {
         Format::Binary => w(
             "faces",
             header(format, "faceCompactList", "faces", None),
             vec![
-                Item::List(List::Labels(mesh.face_offsets.iter().map(|&x| x as i64).collect())),
+                Item::List(List::Labels(
+                    mesh.face_offsets.iter().map(|&x| x as i64).collect(),
+                )),
                 labels(&mesh.face_points),
             ],
         )?,
@@ -595,8 +707,16 @@ pub fn write_poly_mesh_dir(dir: &Path, mesh: &PolyMesh, format: Format, gzip: bo
         mesh.n_faces(),
         mesh.n_internal_faces()
     );
-    w("owner", header(format, "labelList", "owner", Some(note.clone())), vec![labels(&mesh.owner)])?;
-    w("neighbour", header(format, "labelList", "neighbour", Some(note)), vec![labels(&mesh.neighbour)])?;
+    w(
+        "owner",
+        header(format, "labelList", "owner", Some(note.clone())),
+        vec![labels(&mesh.owner)],
+    )?;
+    w(
+        "neighbour",
+        header(format, "labelList", "neighbour", Some(note)),
+        vec![labels(&mesh.neighbour)],
+    )?;
     let mut b = vec![];
     for p in &mesh.patches {
         let mut d = Dict::new();
@@ -610,24 +730,53 @@ pub fn write_poly_mesh_dir(dir: &Path, mesh: &PolyMesh, format: Format, gzip: bo
         b.push(Item::Dict(d));
     }
     // boundary is always ASCII in OpenFOAM
-    w("boundary", header(Format::Ascii, "polyBoundaryMesh", "boundary", None), vec![Item::List(List::Items(b))])?;
+    w(
+        "boundary",
+        header(Format::Ascii, "polyBoundaryMesh", "boundary", None),
+        vec![Item::List(List::Items(b))],
+    )?;
     let zfiles = [
-        ("cellZones", &mesh.cell_zones, "cellLabels", "cellZone", false),
-        ("faceZones", &mesh.face_zones, "faceLabels", "faceZone", true),
-        ("pointZones", &mesh.point_zones, "pointLabels", "pointZone", false),
+        (
+            "cellZones",
+            &mesh.cell_zones,
+            "cellLabels",
+            "cellZone",
+            false,
+        ),
+        (
+            "faceZones",
+            &mesh.face_zones,
+            "faceLabels",
+            "faceZone",
+            true,
+        ),
+        (
+            "pointZones",
+            &mesh.point_zones,
+            "pointLabels",
+            "pointZone",
+            false,
+        ),
     ];
     for (name, zones, key, ztype, faces) in zfiles {
         let path = dir.join(name);
         if zones.is_empty() {
             // a stale zone file from an earlier mesh would not match this one
-            for p in [path.clone(), PathBuf::from(format!("{}.gz", path.display()))] {
+            for p in [
+                path.clone(),
+                PathBuf::from(format!("{}.gz", path.display())),
+            ] {
                 if p.exists() {
                     let _ = std::fs::remove_file(p);
                 }
             }
             continue;
         }
-        w(name, header(format, "regIOobject", name, None), zones_body(zones, key, ztype, faces))?;
+        w(
+            name,
+            header(format, "regIOobject", name, None),
+            zones_body(zones, key, ztype, faces),
+        )?;
     }
     Ok(())
 }

@@ -194,7 +194,11 @@ impl Ctx<'_> {
             msg: msg.into(),
         }
     }
-    fn obj<'v>(&self, v: &'v Value, at: &At) -> Result<&'v serde_json::Map<String, Value>, ImportError> {
+    fn obj<'v>(
+        &self,
+        v: &'v Value,
+        at: &At,
+    ) -> Result<&'v serde_json::Map<String, Value>, ImportError> {
         v.as_object()
             .ok_or_else(|| self.err(at, format!("expected an object, found {}", kind(v))))
     }
@@ -206,7 +210,12 @@ impl Ctx<'_> {
         v.as_str()
             .ok_or_else(|| self.err(at, format!("expected a string, found {}", kind(v))))
     }
-    fn req<'v>(&self, o: &'v serde_json::Map<String, Value>, k: &str, at: &At) -> Result<&'v Value, ImportError> {
+    fn req<'v>(
+        &self,
+        o: &'v serde_json::Map<String, Value>,
+        k: &str,
+        at: &At,
+    ) -> Result<&'v Value, ImportError> {
         o.get(k)
             .ok_or_else(|| self.err(at, format!("missing required field \"{k}\"")))
     }
@@ -217,7 +226,10 @@ impl Ctx<'_> {
             None => {
                 return Err(self.err(
                     at,
-                    format!("expected a point label (non-negative integer), found {}", kind(v)),
+                    format!(
+                        "expected a point label (non-negative integer), found {}",
+                        kind(v)
+                    ),
                 ))
             }
         };
@@ -284,9 +296,11 @@ fn kind(v: &Value) -> &'static str {
 /// True when `w` is a valid OpenFOAM word (patch and zone names).
 fn valid_word(w: &str) -> bool {
     !w.is_empty()
-        && w
-            .chars()
-            .all(|c| !c.is_whitespace() && !c.is_control() && !matches!(c, '"' | '\'' | '/' | '\\' | ';' | '{' | '}'))
+        && w.chars().all(|c| {
+            !c.is_whitespace()
+                && !c.is_control()
+                && !matches!(c, '"' | '\'' | '/' | '\\' | ';' | '{' | '}')
+        })
 }
 
 /// Check and convert an already-parsed JSON document.
@@ -299,7 +313,10 @@ pub fn cells_from_value(v: &Value, source: &Path) -> Result<CellsFile, ImportErr
     let f_at = root.key("format");
     let fmt = cx.str(cx.req(top, "format", &root)?, &f_at)?;
     if fmt != FORMAT_NAME {
-        return Err(cx.err(&f_at, format!("expected \"{FORMAT_NAME}\", found \"{fmt}\"")));
+        return Err(cx.err(
+            &f_at,
+            format!("expected \"{FORMAT_NAME}\", found \"{fmt}\""),
+        ));
     }
     let v_at = root.key("version");
     let ver_v = cx.req(top, "version", &root)?;
@@ -325,10 +342,12 @@ pub fn cells_from_value(v: &Value, source: &Path) -> Result<CellsFile, ImportErr
         }
         let mut x = [0.0; 3];
         for k in 0..3 {
-            x[k] = a[k]
-                .as_f64()
-                .filter(|x| x.is_finite())
-                .ok_or_else(|| cx.err(&at.idx(k), format!("expected a finite number, found {}", kind(&a[k]))))?;
+            x[k] = a[k].as_f64().filter(|x| x.is_finite()).ok_or_else(|| {
+                cx.err(
+                    &at.idx(k),
+                    format!("expected a finite number, found {}", kind(&a[k])),
+                )
+            })?;
         }
         points.push(Vec3::new(x[0], x[1], x[2]));
     }
@@ -351,7 +370,9 @@ pub fn cells_from_value(v: &Value, source: &Path) -> Result<CellsFile, ImportErr
             "tetra" => Some(4),
             "polyhedron" => None,
             other => {
-                let hint = if other.ends_with(char::is_numeric) && CELL_TYPES.iter().any(|t| other.starts_with(t)) {
+                let hint = if other.ends_with(char::is_numeric)
+                    && CELL_TYPES.iter().any(|t| other.starts_with(t))
+                {
                     " (higher-order cells are not supported: convert to first order, e.g. gmsh -order 1)"
                 } else {
                     ""
@@ -417,7 +438,10 @@ pub fn cells_from_value(v: &Value, source: &Path) -> Result<CellsFile, ImportErr
                 let mut l = Vec::with_capacity(a.len());
                 for (k, c) in a.iter().enumerate() {
                     let i = c.as_u64().ok_or_else(|| {
-                        cx.err(&at.idx(k), format!("expected a cell label, found {}", kind(c)))
+                        cx.err(
+                            &at.idx(k),
+                            format!("expected a cell label, found {}", kind(c)),
+                        )
                     })?;
                     if i as usize >= nc {
                         return Err(cx.err(
@@ -434,11 +458,18 @@ pub fn cells_from_value(v: &Value, source: &Path) -> Result<CellsFile, ImportErr
 
     // patches
     let mut patches: Vec<PatchFaces> = Vec::new();
-    let patch_head = |o: &serde_json::Map<String, Value>, at: &At| -> Result<(String, String, Vec<String>), ImportError> {
+    let patch_head = |o: &serde_json::Map<String, Value>,
+                      at: &At|
+     -> Result<(String, String, Vec<String>), ImportError> {
         let n_at = at.key("name");
         let name = cx.str(cx.req(o, "name", at)?, &n_at)?;
         if !valid_word(name) {
-            return Err(cx.err(&n_at, format!("\"{name}\" is not a valid OpenFOAM word (no spaces, quotes, / \\ ; {{ }})")));
+            return Err(cx.err(
+                &n_at,
+                format!(
+                    "\"{name}\" is not a valid OpenFOAM word (no spaces, quotes, / \\ ; {{ }})"
+                ),
+            ));
         }
         let ty_at = at.key("type");
         let ty = match o.get("type") {
@@ -454,7 +485,10 @@ pub fn cells_from_value(v: &Value, source: &Path) -> Result<CellsFile, ImportErr
             for (k, w) in cx.arr(g, &g_at)?.iter().enumerate() {
                 let w = cx.str(w, &g_at.idx(k))?;
                 if !valid_word(w) {
-                    return Err(cx.err(&g_at.idx(k), format!("\"{w}\" is not a valid OpenFOAM word")));
+                    return Err(cx.err(
+                        &g_at.idx(k),
+                        format!("\"{w}\" is not a valid OpenFOAM word"),
+                    ));
                 }
                 groups.push(w.to_string());
             }
@@ -469,7 +503,10 @@ pub fn cells_from_value(v: &Value, source: &Path) -> Result<CellsFile, ImportErr
                 let o = cx.obj(p, &at)?;
                 let (name, patch_type, in_groups) = patch_head(o, &at)?;
                 if let Some(j) = patches.iter().position(|q| q.name == name) {
-                    return Err(cx.err(&at.key("name"), format!("duplicate patch name \"{name}\" (also patches[{j}])")));
+                    return Err(cx.err(
+                        &at.key("name"),
+                        format!("duplicate patch name \"{name}\" (also patches[{j}])"),
+                    ));
                 }
                 let f_at = at.key("faces");
                 let fa = cx.arr(cx.req(o, "faces", &at)?, &f_at)?;
@@ -542,7 +579,9 @@ fn patch_spec(name: &str, ty: &str, groups: &[String]) -> PatchSpec {
             "inGroups",
             EntryValue::Stream(vec![
                 Item::Word("List<word>".into()),
-                Item::List(List::Items(groups.iter().map(|g| Item::Word(g.clone())).collect())),
+                Item::List(List::Items(
+                    groups.iter().map(|g| Item::Word(g.clone())).collect(),
+                )),
             ]),
         );
     }
@@ -588,7 +627,9 @@ pub fn cells_to_mesh_report(c: &CellsFile) -> Result<(PolyMesh, ImportReport), I
                 CellShape::Pyramid(v) => CellShape::Pyramid(v.map(renum)),
                 CellShape::Tet(v) => CellShape::Tet(v.map(renum)),
                 CellShape::Poly(f) => CellShape::Poly(
-                    f.iter().map(|f| f.iter().map(|&p| renum(p)).collect()).collect(),
+                    f.iter()
+                        .map(|f| f.iter().map(|&p| renum(p)).collect())
+                        .collect(),
                 ),
             })
             .collect()
@@ -619,7 +660,11 @@ pub fn cells_to_mesh_report(c: &CellsFile) -> Result<(PolyMesh, ImportReport), I
         .iter()
         .map(|p| patch_spec(&p.name, &p.patch_type, &p.in_groups))
         .collect();
-    let default_idx = match c.patches.iter().position(|p| p.name == c.default_patch_name) {
+    let default_idx = match c
+        .patches
+        .iter()
+        .position(|p| p.name == c.default_patch_name)
+    {
         Some(i) => i,
         None => {
             specs.push(PatchSpec::new(&c.default_patch_name, &c.default_patch_type));
@@ -653,13 +698,19 @@ pub fn cells_to_mesh_report(c: &CellsFile) -> Result<(PolyMesh, ImportReport), I
     )
     .map_err(|source| {
         let cells_named: Vec<usize> = match &source {
-            BuildError::PointOutOfRange { cell, .. } | BuildError::DegenerateFace { cell, .. } => vec![*cell],
+            BuildError::PointOutOfRange { cell, .. } | BuildError::DegenerateFace { cell, .. } => {
+                vec![*cell]
+            }
             BuildError::NonManifold { cells, .. } => cells.clone(),
             _ => vec![],
         };
         let context: String = cells_named
             .iter()
-            .filter_map(|&ci| c.cell_origin.get(ci).map(|&(b, i)| format!("; cell {ci} is cells[{b}].connectivity[{i}]")))
+            .filter_map(|&ci| {
+                c.cell_origin
+                    .get(ci)
+                    .map(|&(b, i)| format!("; cell {ci} is cells[{b}].connectivity[{i}]"))
+            })
             .collect();
         ImportError::Build {
             file: c.source.clone(),
@@ -673,7 +724,10 @@ pub fn cells_to_mesh_report(c: &CellsFile) -> Result<(PolyMesh, ImportReport), I
     }
     let mut unmatched = Vec::new();
     for (pi, p) in c.patches.iter().enumerate() {
-        let n = matched[offsets[pi]..offsets[pi + 1]].iter().filter(|&&m| !m).count();
+        let n = matched[offsets[pi]..offsets[pi + 1]]
+            .iter()
+            .filter(|&&m| !m)
+            .count();
         if n > 0 {
             unmatched.push((p.name.clone(), n));
         }
@@ -701,10 +755,21 @@ fn describe_build_error(e: BuildError, new_id: &[Label]) -> BuildError {
     if identity {
         return e;
     }
-    let back = |f: Vec<Label>| f.into_iter().map(|p| old.get(p as usize).copied().unwrap_or(p)).collect();
+    let back = |f: Vec<Label>| {
+        f.into_iter()
+            .map(|p| old.get(p as usize).copied().unwrap_or(p))
+            .collect()
+    };
     match e {
-        BuildError::NonManifold { face, cells } => BuildError::NonManifold { face: back(face), cells },
-        BuildError::BadPatch { face, patch, n_patches } => BuildError::BadPatch {
+        BuildError::NonManifold { face, cells } => BuildError::NonManifold {
+            face: back(face),
+            cells,
+        },
+        BuildError::BadPatch {
+            face,
+            patch,
+            n_patches,
+        } => BuildError::BadPatch {
             face: back(face),
             patch,
             n_patches,
@@ -755,8 +820,19 @@ mod tests {
         assert_eq!(m.n_cells, 2);
         assert_eq!(m.n_internal_faces(), 1);
         assert_eq!(m.n_faces(), 11);
-        let names: Vec<_> = m.patches.iter().map(|p| (p.name.as_str(), p.patch_type.as_str(), p.size)).collect();
-        assert_eq!(names, vec![("inlet", "patch", 1), ("outlet", "patch", 1), ("walls", "wall", 8)]);
+        let names: Vec<_> = m
+            .patches
+            .iter()
+            .map(|p| (p.name.as_str(), p.patch_type.as_str(), p.size))
+            .collect();
+        assert_eq!(
+            names,
+            vec![
+                ("inlet", "patch", 1),
+                ("outlet", "patch", 1),
+                ("walls", "wall", 8)
+            ]
+        );
         assert_eq!(r.default_faces, 8);
         assert!(r.unmatched_patch_faces.is_empty());
         // patches contiguous after the internal faces
@@ -789,7 +865,10 @@ mod tests {
           "cells":[{"type":"tetra","connectivity":[[0,1,2,3]]}]}"#;
         let m = cells_to_mesh(&parse(s).unwrap()).unwrap();
         assert_eq!(m.patches.len(), 1);
-        assert_eq!((m.patches[0].name.as_str(), m.patches[0].patch_type.as_str()), ("defaultFaces", "wall"));
+        assert_eq!(
+            (m.patches[0].name.as_str(), m.patches[0].patch_type.as_str()),
+            ("defaultFaces", "wall")
+        );
     }
 
     #[test]
@@ -814,8 +893,10 @@ mod tests {
 
     #[test]
     fn in_groups_and_default_merged_into_named_patch() {
-        let s = two_hex_json()
-            .replace(r#""name": "outlet", "type": "patch""#, r#""name": "walls", "type": "wall", "in_groups": ["wall"]"#);
+        let s = two_hex_json().replace(
+            r#""name": "outlet", "type": "patch""#,
+            r#""name": "walls", "type": "wall", "in_groups": ["wall"]"#,
+        );
         let (m, r) = cells_to_mesh_report(&parse(&s).unwrap()).unwrap();
         assert_eq!(m.patches.len(), 2);
         assert_eq!(m.patches[1].name, "walls");
@@ -838,7 +919,10 @@ mod tests {
     fn wrong_vertex_count() {
         let s = two_hex_json().replace("[1,2,5,4,7,8,11,10]", "[1,2,5,4,7,8,11]");
         let e = err_of(&s);
-        assert_eq!(e, "test.json: cells[0].connectivity[1]: expected 8 point labels, found 7");
+        assert_eq!(
+            e,
+            "test.json: cells[0].connectivity[1]: expected 8 point labels, found 7"
+        );
     }
 
     #[test]
@@ -848,7 +932,10 @@ mod tests {
         assert!(e.starts_with("test.json: cells[0].connectivity[1][7]: point 13 out of range: there are 13 points"), "{e}");
         let s = two_hex_json().replace("[[2,5,11,8]]", "[[2,5,11,80]]");
         let e = err_of(&s);
-        assert!(e.contains("patches[1].faces[0][3]: point 80 out of range"), "{e}");
+        assert!(
+            e.contains("patches[1].faces[0][3]: point 80 out of range"),
+            "{e}"
+        );
         let s = two_hex_json().replace("[1,2,5,4,7,8,11,10]", "[1,2,5,4,7,8,11,-1]");
         let e = err_of(&s);
         assert!(e.contains("cells[0].connectivity[1][7]: expected a point label (non-negative integer), found an integer"), "{e}");
@@ -869,9 +956,14 @@ mod tests {
     #[test]
     fn bad_header() {
         let s = two_hex_json().replace("granfoam-cells", "something");
-        assert_eq!(err_of(&s), "test.json: format: expected \"granfoam-cells\", found \"something\"");
+        assert_eq!(
+            err_of(&s),
+            "test.json: format: expected \"granfoam-cells\", found \"something\""
+        );
         let s = two_hex_json().replace(r#""version": 1"#, r#""version": 2"#);
-        assert!(err_of(&s).contains("version: unsupported version 2 (this granfoam reads version 1)"));
+        assert!(
+            err_of(&s).contains("version: unsupported version 2 (this granfoam reads version 1)")
+        );
         let s = two_hex_json().replace(r#""version": 1,"#, "");
         assert!(err_of(&s).contains("(top level): missing required field \"version\""));
         assert!(err_of("[1,2]").contains("(top level): expected an object, found an array"));
@@ -882,11 +974,20 @@ mod tests {
     #[test]
     fn bad_points_and_zones() {
         let s = two_hex_json().replace("[9,9,9]", "[9,9]");
-        assert_eq!(err_of(&s), "test.json: points[12]: expected 3 coordinates, found 2");
+        assert_eq!(
+            err_of(&s),
+            "test.json: points[12]: expected 3 coordinates, found 2"
+        );
         let s = two_hex_json().replace("[9,9,9]", "[9,\"a\",9]");
-        assert_eq!(err_of(&s), "test.json: points[12][1]: expected a finite number, found a string");
+        assert_eq!(
+            err_of(&s),
+            "test.json: points[12][1]: expected a finite number, found a string"
+        );
         let s = two_hex_json().replace(r#""all": [0, 1]"#, r#""all": [0, 2]"#);
-        assert_eq!(err_of(&s), "test.json: cell_zones.all[1]: cell 2 out of range: there are 2 cells");
+        assert_eq!(
+            err_of(&s),
+            "test.json: cell_zones.all[1]: cell 2 out of range: there are 2 cells"
+        );
         let s = two_hex_json().replace(r#""name": "inlet""#, r#""name": "in let""#);
         assert!(err_of(&s).contains("patches[0].name: \"in let\" is not a valid OpenFOAM word"));
     }
@@ -894,11 +995,15 @@ mod tests {
     #[test]
     fn bad_patches() {
         let s = two_hex_json().replace(r#""name": "outlet""#, r#""name": "inlet""#);
-        assert_eq!(err_of(&s), "test.json: patches[1].name: duplicate patch name \"inlet\" (also patches[0])");
+        assert_eq!(
+            err_of(&s),
+            "test.json: patches[1].name: duplicate patch name \"inlet\" (also patches[0])"
+        );
         let s = two_hex_json().replace("[[2,5,11,8]]", "[[9,6,0,3]]");
         assert!(err_of(&s).contains("patches[1].faces[0]: face [9, 6, 0, 3] is already in patch \"inlet\" (patches[0].faces[0])"));
         let s = two_hex_json().replace("[[2,5,11,8]]", "[[2,5]]");
-        assert!(err_of(&s).contains("patches[1].faces[0]: a face needs at least 3 point labels, found 2"));
+        assert!(err_of(&s)
+            .contains("patches[1].faces[0]: a face needs at least 3 point labels, found 2"));
         let s = two_hex_json().replace("[[2,5,11,8]]", "[[2,5,5,8]]");
         assert!(err_of(&s).contains("patches[1].faces[0]: point 5 appears twice"));
     }
@@ -912,7 +1017,10 @@ mod tests {
           "points":[[0,0,0],[1,0,0],[0,1,0],[0,0,1]],
           "cells":[{"type":"tetra","connectivity":[[0,1,2,3],[0,1,2,3],[0,1,2,3]]}]}"#;
         let e = cells_to_mesh(&parse(s).unwrap()).unwrap_err().to_string();
-        assert!(e.starts_with("test.json: cannot build the mesh: face"), "{e}");
+        assert!(
+            e.starts_with("test.json: cannot build the mesh: face"),
+            "{e}"
+        );
         assert!(e.contains("cell 2 is cells[0].connectivity[2]"), "{e}");
     }
 
@@ -924,7 +1032,9 @@ mod tests {
         std::fs::write(&p, two_hex_json()).unwrap();
         let c = read_cells_json(&p).unwrap();
         assert_eq!(c.source, p);
-        let e = read_cells_json(&dir.join("missing.json")).unwrap_err().to_string();
+        let e = read_cells_json(&dir.join("missing.json"))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("missing.json: cannot read"), "{e}");
         std::fs::remove_dir_all(&dir).ok();
     }

@@ -1,1 +1,2 @@
 pub mod drum;
+pub mod import;

@@ -61,10 +61,9 @@ impl FoamError {
     pub fn line(&self) -> Option<usize> {
         match self {
             FoamError::Syntax { line, .. } | FoamError::Refused { line, .. } => Some(*line),
-            FoamError::Content { location, .. } => location
-                .rsplit(':')
-                .next()
-                .and_then(|l| l.parse().ok()),
+            FoamError::Content { location, .. } => {
+                location.rsplit(':').next().and_then(|l| l.parse().ok())
+            }
             FoamError::Io { .. } => None,
         }
     }

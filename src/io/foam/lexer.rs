@@ -239,9 +239,8 @@ pub fn var_name(i: &[u8]) -> IResult<&[u8], &str> {
         take_while1(|c: u8| c.is_ascii_alphanumeric() || matches!(c, b'_' | b'.' | b':' | b'/')),
     ))
     .parse(i)?;
-    let s = std::str::from_utf8(name).map_err(|_| {
-        nom::Err::Error(nom::error::Error::new(i, nom::error::ErrorKind::Char))
-    })?;
+    let s = std::str::from_utf8(name)
+        .map_err(|_| nom::Err::Error(nom::error::Error::new(i, nom::error::ErrorKind::Char)))?;
     Ok((rest, s))
 }
 

@@ -187,7 +187,12 @@ impl<'a> Parser<'a> {
         line += self.src[p..pos].iter().filter(|&&c| c == b'\n').count();
         p = pos;
         self.line_cache = (p, line);
-        let col = pos - self.src[..pos].iter().rposition(|&c| c == b'\n').map_or(0, |x| x + 1) + 1;
+        let col = pos
+            - self.src[..pos]
+                .iter()
+                .rposition(|&c| c == b'\n')
+                .map_or(0, |x| x + 1)
+            + 1;
         (line, col)
     }
 
@@ -269,9 +274,7 @@ impl<'a> Parser<'a> {
                     self.scalar_bytes = match v {
                         "32" => 4,
                         "64" => 8,
-                        _ => {
-                            return Err(self.err(format!("unsupported scalar size '{v}' in arch")))
-                        }
+                        _ => return Err(self.err(format!("unsupported scalar size '{v}' in arch"))),
                     };
                 }
                 if part == "MSB" {
@@ -318,10 +321,7 @@ impl<'a> Parser<'a> {
             }
             let start = self.pos;
             // Bare list bodies of polyMesh files: a count or a '(' at top level.
-            if closing.is_none()
-                && (c == b'(' || c.is_ascii_digit())
-                && body.is_some()
-            {
+            if closing.is_none() && (c == b'(' || c.is_ascii_digit()) && body.is_some() {
                 let b = body.as_mut().unwrap();
                 while self.peek_byte()?.is_some() {
                     let hint = self.body_hint;
@@ -331,15 +331,17 @@ impl<'a> Parser<'a> {
                 }
                 return Ok(());
             }
-            let tok = self.next_tok()?.ok_or_else(|| self.err("unexpected end of file"))?;
+            let tok = self
+                .next_tok()?
+                .ok_or_else(|| self.err("unexpected end of file"))?;
             let line = self.line_col(start).0;
             match tok {
                 Tok::Directive(d) => self.directive(d, scopes, start)?,
                 Tok::Var(v) => {
                     let name = self.expand_name(scopes, v, start)?;
                     // OpenFOAM ignores an undefined variable at keyword position.
-                    let val = lookup_scoped(scopes, &name)
-                        .unwrap_or(EntryValue::Dict(Dict::default()));
+                    let val =
+                        lookup_scoped(scopes, &name).unwrap_or(EntryValue::Dict(Dict::default()));
                     match val {
                         EntryValue::Dict(d) => {
                             for e in d.entries {
@@ -471,9 +473,15 @@ impl<'a> Parser<'a> {
     }
 
     /// One item (a macro may expand to several; a directive to none).
-    fn parse_item(&mut self, scopes: &mut Scopes, hint: Hint) -> Result<Option<Vec<Item>>, FoamError> {
+    fn parse_item(
+        &mut self,
+        scopes: &mut Scopes,
+        hint: Hint,
+    ) -> Result<Option<Vec<Item>>, FoamError> {
         let start = self.pos;
-        let c = self.peek_byte()?.ok_or_else(|| self.err("unexpected end of file"))?;
+        let c = self
+            .peek_byte()?
+            .ok_or_else(|| self.err("unexpected end of file"))?;
         match c {
             b'(' => {
                 self.pos += 1;
@@ -511,7 +519,9 @@ impl<'a> Parser<'a> {
             b']' => return Err(self.err("unexpected ']'")),
             _ => {}
         }
-        let tok = self.next_tok()?.ok_or_else(|| self.err("unexpected end of file"))?;
+        let tok = self
+            .next_tok()?
+            .ok_or_else(|| self.err("unexpected end of file"))?;
         Ok(Some(match tok {
             Tok::Label(n) => {
                 // A sized list `N(...)` or `N{...}`?
@@ -522,7 +532,12 @@ impl<'a> Parser<'a> {
                         let open = self.pos;
                         self.pos += 1;
                         let len = self.check_count(n, start)?;
-                        vec![Item::List(self.parse_list_body(scopes, Some(len), hint, open)?)]
+                        vec![Item::List(self.parse_list_body(
+                            scopes,
+                            Some(len),
+                            hint,
+                            open,
+                        )?)]
                     }
                     Some(b'(') => {
                         // Untyped context: `N(...)` is a sized list when the count matches,
@@ -542,7 +557,9 @@ impl<'a> Parser<'a> {
                         if n < 0 {
                             return Err(self.err_at(start, format!("negative list size {n}")));
                         }
-                        vec![Item::List(self.parse_uniform(scopes, n as usize, hint, open)?)]
+                        vec![Item::List(
+                            self.parse_uniform(scopes, n as usize, hint, open)?,
+                        )]
                     }
                     _ => {
                         self.pos = save;
@@ -567,7 +584,11 @@ impl<'a> Parser<'a> {
                     start,
                     format!(
                         "directive '#{d}' is not allowed inside a value (directives: {})",
-                        DIRECTIVES.iter().map(|x| format!("#{x}")).collect::<Vec<_>>().join(", ")
+                        DIRECTIVES
+                            .iter()
+                            .map(|x| format!("#{x}"))
+                            .collect::<Vec<_>>()
+                            .join(", ")
                     ),
                 ));
             }
@@ -620,7 +641,9 @@ impl<'a> Parser<'a> {
             let v = self
                 .parse_item(scopes, Hint::None)?
                 .and_then(|mut v| if v.len() == 1 { v.pop() } else { None })
-                .ok_or_else(|| self.err_at(open, "expected one value inside '{...}' of a uniform list"))?;
+                .ok_or_else(|| {
+                    self.err_at(open, "expected one value inside '{...}' of a uniform list")
+                })?;
             v
         };
         if self.peek_byte()? != Some(b'}') {
@@ -746,7 +769,10 @@ impl<'a> Parser<'a> {
                 return Ok(match hint {
                     Hint::Label | Hint::Bool => List::Labels(vec![]),
                     Hint::Scalar => List::Scalars(vec![]),
-                    Hint::Tuple(w) => List::Tuples { width: w, data: vec![] },
+                    Hint::Tuple(w) => List::Tuples {
+                        width: w,
+                        data: vec![],
+                    },
                     Hint::LabelLists => List::LabelLists {
                         offsets: vec![0],
                         data: vec![],
@@ -787,16 +813,25 @@ impl<'a> Parser<'a> {
         let mut items = Vec::with_capacity(cap.min(1024));
         loop {
             match self.peek_byte()? {
-                None => return Err(self.err_at(open, "list opened here is not closed: expected ')' before end of file")),
+                None => {
+                    return Err(self.err_at(
+                        open,
+                        "list opened here is not closed: expected ')' before end of file",
+                    ))
+                }
                 Some(b')') => {
                     self.pos += 1;
                     break;
                 }
                 Some(b';') => {
-                    return Err(self.err_at(open, "list opened here is not closed: found ';' before ')'"))
+                    return Err(
+                        self.err_at(open, "list opened here is not closed: found ';' before ')'")
+                    )
                 }
                 Some(b'}') => {
-                    return Err(self.err_at(open, "list opened here is not closed: found '}' before ')'"))
+                    return Err(
+                        self.err_at(open, "list opened here is not closed: found '}' before ')'")
+                    )
                 }
                 _ => {
                     let h = match items.last() {
@@ -1053,7 +1088,12 @@ impl<'a> Parser<'a> {
         })
     }
 
-    fn directive(&mut self, d: &'a str, scopes: &mut Scopes, start: usize) -> Result<(), FoamError> {
+    fn directive(
+        &mut self,
+        d: &'a str,
+        scopes: &mut Scopes,
+        start: usize,
+    ) -> Result<(), FoamError> {
         match d {
             "include" | "includeIfPresent" | "sinclude" | "includeEtc" | "sincludeEtc" => {
                 let s = self.pos;
@@ -1091,7 +1131,9 @@ impl<'a> Parser<'a> {
                     ));
                 }
                 if self.include_depth >= MAX_INCLUDE_DEPTH {
-                    return Err(self.err_at(start, "#include nested too deeply (recursive include?)"));
+                    return Err(
+                        self.err_at(start, "#include nested too deeply (recursive include?)")
+                    );
                 }
                 let bytes = super::file::read_bytes(&path)?;
                 let mut sub = Parser::new(&bytes, &path, self.opts);
@@ -1139,7 +1181,9 @@ impl<'a> Parser<'a> {
                     None => vec![],
                 };
                 if keys.is_empty() {
-                    return Err(self.err_at(s, "#remove expects a keyword, a pattern or a list of them"));
+                    return Err(
+                        self.err_at(s, "#remove expects a keyword, a pattern or a list of them")
+                    );
                 }
                 let d = scopes.last_mut().unwrap();
                 for (k, pat) in keys {
@@ -1153,10 +1197,14 @@ impl<'a> Parser<'a> {
             }
             "inputMode" => {
                 let s = self.pos;
-                let m = match self.next_tok()? {
-                    Some(Tok::Word(w)) => w,
-                    _ => return Err(self.err_at(s, "#inputMode expects merge, overwrite, protect, warn, error or default")),
-                };
+                let m =
+                    match self.next_tok()? {
+                        Some(Tok::Word(w)) => w,
+                        _ => return Err(self.err_at(
+                            s,
+                            "#inputMode expects merge, overwrite, protect, warn, error or default",
+                        )),
+                    };
                 self.mode = match m {
                     "merge" | "default" => InputMode::Merge,
                     "overwrite" => InputMode::Overwrite,
@@ -1182,7 +1230,9 @@ impl<'a> Parser<'a> {
                 let s = self.pos;
                 let line = self.line_col(s).0;
                 let e = match self.next_tok()? {
-                    Some(Tok::Word(k)) => self.parse_entry_value(scopes, k.to_string(), false, line)?,
+                    Some(Tok::Word(k)) => {
+                        self.parse_entry_value(scopes, k.to_string(), false, line)?
+                    }
                     Some(Tok::Str(k)) => self.parse_entry_value(scopes, k, true, line)?,
                     _ => return Err(self.err_at(s, format!("#{d} expects an entry"))),
                 };
@@ -1193,7 +1243,11 @@ impl<'a> Parser<'a> {
                 start,
                 format!(
                     "unknown directive '#{d}' (valid: {})",
-                    DIRECTIVES.iter().map(|x| format!("#{x}")).collect::<Vec<_>>().join(", ")
+                    DIRECTIVES
+                        .iter()
+                        .map(|x| format!("#{x}"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
                 ),
             )),
         }
@@ -1281,19 +1335,8 @@ fn expand_env(s: &str, case: &Path) -> String {
     out
 }
 
-/// Number of elements of a list, counting `name { ... }` pairs (PtrList<entry>, as in
-/// `boundary` files) as one element.
 fn element_count(l: &List) -> usize {
-    match l {
-        List::Items(v) => {
-            let pairs = v
-                .windows(2)
-                .filter(|w| matches!((&w[0], &w[1]), (Item::Word(_) | Item::Str(_), Item::Dict(_))))
-                .count();
-            v.len() - pairs
-        }
-        _ => l.len(),
-    }
+    l.element_count()
 }
 
 /// Hint from a preceding word `List<T>`.
@@ -1378,7 +1421,11 @@ pub(crate) fn lookup_scoped(scopes: &[Dict], name: &str) -> Option<EntryValue> {
 /// Insert with OpenFOAM's rules for a repeated keyword. Returns the key and line on a
 /// duplicate in error mode.
 pub(crate) fn insert_entry(d: &mut Dict, e: Entry, mode: InputMode) -> Result<(), (String, usize)> {
-    if let Some(pos) = d.entries.iter().position(|x| x.key == e.key && x.pattern == e.pattern) {
+    if let Some(pos) = d
+        .entries
+        .iter()
+        .position(|x| x.key == e.key && x.pattern == e.pattern)
+    {
         match mode {
             InputMode::Protect | InputMode::Warn => {}
             InputMode::Error => return Err((e.key, e.line)),

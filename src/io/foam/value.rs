@@ -102,6 +102,25 @@ impl List {
             List::Uniform { len, .. } => *len,
         }
     }
+    /// Number of elements, counting `name { ... }` pairs (PtrList<entry>, as in `boundary`
+    /// files) as one element: the count OpenFOAM writes in front of the list.
+    pub fn element_count(&self) -> usize {
+        match self {
+            List::Items(v) => {
+                let pairs = v
+                    .windows(2)
+                    .filter(|w| {
+                        matches!(
+                            (&w[0], &w[1]),
+                            (Item::Word(_) | Item::Str(_), Item::Dict(_))
+                        )
+                    })
+                    .count();
+                v.len() - pairs
+            }
+            _ => self.len(),
+        }
+    }
     /// True when empty.
     pub fn is_empty(&self) -> bool {
         self.len() == 0
@@ -117,8 +136,8 @@ pub enum EntryValue {
     Stream(Vec<Item>),
 }
 
-/// One dictionary entry.
-#[derive(Debug, Clone, PartialEq)]
+/// One dictionary entry. Equality ignores the line number.
+#[derive(Debug, Clone)]
 pub struct Entry {
     /// The keyword (a regular expression when `pattern` is set).
     pub key: String,
@@ -128,6 +147,12 @@ pub struct Entry {
     pub value: EntryValue,
     /// Line of the keyword in its file (1-based; 0 when not read from a file).
     pub line: usize,
+}
+
+impl PartialEq for Entry {
+    fn eq(&self, other: &Self) -> bool {
+        self.key == other.key && self.pattern == other.pattern && self.value == other.value
+    }
 }
 
 /// A dictionary: ordered entries, with the file it came from for error messages.
@@ -155,7 +180,10 @@ impl Dict {
 
     /// Exact-keyword lookup.
     pub fn get_exact(&self, key: &str) -> Option<&Entry> {
-        self.entries.iter().rev().find(|e| !e.pattern && e.key == key)
+        self.entries
+            .iter()
+            .rev()
+            .find(|e| !e.pattern && e.key == key)
     }
 
     /// OpenFOAM lookup: exact keyword first, then patterns from last to first.
@@ -286,5 +314,105 @@ impl Dict {
             _ if self.line > 0 => format!("{file}:{}", self.line),
             _ => file,
         }
+    }
+}
+
+/// Typed access with errors that name the file, line and keyword.
+impl Dict {
+    fn missing(&self, key: &str, what: &str) -> super::FoamError {
+        super::FoamError::content(
+            self.location(key),
+            format!("missing keyword '{key}' ({what} expected)"),
+        )
+    }
+
+    /// Required word.
+    pub fn req_word(&self, key: &str) -> Result<String, super::FoamError> {
+        if !self.contains(key) {
+            return Err(self.missing(key, "a word"));
+        }
+        self.word(key).ok_or_else(|| {
+            super::FoamError::content(self.location(key), format!("'{key}' must be a word"))
+        })
+    }
+
+    /// Required number.
+    pub fn req_scalar(&self, key: &str) -> Result<f64, super::FoamError> {
+        if !self.contains(key) {
+            return Err(self.missing(key, "a number"));
+        }
+        self.scalar(key).ok_or_else(|| {
+            super::FoamError::content(self.location(key), format!("'{key}' must be a number"))
+        })
+    }
+
+    /// Optional number (error only when present and not a number).
+    pub fn opt_scalar(&self, key: &str) -> Result<Option<f64>, super::FoamError> {
+        if !self.contains(key) {
+            return Ok(None);
+        }
+        self.req_scalar(key).map(Some)
+    }
+
+    /// Optional integer.
+    pub fn opt_label(&self, key: &str) -> Result<Option<i64>, super::FoamError> {
+        if !self.contains(key) {
+            return Ok(None);
+        }
+        self.label(key).map(Some).ok_or_else(|| {
+            super::FoamError::content(self.location(key), format!("'{key}' must be an integer"))
+        })
+    }
+
+    /// Optional switch (`yes/no`, `on/off`, `true/false`, `1/0`).
+    pub fn opt_switch(&self, key: &str) -> Result<Option<bool>, super::FoamError> {
+        if !self.contains(key) {
+            return Ok(None);
+        }
+        let v = match self.stream(key).and_then(|s| s.first()) {
+            Some(Item::Word(w)) => match w.as_str() {
+                "yes" | "on" | "true" | "y" | "t" => Some(true),
+                "no" | "off" | "false" | "n" | "f" | "none" => Some(false),
+                _ => None,
+            },
+            Some(Item::Label(1)) => Some(true),
+            Some(Item::Label(0)) => Some(false),
+            _ => None,
+        };
+        v.map(Some).ok_or_else(|| {
+            super::FoamError::content(
+                self.location(key),
+                format!("'{key}' must be a switch (valid: yes, no, on, off, true, false)"),
+            )
+        })
+    }
+
+    /// Optional word that must be one of `valid`.
+    pub fn opt_enum(&self, key: &str, valid: &[&str]) -> Result<Option<String>, super::FoamError> {
+        if !self.contains(key) {
+            return Ok(None);
+        }
+        let w = self.req_word(key)?;
+        if valid.contains(&w.as_str()) {
+            Ok(Some(w))
+        } else {
+            Err(super::FoamError::content(
+                self.location(key),
+                format!("unknown {key} '{w}' (valid: {})", valid.join(", ")),
+            ))
+        }
+    }
+
+    /// Required sub-dictionary.
+    pub fn req_dict(&self, key: &str) -> Result<&Dict, super::FoamError> {
+        if !self.contains(key) {
+            return Err(self.missing(key, "a dictionary"));
+        }
+        self.sub_dict(key).ok_or_else(|| {
+            super::FoamError::content(
+                self.location(key),
+                format!("'{key}' must be a dictionary {{ ... }}"),
+            )
+        })
     }
 }

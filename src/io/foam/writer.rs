@@ -11,7 +11,8 @@ use super::value::{Dict, EntryValue, Item, List};
 use std::io::Write;
 use std::path::Path;
 
-const BANNER: &str = "/*--------------------------------*- C++ -*----------------------------------*\\
+const BANNER: &str =
+    "/*--------------------------------*- C++ -*----------------------------------*\\
   =========                 |
   \\\\      /  F ield         | granfoam: OpenFOAM-format case I/O
    \\\\    /   O peration     |
@@ -66,7 +67,8 @@ fn fmt_label(out: &mut Vec<u8>, x: i64) {
 fn needs_quotes(w: &str) -> bool {
     w.is_empty()
         || w.bytes().any(|c| {
-            c.is_ascii_whitespace() || matches!(c, b'"' | b'\'' | b';' | b'{' | b'}' | b'/' | b'[' | b']')
+            c.is_ascii_whitespace()
+                || matches!(c, b'"' | b'\'' | b';' | b'{' | b'}' | b'/' | b'[' | b']')
         })
 }
 
@@ -112,7 +114,8 @@ impl Writer {
             Format::Binary => "binary",
         };
         let mut kv = |k: &str, v: &str, q: bool| {
-            self.out.extend_from_slice(format!("    {k:<12}").as_bytes());
+            self.out
+                .extend_from_slice(format!("    {k:<12}").as_bytes());
             if q {
                 quote(&mut self.out, v);
             } else {
@@ -220,6 +223,10 @@ impl Writer {
                 self.out.push(b']');
             }
             Item::Dict(d) => {
+                // `name { ... }` pairs in lists: the brace goes on the next line
+                if self.out.last() == Some(&b'\n') {
+                    self.out.pop();
+                }
                 self.out.push(b'\n');
                 self.indent(level);
                 self.out.extend_from_slice(b"{\n");
@@ -235,7 +242,7 @@ impl Writer {
     fn binary_ok(&self, l: &List, hint: Hint) -> bool {
         self.format == Format::Binary
             && match l {
-                List::Labels(_) => matches!(hint, Hint::Label | Hint::Scalar),
+                List::Labels(_) => matches!(hint, Hint::Label | Hint::Scalar | Hint::Bool),
                 List::Scalars(_) | List::Tuples { .. } => {
                     matches!(hint, Hint::Scalar | Hint::Tuple(_))
                 }
@@ -249,7 +256,7 @@ impl Writer {
 
     /// Write a list; `sized` adds the element count in front.
     pub fn list(&mut self, l: &List, level: usize, hint: Hint, sized: bool) {
-        let n = l.len();
+        let n = l.element_count();
         if sized && self.binary_ok(l, hint) {
             match l {
                 List::Uniform { len, value } => {
@@ -270,6 +277,11 @@ impl Writer {
                     self.out.push(b'\n');
                     self.out.push(b'(');
                     match l {
+                        List::Labels(v) if hint == Hint::Bool => {
+                            for &x in v {
+                                self.out.push((x != 0) as u8);
+                            }
+                        }
                         List::Labels(v) if hint == Hint::Scalar => {
                             for &x in v {
                                 self.out.extend_from_slice(&(x as f64).to_le_bytes());
@@ -296,7 +308,11 @@ impl Writer {
             List::Items(v) => v.iter().all(|i| {
                 matches!(
                     i,
-                    Item::Word(_) | Item::Str(_) | Item::Label(_) | Item::Scalar(_) | Item::Punct(_)
+                    Item::Word(_)
+                        | Item::Str(_)
+                        | Item::Label(_)
+                        | Item::Scalar(_)
+                        | Item::Punct(_)
                 )
             }),
             List::Labels(_) | List::Scalars(_) => true,
@@ -441,7 +457,10 @@ pub fn write_atomic(path: &Path, bytes: &[u8], gzip: bool) -> Result<(), FoamErr
     }
     let tmp = target.with_file_name(format!(
         ".{}.tmp{}",
-        target.file_name().and_then(|f| f.to_str()).unwrap_or("file"),
+        target
+            .file_name()
+            .and_then(|f| f.to_str())
+            .unwrap_or("file"),
         std::process::id()
     ));
     {
@@ -472,6 +491,11 @@ pub fn write_atomic(path: &Path, bytes: &[u8], gzip: bool) -> Result<(), FoamErr
 }
 
 /// Write a whole file atomically.
-pub fn write_file(path: &Path, header: &Header, dict: &Dict, body: &[Item]) -> Result<(), FoamError> {
+pub fn write_file(
+    path: &Path,
+    header: &Header,
+    dict: &Dict,
+    body: &[Item],
+) -> Result<(), FoamError> {
     write_atomic(path, &file_bytes(header, dict, body), false)
 }
