@@ -28,7 +28,7 @@ pub enum FoamError {
         msg: String,
     },
     /// A directive that would run code.
-    #[error("{file}:{line}:{col}: directive '#{directive}' is refused: granfoam does not run code embedded in case files (#calc, #codeStream, #eval); replace it by its value")]
+    #[error("{file}:{line}:{col}: directive '#{directive}' is refused: granfoam does not compile or run code embedded in case files (#calc, #codeStream); replace it by its value (#eval expressions are supported)")]
     Refused {
         /// The file.
         file: String,

@@ -50,10 +50,14 @@ pub fn skip_ws(i: &[u8]) -> IResult<&[u8], ()> {
     .parse(i)
 }
 
-/// True for characters that end a word at parenthesis depth 0.
+/// True for characters that end a word at parenthesis depth 0 (control characters such as
+/// NUL end it too: they are never part of a word).
 #[inline]
 fn word_end(c: u8) -> bool {
-    c.is_ascii_whitespace() || matches!(c, b'"' | b'\'' | b';' | b'{' | b'}' | b'[' | b']')
+    c.is_ascii_whitespace()
+        || matches!(c, b'"' | b'\'' | b';' | b'{' | b'}' | b'[' | b']')
+        || c < 0x20
+        || c == 0x7f
 }
 
 #[inline]
@@ -308,9 +312,12 @@ pub fn token(i: &[u8]) -> Result<(&[u8], Tok<'_>), &'static str> {
             }
         }
         _ if is_punct(c) => Ok((&i[1..], Tok::Punct(c))),
+        _ if c < 0x20 || c == 0x7f => Err(
+            "invalid control character (NUL or other binary byte) in text: binary data needs 'format binary' in the FoamFile header",
+        ),
         _ => match word(i) {
             Ok((r, w)) => Ok((r, Tok::Word(w))),
-            Err(_) => Err("invalid character"),
+            Err(_) => Err("invalid text: this word is not valid UTF-8 (a file in another encoding? convert it to UTF-8)"),
         },
     }
 }

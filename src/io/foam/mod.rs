@@ -1,6 +1,7 @@
 //! OpenFOAM's file format: data model, nom-based parser, writer and file access.
 
 pub mod error;
+pub mod eval;
 pub mod file;
 pub mod lexer;
 pub mod parser;

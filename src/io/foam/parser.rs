@@ -121,12 +121,19 @@ pub const DIRECTIVES: &[&str] = &[
     "merge",
     "protect",
     "warn",
+    "eval",
 ];
 /// Directives refused because they run code.
-pub const REFUSED: &[&str] = &["calc", "codeStream", "eval"];
+pub const REFUSED: &[&str] = &["calc", "codeStream"];
 
 const MAX_INCLUDE_DEPTH: usize = 32;
-const MAX_NESTING: usize = 256;
+/// Deepest nesting of lists, dictionaries and `[...]` together, across `#include`s. Each
+/// level costs up to ~10 kB of stack in a debug build, so this keeps the parser inside a
+/// 2 MB thread stack (test threads, rayon workers) with room to spare; real case files nest
+/// less than ten levels.
+const MAX_NESTING: usize = 64;
+/// Deepest nesting of `${...}` inside variable names.
+const MAX_VAR_NESTING: usize = 16;
 
 /// A parsed file: top-level dictionary (including `FoamFile`) and the bare body items that
 /// follow the dictionary entries in list files (points, faces, owner, ...).
@@ -153,6 +160,8 @@ pub struct Parser<'a> {
     nesting: usize,
     line_cache: (usize, usize),
     case_dir: Option<PathBuf>,
+    /// Keywords of the dictionaries under construction (scopes[1..]).
+    keys: Vec<String>,
 }
 
 type Scopes = Vec<Dict>;
@@ -174,6 +183,7 @@ impl<'a> Parser<'a> {
             nesting: 0,
             line_cache: (0, 1),
             case_dir: None,
+            keys: Vec::new(),
         }
     }
 
@@ -267,18 +277,31 @@ impl<'a> Parser<'a> {
                     self.label_bytes = match v {
                         "32" => 4,
                         "64" => 8,
-                        _ => return Err(self.err(format!("unsupported label size '{v}' in arch"))),
+                        _ => {
+                            return Err(FoamError::content(
+                                h.location("arch"),
+                                format!("unsupported label size '{v}' in arch \"{arch}\" (valid: label=32, label=64)"),
+                            ))
+                        }
                     };
                 }
                 if let Some(v) = part.strip_prefix("scalar=") {
                     self.scalar_bytes = match v {
                         "32" => 4,
                         "64" => 8,
-                        _ => return Err(self.err(format!("unsupported scalar size '{v}' in arch"))),
+                        _ => {
+                            return Err(FoamError::content(
+                                h.location("arch"),
+                                format!("unsupported scalar size '{v}' in arch \"{arch}\" (valid: scalar=32, scalar=64)"),
+                            ))
+                        }
                     };
                 }
                 if part == "MSB" {
-                    return Err(self.err("big-endian (MSB) binary files are not supported"));
+                    return Err(FoamError::content(
+                        h.location("arch"),
+                        format!("big-endian (MSB) binary files are not supported (arch \"{arch}\"); convert the case to ascii with foamFormatConvert"),
+                    ));
                 }
             }
         }
@@ -319,13 +342,38 @@ impl<'a> Parser<'a> {
                 self.pos += 1;
                 continue;
             }
+            if c == b')' {
+                if let Some(open) = closing {
+                    let open_line = self.line_col(open).0;
+                    return Err(self.err(format!(
+                        "found ')' inside the dictionary opened at line {open_line}: a '}}' is missing"
+                    )));
+                }
+            }
             let start = self.pos;
             // Bare list bodies of polyMesh files: a count or a '(' at top level.
-            if closing.is_none() && (c == b'(' || c.is_ascii_digit()) && body.is_some() {
+            let negative_count =
+                c == b'-' && self.rest().get(1).is_some_and(|d| d.is_ascii_digit());
+            if closing.is_none()
+                && (c == b'(' || c.is_ascii_digit() || negative_count)
+                && body.is_some()
+            {
                 let b = body.as_mut().unwrap();
                 while self.peek_byte()?.is_some() {
                     let hint = self.body_hint;
+                    let at = self.pos;
                     if let Some(items) = self.parse_item(scopes, hint)? {
+                        // `N (...)` whose count does not match is a wrong count here, not a
+                        // number followed by a list (that is only for values, `arc 0 5 (...)`)
+                        if let [Item::Label(n), Item::Paren(l)] = items.as_slice() {
+                            return Err(self.err_at(
+                                at,
+                                format!(
+                                    "list declares {n} elements but contains {}",
+                                    element_count(l)
+                                ),
+                            ));
+                        }
                         b.extend(items);
                     }
                 }
@@ -341,7 +389,7 @@ impl<'a> Parser<'a> {
                     let name = self.expand_name(scopes, v, start)?;
                     // OpenFOAM ignores an undefined variable at keyword position.
                     let val =
-                        lookup_scoped(scopes, &name).unwrap_or(EntryValue::Dict(Dict::default()));
+                        lookup_scoped(scopes, &self.keys, &name).unwrap_or(EntryValue::Dict(Dict::default()));
                     match val {
                         EntryValue::Dict(d) => {
                             for e in d.entries {
@@ -398,7 +446,10 @@ impl<'a> Parser<'a> {
             Some(b'{') => {
                 let open = self.pos;
                 self.pos += 1;
-                let d = self.parse_sub_dict(scopes, open)?;
+                self.keys.push(key.clone());
+                let d = self.parse_sub_dict(scopes, open);
+                self.keys.pop();
+                let d = d?;
                 Ok(Entry {
                     key,
                     pattern,
@@ -406,9 +457,12 @@ impl<'a> Parser<'a> {
                     line,
                 })
             }
-            None => Err(self.err(format!(
-                "keyword '{key}' is not followed by a value: expected a value and ';' or '{{'"
-            ))),
+            None => {
+                let key = short(&key);
+                Err(self.err(format!(
+                    "keyword '{key}' is not followed by a value: expected a value and ';' or '{{'"
+                )))
+            }
             _ => {
                 let items = self.parse_stream(scopes, &key)?;
                 Ok(Entry {
@@ -424,7 +478,7 @@ impl<'a> Parser<'a> {
     fn parse_sub_dict(&mut self, scopes: &mut Scopes, open: usize) -> Result<Dict, FoamError> {
         self.nesting += 1;
         if self.nesting > MAX_NESTING {
-            return Err(self.err("dictionaries nested too deeply"));
+            return Err(self.err_at(open, format!("dictionary nested too deeply (more than {MAX_NESTING} levels of lists, dictionaries and '[')")));
         }
         let line = self.line_col(open).0;
         scopes.push(Dict {
@@ -443,21 +497,27 @@ impl<'a> Parser<'a> {
     /// Items up to and including ';'.
     fn parse_stream(&mut self, scopes: &mut Scopes, key: &str) -> Result<Vec<Item>, FoamError> {
         let mut items: Vec<Item> = Vec::new();
+        // end of the last item: where the missing ';' belongs
+        let mut last_end = self.pos;
         loop {
             match self.peek_byte()? {
                 None => {
-                    return Err(self.err(format!(
-                        "entry '{key}' is not terminated: expected ';' before end of file"
-                    )))
+                    let key = short(key);
+                    return Err(self.err_at(
+                        last_end,
+                        format!("entry '{key}' is not terminated: expected ';' before end of file"),
+                    ));
                 }
                 Some(b';') => {
                     self.pos += 1;
                     return Ok(items);
                 }
                 Some(b'}') => {
-                    return Err(self.err(format!(
-                        "entry '{key}' is not terminated: expected ';' before '}}'"
-                    )))
+                    let key = short(key);
+                    return Err(self.err_at(
+                        last_end,
+                        format!("entry '{key}' is not terminated: expected ';' before '}}'"),
+                    ));
                 }
                 _ => {
                     let hint = match items.last() {
@@ -467,6 +527,7 @@ impl<'a> Parser<'a> {
                     if let Some(v) = self.parse_item(scopes, hint)? {
                         items.extend(v);
                     }
+                    last_end = self.pos;
                 }
             }
         }
@@ -490,6 +551,10 @@ impl<'a> Parser<'a> {
             }
             b'[' => {
                 self.pos += 1;
+                self.nesting += 1;
+                if self.nesting > MAX_NESTING {
+                    return Err(self.err_at(start, format!("'[' nested too deeply (more than {MAX_NESTING} levels of lists, dictionaries and '[')")));
+                }
                 let mut v = Vec::new();
                 loop {
                     match self.peek_byte()? {
@@ -508,12 +573,15 @@ impl<'a> Parser<'a> {
                         }
                     }
                 }
+                self.nesting -= 1;
                 return Ok(Some(vec![Item::Sqr(v)]));
             }
             b'{' => {
                 self.pos += 1;
-                let d = self.parse_sub_dict(scopes, start)?;
-                return Ok(Some(vec![Item::Dict(d)]));
+                self.keys.push(String::new());
+                let d = self.parse_sub_dict(scopes, start);
+                self.keys.pop();
+                return Ok(Some(vec![Item::Dict(d?)]));
             }
             b')' => return Err(self.err("unexpected ')' (no list is open)")),
             b']' => return Err(self.err("unexpected ']'")),
@@ -576,6 +644,7 @@ impl<'a> Parser<'a> {
                 EntryValue::Stream(s) => s,
                 EntryValue::Dict(d) => vec![Item::Dict(d)],
             },
+            Tok::Directive("eval") => vec![self.eval_directive(scopes, start)?],
             Tok::Directive(d) => {
                 if REFUSED.contains(&d) {
                     return Err(self.refused(d, start));
@@ -593,6 +662,67 @@ impl<'a> Parser<'a> {
                 ));
             }
         }))
+    }
+
+    /// `#eval{ expr }` or `#eval "expr"`: a scalar expression (see [`super::eval`]).
+    fn eval_directive(&mut self, scopes: &Scopes, start: usize) -> Result<Item, FoamError> {
+        let text: String = match self.peek_byte()? {
+            Some(b'{') => {
+                let r = self.rest();
+                let mut depth = 0usize;
+                let mut end = None;
+                for (k, &c) in r.iter().enumerate() {
+                    if c == b'{' {
+                        depth += 1;
+                    } else if c == b'}' {
+                        depth -= 1;
+                        if depth == 0 {
+                            end = Some(k);
+                            break;
+                        }
+                    }
+                }
+                let end = end.ok_or_else(|| self.err_at(start, "#eval{ is not closed by '}'"))?;
+                let t = String::from_utf8_lossy(&r[1..end]).into_owned();
+                self.pos += end + 1;
+                t
+            }
+            Some(b'"') | Some(b'#') => match self.next_tok()? {
+                Some(Tok::Str(s)) => s,
+                Some(Tok::Verbatim(v)) => v.to_string(),
+                _ => return Err(self.err_at(start, "#eval expects {expression} or \"expression\"")),
+            },
+            _ => return Err(self.err_at(start, "#eval expects {expression} or \"expression\"")),
+        };
+        // substitute $var / ${var}
+        let mut out = String::new();
+        let mut rest = text.as_str();
+        while let Some(i) = rest.find('$') {
+            out.push_str(&rest[..i]);
+            let after = &rest[i + 1..];
+            let (name, tail) = if let Some(b) = after.strip_prefix('{') {
+                let e = b.find('}').unwrap_or(b.len());
+                (&b[..e], b.get(e + 1..).unwrap_or(""))
+            } else {
+                let e = after
+                    .find(|c: char| !(c.is_ascii_alphanumeric() || matches!(c, '_' | '.' | ':' | '/')))
+                    .unwrap_or(after.len());
+                (&after[..e], &after[e..])
+            };
+            let v = match lookup_scoped(scopes, &self.keys, name) {
+                Some(EntryValue::Stream(items)) if items.len() == 1 => items[0].as_f64(),
+                _ => None,
+            };
+            let v = v.ok_or_else(|| {
+                self.err_at(start, format!("#eval: '${name}' is undefined or not a single number"))
+            })?;
+            out.push_str(&format!("({v:e})"));
+            rest = tail;
+        }
+        out.push_str(rest);
+        super::eval::eval_scalar(&out)
+            .map(Item::Scalar)
+            .map_err(|m| self.err_at(start, format!("#eval: {m}")))
     }
 
     fn refused(&mut self, d: &str, start: usize) -> FoamError {
@@ -674,8 +804,11 @@ impl<'a> Parser<'a> {
             return Err(self.err_at(
                 open,
                 format!(
-                    "binary list of {n} elements needs {nbytes} bytes but only {} remain: truncated file or wrong count",
-                    self.src.len() - self.pos
+                    "binary list of {n} elements of {eb} bytes needs {} bytes but only {} remain: truncated file, wrong count or wrong element size (header arch: label={}, scalar={} bits)",
+                    n as u128 * eb as u128,
+                    self.src.len() - self.pos,
+                    self.label_bytes * 8,
+                    self.scalar_bytes * 8
                 ),
             ));
         }
@@ -719,7 +852,7 @@ impl<'a> Parser<'a> {
     ) -> Result<List, FoamError> {
         self.nesting += 1;
         if self.nesting > MAX_NESTING {
-            return Err(self.err("lists nested too deeply"));
+            return Err(self.err_at(open, format!("list nested too deeply (more than {MAX_NESTING} levels of lists, dictionaries and '[')")));
         }
         let r = self.parse_list_body_inner(scopes, len, hint, open);
         self.nesting -= 1;
@@ -746,9 +879,9 @@ impl<'a> Parser<'a> {
             if let (Some(n), Some(_)) = (len, self.elem_bytes(hint)) {
                 let l = self.read_binary(n, hint, open)?;
                 if self.rest().first() != Some(&b')') {
-                    return Err(self.err(format!(
-                        "binary list of {n} elements is not followed by ')': wrong count or element size (label {} bytes, scalar {} bytes)",
-                        self.label_bytes, self.scalar_bytes
+                    return Err(self.err_at(open, format!(
+                        "binary list of {n} elements is not followed by ')': wrong count or wrong element size (header arch: label={}, scalar={} bits)",
+                        self.label_bytes * 8, self.scalar_bytes * 8
                     )));
                 }
                 self.pos += 1;
@@ -824,14 +957,17 @@ impl<'a> Parser<'a> {
                     break;
                 }
                 Some(b';') => {
-                    return Err(
-                        self.err_at(open, "list opened here is not closed: found ';' before ')'")
-                    )
+                    let at = self.line_col(self.pos).0;
+                    return Err(self.err_at(
+                        open,
+                        format!("list opened here is not closed: found ';' on line {at} before ')'"),
+                    ));
                 }
                 Some(b'}') => {
-                    return Err(
-                        self.err_at(open, "list opened here is not closed: found '}' before ')'")
-                    )
+                    let open_line = self.line_col(open).0;
+                    return Err(self.err(format!(
+                        "unexpected '}}': the list opened at line {open_line} is not closed by ')'"
+                    )));
                 }
                 _ => {
                     let h = match items.last() {
@@ -871,7 +1007,7 @@ impl<'a> Parser<'a> {
                 _ => unreachable!(),
             }
             if self.rest().first() != Some(&b')') {
-                return Err(self.err("binary sub-list is not followed by ')'"));
+                return Err(self.err_at(o, "binary sub-list is not followed by ')': wrong count or wrong label size in the header's arch"));
             }
             self.pos += 1;
             offsets.push(data.len());
@@ -1010,8 +1146,24 @@ impl<'a> Parser<'a> {
 
     /// Expand `$x` / `${x}` occurring inside a variable name (`${:$LESModel}`).
     fn expand_name(&mut self, scopes: &Scopes, name: &str, at: usize) -> Result<String, FoamError> {
+        self.expand_name_depth(scopes, name, at, 0)
+    }
+
+    fn expand_name_depth(
+        &mut self,
+        scopes: &Scopes,
+        name: &str,
+        at: usize,
+        depth: usize,
+    ) -> Result<String, FoamError> {
         if !name.contains('$') {
             return Ok(name.to_string());
+        }
+        if depth >= MAX_VAR_NESTING {
+            return Err(self.err_at(
+                at,
+                format!("variable name nested too deeply (more than {MAX_VAR_NESTING} levels of '${{...}}')"),
+            ));
         }
         let mut out = String::new();
         let mut rest = name;
@@ -1042,8 +1194,8 @@ impl<'a> Parser<'a> {
                     .unwrap_or(after.len());
                 (&after[..end], &after[end..])
             };
-            let inner = self.expand_name(scopes, inner, at)?;
-            let v = match lookup_scoped(scopes, &inner) {
+            let inner = self.expand_name_depth(scopes, inner, at, depth + 1)?;
+            let v = match lookup_scoped(scopes, &self.keys, &inner) {
                 Some(EntryValue::Stream(s)) => s.first().and_then(|i| match i {
                     Item::Word(w) | Item::Str(w) => Some(w.clone()),
                     Item::Label(x) => Some(x.to_string()),
@@ -1063,7 +1215,7 @@ impl<'a> Parser<'a> {
 
     fn lookup(&mut self, scopes: &Scopes, name: &str, at: usize) -> Result<EntryValue, FoamError> {
         let name = &self.expand_name(scopes, name, at)?;
-        if let Some(v) = lookup_scoped(scopes, name) {
+        if let Some(v) = lookup_scoped(scopes, &self.keys, name) {
             return Ok(v);
         }
         // Environment variables behave as in OpenFOAM's string expansion.
@@ -1073,7 +1225,7 @@ impl<'a> Parser<'a> {
         if let Ok(v) = std::env::var(name) {
             return Ok(EntryValue::Stream(vec![Item::Word(v)]));
         }
-        Err(self.err_at(at, format!("undefined variable '${name}'")))
+        Err(self.err_at(at, format!("undefined variable '${}'", short(name))))
     }
 
     // ----- directives ---------------------------------------------------------------------
@@ -1139,6 +1291,8 @@ impl<'a> Parser<'a> {
                 let mut sub = Parser::new(&bytes, &path, self.opts);
                 sub.case_dir = Some(self.case_dir());
                 sub.include_depth = self.include_depth + 1;
+                // the included file's lists and dictionaries nest inside this one's (stack)
+                sub.nesting = self.nesting + 1;
                 sub.mode = self.mode;
                 sub.parse_entries(scopes, None, None)?;
                 self.mode = sub.mode;
@@ -1382,11 +1536,20 @@ fn descend(mut v: EntryValue, parts: &[&str]) -> Option<EntryValue> {
 }
 
 /// Resolve a `$name` against the scopes (innermost last).
-pub(crate) fn lookup_scoped(scopes: &[Dict], name: &str) -> Option<EntryValue> {
-    if let Some(rest) = name.strip_prefix(':') {
+pub(crate) fn lookup_scoped(scopes: &[Dict], keys: &[String], name: &str) -> Option<EntryValue> {
+    if let Some(rest) = name.strip_prefix(':').or_else(|| name.strip_prefix('/')) {
         let parts: Vec<&str> = rest.split(['.', '/']).filter(|s| !s.is_empty()).collect();
-        let (first, tail) = parts.split_first()?;
-        return descend(lookup_in(&scopes[0], first)?, tail);
+        // follow the chain of dictionaries still being read while the path matches it
+        let mut level = 0;
+        let mut k = 0;
+        while k < parts.len() && level < keys.len() && level + 1 < scopes.len() && keys[level] == parts[k] {
+            level += 1;
+            k += 1;
+        }
+        if k == parts.len() {
+            return Some(EntryValue::Dict(scopes[level].clone()));
+        }
+        return descend(lookup_in(&scopes[level], parts[k])?, &parts[k + 1..]);
     }
     if name.starts_with('.') {
         let dots = name.chars().take_while(|&c| c == '.').count();
@@ -1454,12 +1617,23 @@ pub(crate) fn insert_entry(d: &mut Dict, e: Entry, mode: InputMode) -> Result<()
 fn describe(t: &Tok) -> String {
     match t {
         Tok::Punct(c) => format!("'{}'", *c as char),
-        Tok::Word(w) => format!("word '{w}'"),
-        Tok::Str(s) => format!("string \"{s}\""),
+        Tok::Word(w) => format!("word '{}'", short(w)),
+        Tok::Str(s) => format!("string \"{}\"", short(s)),
         Tok::Label(i) => format!("number {i}"),
         Tok::Scalar(x) => format!("number {x}"),
-        Tok::Var(v) => format!("'${v}'"),
-        Tok::Directive(d) => format!("'#{d}'"),
+        Tok::Var(v) => format!("'${}'", short(v)),
+        Tok::Directive(d) => format!("'#{}'", short(d)),
         Tok::Verbatim(_) => "a verbatim block".into(),
+    }
+}
+
+/// A name or text cut to a readable length for an error message.
+fn short(s: &str) -> String {
+    const MAX: usize = 64;
+    if s.chars().count() <= MAX {
+        s.to_string()
+    } else {
+        let head: String = s.chars().take(MAX).collect();
+        format!("{head}... ({} characters)", s.chars().count())
     }
 }
