@@ -166,3 +166,40 @@ fn drum_meshes_pass_checkmesh() {
         let _ = std::fs::remove_dir_all(&case);
     }
 }
+
+#[test]
+fn convert_to_binary_and_back() {
+    let golden = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/reference/golden");
+    let mesh = read_poly_mesh_dir(&golden.join("distorted3d/polyMesh")).unwrap();
+    let case = tmp_case("convert");
+    write_poly_mesh(&case, &mesh, Format::Ascii).unwrap();
+    let mut t = VolField::<f64>::uniform("T", &mesh, 300.0, "fixedValue");
+    t.internal = (0..mesh.n_cells).map(|i| 300.0 + (i as f64).sqrt()).collect();
+    let mut u = VolField::<Vec3>::uniform("U", &mesh, Vec3::zeros(), "noSlip");
+    u.internal = (0..mesh.n_cells).map(|i| Vec3::new(i as f64, -0.1, 1.0 / (1.0 + i as f64))).collect();
+    for name in ["0", "0.5"] {
+        let dir = case.join(name);
+        std::fs::create_dir_all(&dir).unwrap();
+        write_vol_field(&dir, &t, Format::Ascii, name).unwrap();
+        write_vol_field(&dir, &u, Format::Ascii, name).unwrap();
+    }
+    let exe = env!("CARGO_BIN_EXE_granfoam");
+    for fmt in ["binary", "ascii"] {
+        let out = Command::new(exe).args(["convert", "--format", fmt, "-case"]).arg(&case).output().unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let is_bin = granfoam::io::foam::read_file(&case.join("0.5/U")).unwrap().header.format == Format::Binary;
+        assert_eq!(is_bin, fmt == "binary", "0.5/U format after convert --format {fmt}");
+        let back = read_poly_mesh_dir(&case.join("constant/polyMesh")).unwrap();
+        assert!(back == mesh, "mesh changed by convert --format {fmt}");
+        for name in ["0", "0.5"] {
+            assert!(read_vol_field::<f64>(&case.join(name), "T", &mesh).unwrap() == t, "T after {fmt}");
+            assert!(read_vol_field::<Vec3>(&case.join(name), "U", &mesh).unwrap() == u, "U after {fmt}");
+        }
+        if have_openfoam() {
+            assert_checkmesh_counts(&case, &mesh);
+            let (ok, log) = foam("foamToVTK", &case, &["-latestTime"]);
+            assert!(ok && log.contains("volVector    : U"), "foamToVTK after convert {fmt}:\n{log}");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&case);
+}
