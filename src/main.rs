@@ -28,6 +28,15 @@ enum Cmd {
         #[arg(long)]
         json: bool,
     },
+    /// Write VTK (.vtu per time, patches, .pvd series) under VTK/ for ParaView.
+    ToVtk {
+        /// Only this time.
+        #[arg(long, conflicts_with = "latest")]
+        time: Option<String>,
+        /// Only the latest time.
+        #[arg(long)]
+        latest: bool,
+    },
     /// Rewrite the mesh and all fields in ASCII or binary (like foamFormatConvert).
     Convert {
         /// ascii or binary.
@@ -106,6 +115,14 @@ fn run(cli: Cli) -> Result<i32, AppError> {
     let case = cli.case;
     match cli.cmd {
         Cmd::CheckMesh { json } => app::mesh_cmds::check_mesh(&app::case_dir(&case)?, json),
+        Cmd::ToVtk { time, latest } => {
+            let sel = match (time, latest) {
+                (Some(t), _) => app::to_vtk::TimeSelection::Time(t),
+                (None, true) => app::to_vtk::TimeSelection::Latest,
+                _ => app::to_vtk::TimeSelection::All,
+            };
+            app::to_vtk::to_vtk(&app::case_dir(&case)?, &sel)
+        }
         Cmd::Convert { format } => app::convert::convert(&app::case_dir(&case)?, format),
         Cmd::Mesh { cmd } => match cmd {
             MeshCmd::Drum {

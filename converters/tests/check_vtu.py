@@ -131,14 +131,22 @@ def read_with_vtk(path):
     size.Update()
     cd = size.GetOutput().GetCellData()
     vol_arr, area_arr = cd.GetArray("Volume"), cd.GetArray("Area")
-    types, volumes, areas = [], [], []
-    for i in range(n):
-        t = VTK_NAMES.get(grid.GetCellType(i), str(grid.GetCellType(i)))
-        types.append(t)
-        if t in SURFACE:
-            areas.append(area_arr.GetValue(i))
-        elif t in FACES or t == "polyhedron":
-            volumes.append(vol_arr.GetValue(i))
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+
+    if n == 0:
+        codes = np.zeros(0, dtype=np.uint8)
+    else:
+        try:  # VTK >= 9.6; older versions' GetCellTypes takes an argument
+            codes = vtk_to_numpy(grid.GetCellTypes())
+        except TypeError:
+            codes = vtk_to_numpy(grid.GetCellTypesArray())
+    vol = vtk_to_numpy(vol_arr) if n else np.zeros(0)
+    area = vtk_to_numpy(area_arr) if n else np.zeros(0)
+    types = [VTK_NAMES.get(int(c), str(int(c))) for c in codes]
+    surface = np.isin(codes, [5, 7, 9])
+    solid = np.isin(codes, [10, 12, 13, 14, 42])
+    volumes = vol[solid].tolist()
+    areas = area[surface].tolist()
     out = _summary(grid.GetNumberOfPoints(), types, volumes, areas)
     out["cell_arrays"] = sorted(
         grid.GetCellData().GetArrayName(k) for k in range(grid.GetCellData().GetNumberOfArrays())
@@ -178,17 +186,29 @@ def read_with_meshio(path):
                 types.append("polyhedron")
                 volumes.append(_faces_volume(pts, cell))
             continue
-        data = np.asarray(block.data) if not isinstance(block.data, list) else block.data
-        for cell in data:
-            cell = np.asarray(cell)
-            if t == "wedge":
-                # meshio reorders VTK wedges to gmsh's order ([0,2,1,3,5,4]); undo it.
-                cell = cell[[0, 2, 1, 3, 5, 4]]
-            types.append(t)
-            if t in FACES:
-                volumes.append(_faces_volume(pts, [cell[f] for f in FACES[t]]))
-            elif t in SURFACE:
-                areas.append(_polygon_area(pts, cell))
+        if isinstance(block.data, list):  # polygons of varying size
+            for cell in block.data:
+                types.append(t)
+                if t in SURFACE:
+                    areas.append(_polygon_area(pts, cell))
+            continue
+        cells = np.asarray(block.data)
+        if t == "wedge":
+            # meshio reorders VTK wedges to gmsh's order ([0,2,1,3,5,4]); undo it.
+            cells = cells[:, [0, 2, 1, 3, 5, 4]]
+        types.extend([t] * len(cells))
+        if t in FACES:
+            vol = np.zeros(len(cells))
+            for f in FACES[t]:
+                q = pts[cells[:, f]]  # (n, face points, 3)
+                c = q.mean(axis=1)
+                a = np.cross(q, np.roll(q, -1, axis=1)).sum(axis=1)
+                vol += np.einsum("ij,ij->i", c, a) / 6.0
+            volumes.extend(vol.tolist())
+        elif t in SURFACE:
+            q = pts[cells]
+            a = np.cross(q, np.roll(q, -1, axis=1)).sum(axis=1)
+            areas.extend((np.linalg.norm(a, axis=1) / 2.0).tolist())
     out = _summary(len(pts), types, volumes, areas)
     out["cell_arrays"] = sorted(mesh.cell_data.keys())
     if cell_data_dropped:
@@ -224,19 +244,19 @@ def check_manifest(path):
     with open(path) as f:
         manifest = json.load(f)
     base = os.path.dirname(os.path.abspath(path))
-    failures = []
+    failures, skipped = [], []
     for s in manifest["samples"]:
         res = check_file(os.path.join(base, s["file"]))
         tol = s.get("rel_tol", 1e-9)
         problems = []
         readers = res["readers"]
-        if "reader" not in res:
-            problems.append("no reader could read it")
+        limitation = False
         for name, r in readers.items():
             if "error" in r:
                 mixed = "polyhedron" in s["cell_types"] and len(s["cell_types"]) > 1
                 if name == "meshio" and mixed and "Cannot handle combinations" in r["error"]:
-                    continue  # meshio's known limitation: polyhedra mixed with other cells
+                    limitation = True  # meshio cannot mix polyhedra with other cells
+                    continue
                 problems.append(f"{name}: {r['error']}")
                 continue
             if r["n_cells"] != s["n_cells"]:
@@ -253,6 +273,9 @@ def check_manifest(path):
             else:
                 if not _close(r["total_area"], s["total_area"], tol):
                     problems.append(f"{name}: area {r['total_area']!r}, expected {s['total_area']!r}")
+        skip = "reader" not in res and limitation and not problems and "vtk" not in readers
+        if "reader" not in res and not skip:
+            problems.append("no reader could read it")
         line = {
             "file": s["file"],
             "ok": not problems,
@@ -265,6 +288,9 @@ def check_manifest(path):
         if problems:
             line["problems"] = problems
             failures.append(s["file"])
+        elif skip:
+            line["skipped"] = "only meshio is installed, and it cannot read polyhedra mixed with other cells"
+            skipped.append(s["file"])
         print(json.dumps(line))
     pvd = manifest.get("pvd")
     if pvd:
@@ -278,7 +304,7 @@ def check_manifest(path):
         if not ok:
             failures.append(pvd)
     n = len(manifest["samples"]) + (1 if pvd else 0)
-    print(f"{n - len(failures)} passed, {len(failures)} failed")
+    print(f"{n - len(failures) - len(skipped)} passed, {len(failures)} failed, {len(skipped)} skipped")
     return 1 if failures else 0
 
 

@@ -470,3 +470,42 @@ def test_extruded_to_foam_checkmesh(extruded, tmp_path):
     assert _stat(out, "prisms") == counts["Prism"]
     assert _stat(out, "boundary patches") == 5
     assert _stat(out, "cell zones") == 2
+
+
+# --------------------------------------------------------------------------- granfoam to-vtk, read by VTK
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+@pytest.mark.parametrize("case_name", ["polyDual", "distorted3d", "cavity"])
+def test_to_vtk_read_by_vtk(case_name, tmp_path):
+    """granfoam to-vtk output (polyhedra included) is read by VTK's own reader with the
+    cell count and total volume of OpenFOAM's checkMesh (golden data)."""
+    vtk = pytest.importorskip("vtk", reason="vtk Python package not installed (converters/setup-venv.sh)")
+    try:
+        exe = gc.find_granfoam()
+    except gc.ConvertError as e:
+        pytest.skip(f"granfoam binary not found: {e}")
+    golden = REPO / "tests" / "reference" / "golden" / case_name
+    case = tmp_path / case_name
+    shutil.copytree(golden / "polyMesh", case / "constant" / "polyMesh")
+    r = subprocess.run([str(exe), "to-vtk", "-case", str(case)], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    internal = case / "VTK" / f"{case_name}_0" / "internal.vtu"
+    sys.path.insert(0, str(Path(__file__).parent))
+    import check_vtu
+
+    got = check_vtu.read_with_vtk(str(internal))
+    ref = json.loads((golden / "checkmesh.json").read_text())
+    assert got["n_cells"] == ref["mesh_stats"]["cells"]
+    assert got["n_points"] == ref["mesh_stats"]["points"]
+    tv = ref["geometry"]["total_volume"]
+    # VTK integrates a polyhedron with warped faces differently from OpenFOAM (its volume is
+    # close to the convex hull's), so polyhedral meshes agree to 1e-3, the others to 1e-9
+    tol = 1e-3 if ref["cell_types"]["polyhedra"] else 1e-9
+    assert abs(got["total_volume"] - tv) <= tol * tv, (got["total_volume"], tv)
+    assert got["min_cell_volume"] > 0
+    if ref["cell_types"]["polyhedra"]:
+        assert got["cell_types"].get("polyhedron", 0) == ref["cell_types"]["polyhedra"], got["cell_types"]
+    pvd = (case / "VTK" / f"{case_name}.pvd").read_text()
+    assert "internal.vtu" in pvd and "boundary/" in pvd

@@ -184,6 +184,13 @@ pub fn parse_field_values<T: FieldValue>(
                         ),
                     ))
                 }
+                // check N of N{v} before expanding it: a damaged file may claim anything
+                List::Uniform { len, .. } if *len != n => {
+                    return Err(err(
+                        loc.into(),
+                        format!("{what}: {len} values, but {n} expected"),
+                    ))
+                }
                 List::Uniform { len, value } => vec![tuple(value).ok_or_else(bad)?; *len],
                 List::Items(v) => v
                     .iter()
