@@ -11,3 +11,4 @@ pub mod io;
 pub mod mesh;
 /// Mesh generators (drum) and importers.
 pub mod meshgen;
+pub mod matrix;

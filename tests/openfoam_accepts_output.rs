@@ -111,6 +111,23 @@ fn written_meshes_and_fields_are_read_by_openfoam() {
                     && log.contains("internal.vtu"),
                 "{log}"
             );
+            // foamToVTK's own file has the mesh's cell and point counts
+            let vtu = log
+                .lines()
+                .find_map(|l| l.trim().strip_prefix("Internal  : "))
+                .map(|p| case.join(p.trim_matches('"')))
+                .expect("foamToVTK names its internal.vtu");
+            let text = String::from_utf8_lossy(&std::fs::read(&vtu).unwrap()).to_string();
+            let attr = |k: &str| -> usize {
+                let i = text
+                    .find(&format!("{k}='"))
+                    .unwrap_or_else(|| panic!("{k} in {}", vtu.display()))
+                    + k.len()
+                    + 2;
+                text[i..].split('\'').next().unwrap().parse().unwrap()
+            };
+            assert_eq!(attr("NumberOfCells"), mesh.n_cells, "foamToVTK cells, {case_name} {format:?}");
+            assert_eq!(attr("NumberOfPoints"), mesh.n_points(), "foamToVTK points, {case_name} {format:?}");
             if format == Format::Ascii {
                 // foamDictionary reads files generically and cannot read binary lists
                 let (ok, log) = foam(

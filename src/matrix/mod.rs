@@ -1,0 +1,254 @@
+//! The face-addressed (LDU) matrix of OpenFOAM.
+//!
+//! For cells P, one equation per cell:
+//!
+//! (A x)_P = d_P x_P + Σ_{f : owner(f) = P} u_f x_{N(f)} + Σ_{f : neighbour(f) = P} l_f x_{O(f)}
+//!         + Σ_interfaces (coupled contributions)
+//!
+//! `lower`/`upper` are indexed by internal face; the sparsity pattern is the mesh's
+//! owner/neighbour (plus interface sub-faces, added through [`LduInterface`]), shared by every
+//! matrix on the mesh; the values are refilled each step.
+//!
+//! Products are evaluated per cell over that cell's faces in a fixed order ([`LduAddressing`]'s
+//! cell-to-face table), so results do not depend on the number of threads.
+
+use rayon::prelude::*;
+use std::sync::Arc;
+
+/// Cells below this count are processed on one thread.
+pub const PAR_MIN: usize = 4096;
+
+/// The matrix pattern: owner ("lower address") and neighbour ("upper address") of each
+/// internal face, and the cell-to-face table used for deterministic parallel products.
+#[derive(Debug, Clone)]
+pub struct LduAddressing {
+    /// Number of cells (equations).
+    pub n_cells: usize,
+    /// Owner of each internal face.
+    pub lower: Vec<u32>,
+    /// Neighbour of each internal face.
+    pub upper: Vec<u32>,
+    /// `n_cells + 1` offsets into `cell_faces`.
+    pub cell_offsets: Vec<usize>,
+    /// For each cell its internal faces, ascending; the high bit set when the cell is the
+    /// face's owner (coefficient `upper`, partner = neighbour).
+    pub cell_faces: Vec<u32>,
+}
+
+const OWNER_BIT: u32 = 1 << 31;
+
+impl LduAddressing {
+    /// Build from owner/neighbour of the internal faces.
+    pub fn new(n_cells: usize, lower: Vec<u32>, upper: Vec<u32>) -> Self {
+        let mut count = vec![0usize; n_cells + 1];
+        for (&l, &u) in lower.iter().zip(&upper) {
+            count[l as usize + 1] += 1;
+            count[u as usize + 1] += 1;
+        }
+        for i in 0..n_cells {
+            count[i + 1] += count[i];
+        }
+        let mut fill = count[..n_cells].to_vec();
+        let mut cell_faces = vec![0u32; count[n_cells]];
+        for (f, (&l, &u)) in lower.iter().zip(&upper).enumerate() {
+            // faces are visited in ascending order, so each cell's list is sorted
+            cell_faces[fill[l as usize]] = f as u32 | OWNER_BIT;
+            fill[l as usize] += 1;
+            cell_faces[fill[u as usize]] = f as u32;
+            fill[u as usize] += 1;
+        }
+        LduAddressing { n_cells, lower, upper, cell_offsets: count, cell_faces }
+    }
+
+    /// From a mesh's internal faces.
+    pub fn from_mesh(mesh: &crate::mesh::PolyMesh) -> Self {
+        let ni = mesh.n_internal_faces();
+        Self::new(mesh.n_cells, mesh.owner[..ni].to_vec(), mesh.neighbour.clone())
+    }
+
+    /// Number of internal faces (off-diagonal pairs).
+    pub fn n_faces(&self) -> usize {
+        self.lower.len()
+    }
+
+    /// Iterate the (face, is_owner) pairs of cell `c`.
+    #[inline]
+    pub fn faces_of(&self, c: usize) -> impl Iterator<Item = (usize, bool)> + '_ {
+        self.cell_faces[self.cell_offsets[c]..self.cell_offsets[c + 1]]
+            .iter()
+            .map(|&x| ((x & !OWNER_BIT) as usize, x & OWNER_BIT != 0))
+    }
+}
+
+/// Contribution of coupled boundaries (cyclic, non-conformal interface sub-faces, processor
+/// patches) to a matrix-vector product: `result[c] -= Σ coeff · x[partner]` in OpenFOAM's
+/// sign convention (interface coefficients are stored negated, as `boundaryCoeffs`).
+pub trait LduInterface: Send + Sync {
+    /// Add the interface terms of `A x` into `result`.
+    fn add_product(&self, x: &[f64], result: &mut [f64]);
+}
+
+/// A scalar LDU matrix.
+#[derive(Clone)]
+pub struct LduMatrix {
+    /// The pattern.
+    pub addr: Arc<LduAddressing>,
+    /// Diagonal coefficients.
+    pub diag: Vec<f64>,
+    /// Coefficient of the owner's value in the neighbour's equation, per internal face.
+    pub lower: Vec<f64>,
+    /// Coefficient of the neighbour's value in the owner's equation, per internal face.
+    pub upper: Vec<f64>,
+    /// Interface contributions (coupled patches, rotor/stator sub-faces).
+    pub interfaces: Vec<Arc<dyn LduInterface>>,
+}
+
+impl std::fmt::Debug for LduMatrix {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("LduMatrix")
+            .field("n_cells", &self.addr.n_cells)
+            .field("n_faces", &self.addr.n_faces())
+            .field("interfaces", &self.interfaces.len())
+            .finish()
+    }
+}
+
+impl LduMatrix {
+    /// A zero matrix on `addr`.
+    pub fn new(addr: Arc<LduAddressing>) -> Self {
+        let n = addr.n_cells;
+        let nf = addr.n_faces();
+        LduMatrix { addr, diag: vec![0.0; n], lower: vec![0.0; nf], upper: vec![0.0; nf], interfaces: vec![] }
+    }
+
+    /// Number of equations.
+    pub fn n(&self) -> usize {
+        self.addr.n_cells
+    }
+
+    /// True when `lower == upper`.
+    pub fn symmetric(&self) -> bool {
+        self.lower == self.upper
+    }
+
+    /// Off-diagonal part of row `c` applied to `x` (without the diagonal).
+    #[inline]
+    pub fn row_off_diag(&self, c: usize, x: &[f64]) -> f64 {
+        let a = &self.addr;
+        let mut s = 0.0;
+        for (f, own) in a.faces_of(c) {
+            if own {
+                s += self.upper[f] * x[a.upper[f] as usize];
+            } else {
+                s += self.lower[f] * x[a.lower[f] as usize];
+            }
+        }
+        s
+    }
+
+    /// y = A x (deterministic, rayon-parallel over cells).
+    pub fn amul(&self, x: &[f64], y: &mut [f64]) {
+        let row = |(c, yc): (usize, &mut f64)| *yc = self.diag[c] * x[c] + self.row_off_diag(c, x);
+        if self.n() >= PAR_MIN {
+            y.par_iter_mut().enumerate().for_each(row);
+        } else {
+            y.iter_mut().enumerate().for_each(row);
+        }
+        for i in &self.interfaces {
+            i.add_product(x, y);
+        }
+    }
+
+    /// y = Aᵀ x.
+    pub fn tmul(&self, x: &[f64], y: &mut [f64]) {
+        let a = &self.addr;
+        let row = |(c, yc): (usize, &mut f64)| {
+            let mut s = self.diag[c] * x[c];
+            for (f, own) in a.faces_of(c) {
+                if own {
+                    s += self.lower[f] * x[a.upper[f] as usize];
+                } else {
+                    s += self.upper[f] * x[a.lower[f] as usize];
+                }
+            }
+            *yc = s;
+        };
+        if self.n() >= PAR_MIN {
+            y.par_iter_mut().enumerate().for_each(row);
+        } else {
+            y.iter_mut().enumerate().for_each(row);
+        }
+        for i in &self.interfaces {
+            i.add_product(x, y);
+        }
+    }
+
+    /// Residual r = b − A x.
+    pub fn residual(&self, x: &[f64], b: &[f64], r: &mut [f64]) {
+        self.amul(x, r);
+        for (ri, bi) in r.iter_mut().zip(b) {
+            *ri = bi - *ri;
+        }
+    }
+
+    /// Sum of the magnitudes of the off-diagonal coefficients of each row.
+    pub fn sum_mag_off_diag(&self) -> Vec<f64> {
+        (0..self.n())
+            .map(|c| {
+                self.addr
+                    .faces_of(c)
+                    .map(|(f, own)| if own { self.upper[f].abs() } else { self.lower[f].abs() })
+                    .sum()
+            })
+            .collect()
+    }
+
+    /// OpenFOAM's residual normalisation factor for `A x = b`:
+    /// Σ |A x − A x̄| + |b − A x̄| + 1e-20, with x̄ the average of x.
+    pub fn norm_factor(&self, x: &[f64], b: &[f64], ax: &[f64]) -> f64 {
+        let n = self.n().max(1);
+        let xref = x.iter().sum::<f64>() / n as f64;
+        let ones = vec![xref; self.n()];
+        let mut pa = vec![0.0; self.n()];
+        self.amul(&ones, &mut pa);
+        let mut s = 0.0;
+        for i in 0..self.n() {
+            s += (ax[i] - pa[i]).abs() + (b[i] - pa[i]).abs();
+        }
+        s + 1e-20
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn line(n: usize) -> LduMatrix {
+        // 1-D Laplacian on a line of n cells
+        let lower: Vec<u32> = (0..n as u32 - 1).collect();
+        let upper: Vec<u32> = (1..n as u32).collect();
+        let addr = Arc::new(LduAddressing::new(n, lower, upper));
+        let mut m = LduMatrix::new(addr);
+        for f in 0..n - 1 {
+            m.lower[f] = -1.0;
+            m.upper[f] = -1.0;
+        }
+        for c in 0..n {
+            m.diag[c] = 2.0;
+        }
+        m
+    }
+
+    #[test]
+    fn amul_matches_dense() {
+        let m = line(5);
+        let x = [1.0, 2.0, 4.0, 8.0, 16.0];
+        let mut y = [0.0; 5];
+        m.amul(&x, &mut y);
+        assert_eq!(y, [0.0, -1.0, -2.0, -4.0, 24.0]);
+        let mut r = [0.0; 5];
+        m.residual(&x, &y, &mut r);
+        assert!(r.iter().all(|v| *v == 0.0));
+        assert!(m.symmetric());
+    }
+}
