@@ -59,7 +59,7 @@ pub fn time_name(t: f64, precision: usize) -> String {
     }
     let p = precision.clamp(1, 17);
     let exp = t.abs().log10().floor() as i32;
-    if exp < -5 || exp >= p as i32 {
+    if exp < -4 || exp >= p as i32 {
         let s = format!("{:.*e}", p - 1, t);
         let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
         let m = if m.contains('.') {

@@ -1,5 +1,6 @@
 //! Fields: cell-centred values with boundary conditions, and their file I/O.
 
+pub mod bc;
 pub mod vol_field;
 
 pub use vol_field::{FieldValue, PatchField, SymmTensor, VolField};

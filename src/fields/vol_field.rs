@@ -19,6 +19,38 @@ pub trait FieldValue: Copy + Clone + PartialEq + std::fmt::Debug + Default + Sen
     fn from_components(c: &[f64]) -> Self;
     /// To components.
     fn components(&self, out: &mut Vec<f64>);
+    /// Component `k`.
+    fn cmpt(&self, k: usize) -> f64;
+    /// Set component `k`.
+    fn set_cmpt(&mut self, k: usize, x: f64);
+    /// Component-wise product.
+    fn cmpt_mul(&self, o: &Self) -> Self {
+        let mut r = *self;
+        for k in 0..Self::N {
+            r.set_cmpt(k, self.cmpt(k) * o.cmpt(k));
+        }
+        r
+    }
+    /// Scaled by `s`.
+    fn scale(&self, s: f64) -> Self {
+        let mut r = *self;
+        for k in 0..Self::N {
+            r.set_cmpt(k, self.cmpt(k) * s);
+        }
+        r
+    }
+    /// Sum.
+    fn add(&self, o: &Self) -> Self {
+        let mut r = *self;
+        for k in 0..Self::N {
+            r.set_cmpt(k, self.cmpt(k) + o.cmpt(k));
+        }
+        r
+    }
+    /// Average of the components.
+    fn cmpt_av(&self) -> f64 {
+        (0..Self::N).map(|k| self.cmpt(k)).sum::<f64>() / Self::N as f64
+    }
 }
 
 impl FieldValue for f64 {
@@ -30,6 +62,12 @@ impl FieldValue for f64 {
     fn components(&self, out: &mut Vec<f64>) {
         out.push(*self);
     }
+    fn cmpt(&self, _: usize) -> f64 {
+        *self
+    }
+    fn set_cmpt(&mut self, _: usize, x: f64) {
+        *self = x;
+    }
 }
 
 impl FieldValue for Vec3 {
@@ -40,6 +78,12 @@ impl FieldValue for Vec3 {
     }
     fn components(&self, out: &mut Vec<f64>) {
         out.extend_from_slice(&[self.x, self.y, self.z]);
+    }
+    fn cmpt(&self, k: usize) -> f64 {
+        self[k]
+    }
+    fn set_cmpt(&mut self, k: usize, x: f64) {
+        self[k] = x;
     }
 }
 
@@ -55,6 +99,12 @@ impl FieldValue for SymmTensor {
     }
     fn components(&self, out: &mut Vec<f64>) {
         out.extend_from_slice(&self.0);
+    }
+    fn cmpt(&self, k: usize) -> f64 {
+        self.0[k]
+    }
+    fn set_cmpt(&mut self, k: usize, x: f64) {
+        self.0[k] = x;
     }
 }
 

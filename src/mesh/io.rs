@@ -7,6 +7,7 @@ use crate::io::foam::file::{read_bytes, resolve};
 use crate::io::foam::{
     file_bytes, write_atomic, Dict, FoamError, FoamFile, Format, Header, Item, List, ParseOptions,
 };
+use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 
@@ -119,6 +120,58 @@ pub fn element_line(bytes: &[u8], list_no: usize, idx: usize) -> Option<usize> {
     None
 }
 
+/// Line where the body of a list file begins (the count or '(' of its first list), or the
+/// file's last line when there is no body; for messages about a whole list.
+pub fn body_line(bytes: &[u8]) -> usize {
+    let line_at = |i: usize| {
+        1 + bytes[..i.min(bytes.len())]
+            .iter()
+            .filter(|&&c| c == b'\n')
+            .count()
+    };
+    let mut i = 0;
+    // skip the header dictionary
+    if let Some(h) = bytes.windows(8).position(|w| w == b"FoamFile") {
+        if let Some(open) = bytes[h..].iter().position(|&c| c == b'{') {
+            let mut depth = 0usize;
+            i = h + open;
+            while i < bytes.len() {
+                match bytes[i] {
+                    b'{' => depth += 1,
+                    b'}' => {
+                        depth -= 1;
+                        if depth == 0 {
+                            i += 1;
+                            break;
+                        }
+                    }
+                    _ => {}
+                }
+                i += 1;
+            }
+        }
+    }
+    // skip white space and comments
+    while i < bytes.len() {
+        if bytes[i].is_ascii_whitespace() {
+            i += 1;
+        } else if bytes[i..].starts_with(b"//") {
+            while i < bytes.len() && bytes[i] != b'\n' {
+                i += 1;
+            }
+        } else if bytes[i..].starts_with(b"/*") {
+            i = bytes[i + 2..]
+                .windows(2)
+                .position(|w| w == b"*/")
+                .map_or(bytes.len(), |k| i + 2 + k + 2);
+        } else {
+            return line_at(i);
+        }
+    }
+    // no body: the last line
+    line_at(bytes.len().saturating_sub(1))
+}
+
 struct Src {
     path: PathBuf,
     file: FoamFile,
@@ -154,22 +207,36 @@ impl Src {
             msg,
         }
     }
+    /// An error about the file's list as a whole, at the line where its body begins.
+    fn invalid_list(&self, msg: String) -> MeshError {
+        MeshError::Invalid {
+            location: format!("{}:{}", self.name(), body_line(&self.bytes)),
+            msg,
+        }
+    }
     fn lists(&self) -> Vec<&List> {
         self.file.body.iter().filter_map(|i| i.as_list()).collect()
     }
     fn one_list(&self, what: &str) -> Result<&List, MeshError> {
         let l = self.lists();
         if l.is_empty() {
-            return Err(MeshError::Invalid {
-                location: self.name(),
-                msg: format!("expected a list of {what} after the header, found none"),
-            });
+            return Err(self.invalid_list(format!(
+                "expected a list of {what} after the header, found none"
+            )));
         }
         Ok(l[0])
     }
 }
 
-fn to_labels(src: &Src, l: &List, list_no: usize, what: &str) -> Result<Vec<Label>, MeshError> {
+/// The labels of list `l`; a uniform list `N{x}` longer than `limit` is an error (it would
+/// otherwise be expanded, whatever N a damaged file claims).
+fn to_labels(
+    src: &Src,
+    l: &List,
+    list_no: usize,
+    what: &str,
+    limit: usize,
+) -> Result<Vec<Label>, MeshError> {
     let conv = |i: usize, x: i64| -> Result<Label, MeshError> {
         if x < 0 || x > Label::MAX as i64 {
             Err(src.invalid(
@@ -182,19 +249,64 @@ fn to_labels(src: &Src, l: &List, list_no: usize, what: &str) -> Result<Vec<Labe
         }
     };
     match l {
-        List::Labels(v) => v.iter().enumerate().map(|(i, &x)| conv(i, x)).collect(),
+        List::Labels(v) => match labels_u32(v) {
+            Some(l) => Ok(l),
+            None => v.iter().enumerate().map(|(i, &x)| conv(i, x)).collect(),
+        },
         List::Items(v) if v.is_empty() => Ok(vec![]),
+        List::Uniform { len, .. } if *len > limit => Err(src.invalid_list(format!(
+            "{what}: uniform list of {len} entries, but at most {limit} are possible here"
+        ))),
         List::Uniform { len, value } => match value.as_ref() {
             Item::Label(x) => Ok(vec![conv(0, *x)?; *len]),
             _ => Err(src.invalid(list_no, 0, format!("expected a list of labels for {what}"))),
         },
-        _ => Err(MeshError::Invalid {
-            location: src.name(),
-            msg: format!(
-                "expected a list of integer labels for {what}, found another kind of list"
-            ),
-        }),
+        List::Items(v) => {
+            let i = v
+                .iter()
+                .position(|x| !matches!(x, Item::Label(_)))
+                .unwrap_or(0);
+            let found = match &v[i] {
+                Item::Scalar(x) => format!("the number {x} (not an integer, or too large)"),
+                Item::Word(w) | Item::Str(w) => format!("'{w}'"),
+                _ => "a list or other value".to_string(),
+            };
+            Err(src.invalid(
+                list_no,
+                i,
+                format!("{what} {i}: expected an integer label, found {found}"),
+            ))
+        }
+        _ => Err(src.invalid_list(format!(
+            "expected a list of integer labels for {what}, found another kind of list"
+        ))),
     }
+}
+
+/// The labels of `v` when all are valid (0..=Label::MAX), converted in parallel; `None`
+/// when one is not (the caller then finds and reports it).
+fn labels_u32(v: &[i64]) -> Option<Vec<Label>> {
+    let ok = |c: &[i64]| c.iter().all(|&x| (x as u64) <= Label::MAX as u64);
+    if v.par_chunks(1 << 16).all(ok) {
+        Some(v.par_iter().map(|&x| x as Label).collect())
+    } else {
+        None
+    }
+}
+
+/// A label-list file (owner, neighbour) read and parsed, with its labels already converted
+/// when its first list is a plain list of valid labels (what `to_labels` would return); the
+/// parsed list is then dropped, and the caller converts (and reports) any other case.
+fn read_label_src(path: &Path) -> Result<(Src, Option<Vec<Label>>), MeshError> {
+    let mut src = Src::read(path)?;
+    let labels = match src.lists().first() {
+        Some(List::Labels(v)) => labels_u32(v),
+        _ => None,
+    };
+    if labels.is_some() {
+        src.file.body = Vec::new();
+    }
+    Ok((src, labels))
 }
 
 fn read_points(path: &Path) -> Result<Vec<Vec3>, MeshError> {
@@ -202,7 +314,7 @@ fn read_points(path: &Path) -> Result<Vec<Vec3>, MeshError> {
     let l = src.one_list("points")?;
     match l {
         List::Tuples { width: 3, data } => Ok(data
-            .chunks_exact(3)
+            .par_chunks_exact(3)
             .map(|c| Vec3::new(c[0], c[1], c[2]))
             .collect()),
         List::Tuples { width, .. } => Err(src.invalid(
@@ -233,7 +345,7 @@ fn read_points(path: &Path) -> Result<Vec<Vec3>, MeshError> {
 }
 
 fn read_faces(path: &Path) -> Result<(Vec<usize>, Vec<Label>, Src), MeshError> {
-    let src = Src::read(path)?;
+    let mut src = Src::read(path)?;
     let lists = src.lists();
     let compact = src.file.header.class == "faceCompactList"
         || (lists.len() == 2 && matches!(lists[0], List::Labels(_)));
@@ -247,8 +359,8 @@ fn read_faces(path: &Path) -> Result<(Vec<usize>, Vec<Label>, Src), MeshError> {
                 ),
             });
         }
-        let off = to_labels(&src, lists[0], 0, "face offset")?;
-        let pts = to_labels(&src, lists[1], 1, "face point")?;
+        let off = to_labels(&src, lists[0], 0, "face offset", src.bytes.len())?;
+        let pts = to_labels(&src, lists[1], 1, "face point", src.bytes.len())?;
         if off.first().copied().unwrap_or(0) != 0 {
             return Err(src.invalid(0, 0, "the first face offset must be 0".into()));
         }
@@ -273,6 +385,8 @@ fn read_faces(path: &Path) -> Result<(Vec<usize>, Vec<Label>, Src), MeshError> {
         } else {
             off.iter().map(|&x| x as usize).collect()
         };
+        // the parsed lists are converted; only the bytes are kept (for messages)
+        src.file.body = Vec::new();
         return Ok((off, pts, src));
     }
     let l = src.one_list("faces")?;
@@ -283,13 +397,22 @@ fn read_faces(path: &Path) -> Result<(Vec<usize>, Vec<Label>, Src), MeshError> {
             offsets: o,
             data: d,
         } => {
-            data.reserve(d.len());
-            for (i, &x) in d.iter().enumerate() {
-                if x < 0 || x > Label::MAX as i64 {
-                    let f = o.partition_point(|&s| s <= i) - 1;
-                    return Err(src.invalid(0, f, format!("face {f}: invalid point label {x}")));
+            match labels_u32(d) {
+                Some(v) => data = v,
+                None => {
+                    data.reserve(d.len());
+                    for (i, &x) in d.iter().enumerate() {
+                        if x < 0 || x > Label::MAX as i64 {
+                            let f = o.partition_point(|&s| s <= i) - 1;
+                            return Err(src.invalid(
+                                0,
+                                f,
+                                format!("face {f}: invalid point label {x}"),
+                            ));
+                        }
+                        data.push(x as Label);
+                    }
                 }
-                data.push(x as Label);
             }
             offsets = o.clone();
         }
@@ -321,6 +444,7 @@ fn read_faces(path: &Path) -> Result<(Vec<usize>, Vec<Label>, Src), MeshError> {
         }
         _ => return Err(src.invalid(0, 0, "expected a list of faces like 4(0 1 2 3)".into())),
     }
+    src.file.body = Vec::new();
     Ok((offsets, data, src))
 }
 
@@ -380,7 +504,7 @@ fn read_boundary(path: &Path, n_faces: usize, n_internal: usize) -> Result<Vec<P
     let mut patches = vec![];
     let mut expect = n_internal;
     for (name, mut d) in named_dicts(&src)? {
-        let loc = format!("{} (patch {name})", src.name());
+        let loc = format!("{}:{} (patch {name})", src.name(), d.line);
         let patch_type = d.word("type").ok_or_else(|| MeshError::Invalid {
             location: loc.clone(),
             msg: format!("patch '{name}' has no 'type'"),
@@ -433,7 +557,7 @@ fn read_zones(path: &Path, key: &str, limit: usize) -> Result<Vec<Zone>, MeshErr
             .stream(key)
             .and_then(|s| s.iter().find_map(|i| i.as_list()))
         {
-            Some(l) => to_labels(&src, l, 0, key).map_err(|_| MeshError::Invalid {
+            Some(l) => to_labels(&src, l, 0, key, limit).map_err(|_| MeshError::Invalid {
                 location: d.location(key),
                 msg: format!("zone '{name}': '{key}' must be a list of labels"),
             })?,
@@ -501,11 +625,32 @@ pub fn read_poly_mesh_dir(dir: &Path) -> Result<PolyMesh, MeshError> {
             });
         }
     }
-    let points = read_points(&dir.join("points"))?;
-    let (face_offsets, face_points, fsrc) = read_faces(&dir.join("faces"))?;
+    // The four big files are read and parsed concurrently; their errors are then reported in
+    // the order of a sequential read (points, faces, owner, neighbour).
+    let has_neighbour = exists(&dir.join("neighbour"));
+    let ((points, faces), (owner_src, neighbour_src)) = rayon::join(
+        || rayon::join(|| read_points(&dir.join("points")), || read_faces(&dir.join("faces"))),
+        || {
+            rayon::join(
+                || read_label_src(&dir.join("owner")),
+                || has_neighbour.then(|| read_label_src(&dir.join("neighbour"))),
+            )
+        },
+    );
+    let points = points?;
+    let (face_offsets, face_points, fsrc) = faces?;
     let n_faces = face_offsets.len() - 1;
     let np = points.len();
-    for f in 0..n_faces {
+    // the first bad face, found in parallel; the loop below reports it
+    let first_bad = (0..n_faces)
+        .into_par_iter()
+        .with_min_len(1 << 14)
+        .position_first(|f| {
+            let s = &face_points[face_offsets[f]..face_offsets[f + 1]];
+            s.len() < 3 || s.iter().any(|&p| p as usize >= np)
+        })
+        .unwrap_or(n_faces);
+    for f in first_bad..n_faces {
         let s = &face_points[face_offsets[f]..face_offsets[f + 1]];
         if s.len() < 3 {
             return Err(fsrc.invalid(
@@ -523,30 +668,44 @@ pub fn read_poly_mesh_dir(dir: &Path) -> Result<PolyMesh, MeshError> {
         }
     }
     drop(fsrc);
-    let osrc = Src::read(&dir.join("owner"))?;
-    let owner = to_labels(&osrc, osrc.one_list("owner cells")?, 0, "owner")?;
+    let (mut osrc, owner) = owner_src?;
+    let owner = match owner {
+        Some(o) => o,
+        None => to_labels(&osrc, osrc.one_list("owner cells")?, 0, "owner", n_faces)?,
+    };
+    osrc.file.body = Vec::new(); // converted; the bytes stay for messages
     if owner.len() != n_faces {
-        return Err(MeshError::Invalid {
-            location: osrc.name(),
-            msg: format!(
-                "owner has {} entries but there are {n_faces} faces",
-                owner.len()
-            ),
-        });
+        return Err(osrc.invalid_list(format!(
+            "owner has {} entries but there are {n_faces} faces",
+            owner.len()
+        )));
     }
-    let neighbour = if exists(&dir.join("neighbour")) {
-        let nsrc = Src::read(&dir.join("neighbour"))?;
-        let nb = to_labels(&nsrc, nsrc.one_list("neighbour cells")?, 0, "neighbour")?;
+    let neighbour = if let Some(nsrc) = neighbour_src {
+        let (mut nsrc, nb) = nsrc?;
+        let nb = match nb {
+            Some(nb) => nb,
+            None => to_labels(
+                &nsrc,
+                nsrc.one_list("neighbour cells")?,
+                0,
+                "neighbour",
+                n_faces,
+            )?,
+        };
+        nsrc.file.body = Vec::new();
         if nb.len() > n_faces {
-            return Err(MeshError::Invalid {
-                location: nsrc.name(),
-                msg: format!(
-                    "neighbour has {} entries but there are only {n_faces} faces",
-                    nb.len()
-                ),
-            });
+            return Err(nsrc.invalid_list(format!(
+                "neighbour has {} entries but there are only {n_faces} faces",
+                nb.len()
+            )));
         }
-        for (f, (&o, &n)) in owner.iter().zip(&nb).enumerate() {
+        let first_bad = owner
+            .par_iter()
+            .zip(&nb)
+            .with_min_len(1 << 14)
+            .position_first(|(&o, &n)| n <= o)
+            .unwrap_or(nb.len());
+        for (f, (&o, &n)) in owner.iter().zip(&nb).enumerate().skip(first_bad) {
             if n <= o {
                 return Err(nsrc.invalid(
                     0,
@@ -560,21 +719,34 @@ pub fn read_poly_mesh_dir(dir: &Path) -> Result<PolyMesh, MeshError> {
         vec![]
     };
     let n_cells = owner
-        .iter()
-        .chain(neighbour.iter())
+        .par_iter()
+        .chain(neighbour.par_iter())
         .map(|&c| c as usize + 1)
         .max()
         .unwrap_or(0);
-    // every cell must have at least 4 faces
+    // every cell must have at least 4 faces; a cell label beyond what the faces can bound is
+    // refused before a per-cell array is allocated for it
+    let n_entries = owner.len() + neighbour.len();
+    if n_cells > n_entries / 4 {
+        let m = n_cells - 1;
+        let msg = format!(
+            "owner/neighbour refer to cell {m}, but their {n_entries} entries can bound at most {} cells (a closed cell needs at least 4 faces)",
+            n_entries / 4
+        );
+        return Err(match owner.iter().position(|&c| c as usize == m) {
+            Some(i) => osrc.invalid(0, i, format!("owner {i}: {msg}")),
+            None => osrc.invalid_list(msg),
+        });
+    }
     let mut nf = vec![0u32; n_cells];
     for &c in owner.iter().chain(neighbour.iter()) {
         nf[c as usize] += 1;
     }
     if let Some(c) = nf.iter().position(|&n| n < 4) {
-        return Err(MeshError::Invalid {
-            location: osrc.name(),
-            msg: format!("cell {c} has {} faces (a closed cell needs at least 4): owner/neighbour are inconsistent", nf[c]),
-        });
+        return Err(osrc.invalid_list(format!(
+            "cell {c} has {} faces (a closed cell needs at least 4): owner/neighbour are inconsistent",
+            nf[c]
+        )));
     }
     let patches = read_boundary(&dir.join("boundary"), n_faces, neighbour.len())?;
     let cell_zones = if exists(&dir.join("cellZones")) {

@@ -1014,15 +1014,15 @@ mod tests {
 
     #[test]
     fn three_d_variant() {
-        let p = DrumParams::three_d(0.1, 10);
+        let p = DrumParams::three_d(0.1, 3);
         let m = drum_mesh(&p).unwrap();
-        assert_eq!(m.n_cells, 51200);
-        assert_eq!(m.cell_zone("rotor").unwrap().labels.len(), 12800);
-        assert_eq!(m.cell_zone("stator").unwrap().labels.len(), 38400);
+        assert_eq!(m.n_cells, 15360);
+        assert_eq!(m.cell_zone("rotor").unwrap().labels.len(), 3840);
+        assert_eq!(m.cell_zone("stator").unwrap().labels.len(), 11520);
         for (name, ty, size) in [
-            ("wall", "wall", 1600),
-            ("AMI1", "cyclicAMI", 1600),
-            ("AMI2", "cyclicAMI", 1280),
+            ("wall", "wall", 480),
+            ("AMI1", "cyclicAMI", 480),
+            ("AMI2", "cyclicAMI", 384),
             ("front", "wall", 5120),
             ("back", "wall", 5120),
         ] {

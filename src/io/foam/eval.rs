@@ -8,7 +8,11 @@
 
 /// Evaluate a scalar expression (variables already substituted). `Err` says what is wrong.
 pub fn eval_scalar(expr: &str) -> Result<f64, String> {
-    let mut p = P { s: expr.as_bytes(), i: 0 };
+    let mut p = P {
+        s: expr.as_bytes(),
+        i: 0,
+        depth: 0,
+    };
     let v = p.expr()?;
     p.ws();
     if p.i != p.s.len() {
@@ -17,9 +21,13 @@ pub fn eval_scalar(expr: &str) -> Result<f64, String> {
     Ok(v)
 }
 
+/// Deepest nesting of parentheses, signs and powers (each level is a few stack frames).
+const MAX_DEPTH: usize = 200;
+
 struct P<'a> {
     s: &'a [u8],
     i: usize,
+    depth: usize,
 }
 
 impl P<'_> {
@@ -55,6 +63,18 @@ impl P<'_> {
         Ok(v)
     }
     fn unary(&mut self) -> Result<f64, String> {
+        // every recursion (parentheses, arguments, signs, powers) passes here
+        if self.depth >= MAX_DEPTH {
+            return Err(format!(
+                "expression nested too deeply (more than {MAX_DEPTH} levels)"
+            ));
+        }
+        self.depth += 1;
+        let r = self.unary_inner();
+        self.depth -= 1;
+        r
+    }
+    fn unary_inner(&mut self) -> Result<f64, String> {
         match self.peek() {
             Some(b'-') => {
                 self.i += 1;
@@ -89,7 +109,9 @@ impl P<'_> {
             }
             Some(c) if c.is_ascii_digit() || c == b'.' => {
                 let st = self.i;
-                while self.i < self.s.len() && (self.s[self.i].is_ascii_digit() || self.s[self.i] == b'.') {
+                while self.i < self.s.len()
+                    && (self.s[self.i].is_ascii_digit() || self.s[self.i] == b'.')
+                {
                     self.i += 1;
                 }
                 if self.i < self.s.len() && matches!(self.s[self.i], b'e' | b'E') {
@@ -111,10 +133,14 @@ impl P<'_> {
             }
             Some(c) if c.is_ascii_alphabetic() => {
                 let st = self.i;
-                while self.i < self.s.len() && (self.s[self.i].is_ascii_alphanumeric() || self.s[self.i] == b'_') {
+                while self.i < self.s.len()
+                    && (self.s[self.i].is_ascii_alphanumeric() || self.s[self.i] == b'_')
+                {
                     self.i += 1;
                 }
-                let name = std::str::from_utf8(&self.s[st..self.i]).unwrap_or("").to_string();
+                let name = std::str::from_utf8(&self.s[st..self.i])
+                    .unwrap_or("")
+                    .to_string();
                 let mut args = vec![];
                 if self.peek() == Some(b'(') {
                     self.i += 1;
@@ -198,7 +224,12 @@ mod tests {
         assert_eq!(eval_scalar("-1.0*2.5e-1").unwrap(), -0.25);
         assert_eq!(eval_scalar("2^3^2").unwrap(), 512.0);
         assert!((eval_scalar("20*pi()").unwrap() - 20.0 * std::f64::consts::PI).abs() < 1e-12);
-        assert!((eval_scalar("-1.0*sin(degToRad(22.5))*0.5").unwrap() + 0.5 * 22.5f64.to_radians().sin()).abs() < 1e-15);
+        assert!(
+            (eval_scalar("-1.0*sin(degToRad(22.5))*0.5").unwrap()
+                + 0.5 * 22.5f64.to_radians().sin())
+            .abs()
+                < 1e-15
+        );
         assert_eq!(eval_scalar("(1 - (1.0 + 0.2)*2)").unwrap(), -1.4);
         assert!(eval_scalar("1 +").is_err());
         assert!(eval_scalar("system(1)").is_err());

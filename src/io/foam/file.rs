@@ -84,7 +84,10 @@ pub fn read_bytes(path: &Path) -> Result<Vec<u8>, FoamError> {
             .read_to_end(&mut out)
             .map_err(|e| FoamError::Io {
                 file: p.display().to_string(),
-                source: e,
+                source: std::io::Error::new(
+                    e.kind(),
+                    format!("gzip data is truncated or corrupt ({e})"),
+                ),
             })?;
         Ok(out)
     } else {

@@ -195,6 +195,9 @@ pub fn fast_scalar(i: &[u8]) -> Option<(f64, usize)> {
     if n == 0 {
         return None;
     }
+    if let Some(v) = fast_decimal(&i[..n]) {
+        return Some((v, n));
+    }
     let s = std::str::from_utf8(&i[..n]).ok()?;
     let first = i[0];
     if !(first.is_ascii_digit() || matches!(first, b'-' | b'+' | b'.' | b'n' | b'i' | b'N' | b'I'))
@@ -202,6 +205,92 @@ pub fn fast_scalar(i: &[u8]) -> Option<(f64, usize)> {
         return None;
     }
     s.parse::<f64>().ok().map(|v| (v, n))
+}
+
+/// Powers of ten that are exact in `f64`.
+const POW10: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+];
+
+/// Clinger's fast path for a plain decimal `[+-](digits[.digits]|.digits)[(e|E)[+-]digits]`
+/// spanning all of `t`: when the digits make an integer m <= 2^53 and the decimal exponent e
+/// has |e| <= 22, m and 10^|e| are exact doubles and one IEEE multiplication or division
+/// rounds the exact value correctly, which is what `str::parse::<f64>` returns (bit for
+/// bit). `None` for anything else (the caller then uses `str::parse`).
+#[inline]
+pub fn fast_decimal(t: &[u8]) -> Option<f64> {
+    let mut i = 0;
+    let neg = match t.first() {
+        Some(b'-') => {
+            i = 1;
+            true
+        }
+        Some(b'+') => {
+            i = 1;
+            false
+        }
+        _ => false,
+    };
+    let mut m: u64 = 0;
+    let int_start = i;
+    while i < t.len() && t[i].is_ascii_digit() {
+        m = m.wrapping_mul(10).wrapping_add((t[i] - b'0') as u64);
+        i += 1;
+    }
+    let mut nd = i - int_start;
+    let mut frac = 0usize;
+    if i < t.len() && t[i] == b'.' {
+        i += 1;
+        let fs = i;
+        while i < t.len() && t[i].is_ascii_digit() {
+            m = m.wrapping_mul(10).wrapping_add((t[i] - b'0') as u64);
+            i += 1;
+        }
+        frac = i - fs;
+        nd += frac;
+    }
+    // no digits at all, or so many that m may have wrapped
+    if nd == 0 || nd > 19 {
+        return None;
+    }
+    let mut e: i32 = 0;
+    if i < t.len() && (t[i] == b'e' || t[i] == b'E') {
+        i += 1;
+        let eneg = match t.get(i) {
+            Some(b'-') => {
+                i += 1;
+                true
+            }
+            Some(b'+') => {
+                i += 1;
+                false
+            }
+            _ => false,
+        };
+        let es = i;
+        while i < t.len() && t[i].is_ascii_digit() && i - es < 4 {
+            e = e * 10 + (t[i] - b'0') as i32;
+            i += 1;
+        }
+        if i == es {
+            return None;
+        }
+        if eneg {
+            e = -e;
+        }
+    }
+    if i != t.len() || m > (1u64 << 53) {
+        return None;
+    }
+    let e = e - frac as i32;
+    let v = m as f64;
+    let v = if e >= 0 {
+        *POW10.get(e as usize)? * v
+    } else {
+        v / *POW10.get((-e) as usize)?
+    };
+    Some(if neg { -v } else { v })
 }
 
 /// Parse a quoted string (input starts at the opening quote).
@@ -363,6 +452,57 @@ mod tests {
         assert_eq!(t[3], Tok::Var("x"));
         assert_eq!(t[4], Tok::Directive("include"));
         assert_eq!(t[5], Tok::Verbatim(" code "));
+    }
+
+    #[test]
+    fn fast_decimal_matches_std_parse() {
+        let cases = [
+            "0", "-0", "+0", "0.0", "-0.0", "1", "1.", ".5", "-.5", "+.5e-3", "0.1", "0.2", "0.3",
+            "0.02307329455", "0.0230733", "0.9999999999", "1e22", "1e-22", "123456789e-22",
+            "9007199254740992", "9007199254740993", "1.7976931348623157e308", "2.2250738585072014e-308",
+            "5e-324", "1e23", "1e-23", "12345678901234567890", "0.070000000000000007",
+            "3.14159265358979", "-2.718281828459045", "1E+05", "1e0", "1e-0", "1e00001",
+            "123.456e-7", "0.000001", "4.9406564584124654e-324", "1e", "1e+", ".", "-", "+", "e5",
+            "1.2.3", "1e5e", "0x10", "nan", "inf", "1_0", "00000000000000000001",
+        ];
+        for c in cases {
+            let std = c.parse::<f64>().ok();
+            match fast_decimal(c.as_bytes()) {
+                Some(v) => assert_eq!(Some(v.to_bits()), std.map(f64::to_bits), "{c}"),
+                None => {}
+            }
+            let fs = fast_scalar(c.as_bytes()).map(|(v, _)| v.to_bits());
+            let want = if c.starts_with(|x: char| x.is_ascii_digit() || "-+.niNI".contains(x)) {
+                std.map(f64::to_bits)
+            } else {
+                None
+            };
+            assert_eq!(fs, want, "{c}");
+        }
+        // a sweep of short decimals, all of which take the fast path
+        let mut x: u64 = 0x9E3779B97F4A7C15;
+        let mut hits = 0;
+        for _ in 0..200_000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            let digits = 1 + (x % 17) as usize;
+            let m = x % 10u64.pow(digits as u32);
+            let point = (x >> 40) as usize % (digits + 1);
+            let mut s = format!("{m:0digits$}");
+            s.insert(point, '.');
+            if x & (1 << 20) != 0 {
+                s = format!("-{s}");
+            }
+            if x & (1 << 21) != 0 {
+                s = format!("{s}e{}", ((x >> 24) % 30) as i64 - 15);
+            }
+            let std = s.parse::<f64>().unwrap();
+            let fast = fast_scalar(s.as_bytes()).unwrap().0;
+            assert_eq!(fast.to_bits(), std.to_bits(), "{s}");
+            hits += fast_decimal(s.as_bytes()).is_some() as usize;
+        }
+        assert!(hits > 150_000, "fast path taken {hits} times");
     }
 
     #[test]

@@ -2,6 +2,7 @@
 
 pub mod error;
 pub mod eval;
+mod fast;
 pub mod file;
 pub mod lexer;
 pub mod parser;

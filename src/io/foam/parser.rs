@@ -224,7 +224,26 @@ impl<'a> Parser<'a> {
         &self.src[self.pos..]
     }
 
+    /// Skip white space and comments. The common case (blanks, no comment) is a tight byte
+    /// loop; a `/` hands over to the nom rules of [`lexer::skip_ws`], which consume the same
+    /// blanks (`multispace1`: space, tab, CR, LF) so the result is the same.
+    #[inline]
     fn skip_ws(&mut self) -> Result<(), FoamError> {
+        let s = self.src;
+        let mut p = self.pos;
+        while p < s.len() && matches!(s[p], b' ' | b'\n' | b'\t' | b'\r') {
+            p += 1;
+        }
+        self.pos = p;
+        if p < s.len() && s[p] == b'/' {
+            return self.skip_ws_comments();
+        }
+        Ok(())
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn skip_ws_comments(&mut self) -> Result<(), FoamError> {
         let r = self.rest();
         let (r2, _) = lexer::skip_ws(r).unwrap_or((r, ()));
         self.pos += r.len() - r2.len();
@@ -915,28 +934,28 @@ impl<'a> Parser<'a> {
             }
             Some(c) if c.is_ascii_digit() || c == b'-' || c == b'.' || c == b'+' => {
                 if hint != Hint::Scalar {
-                    if let Some(l) = self.fast_labels(cap) {
+                    if let Some(l) = self.fast_labels(cap, len) {
                         if hint != Hint::LabelLists {
                             return Ok(List::Labels(l));
                         }
                     }
                     self.pos = start;
                     if hint == Hint::LabelLists || hint == Hint::None {
-                        if let Some(l) = self.fast_label_lists(cap) {
+                        if let Some(l) = self.fast_label_lists(cap, len) {
                             return Ok(l);
                         }
                         self.pos = start;
                     }
                 }
                 if hint == Hint::Scalar || hint == Hint::None {
-                    if let Some(l) = self.fast_scalars(cap) {
+                    if let Some(l) = self.fast_scalars(cap, len) {
                         return Ok(List::Scalars(l));
                     }
                     self.pos = start;
                 }
             }
             Some(b'(') => {
-                if let Some(l) = self.fast_tuples(cap, hint) {
+                if let Some(l) = self.fast_tuples(cap, len, hint) {
                     return Ok(l);
                 }
                 self.pos = start;
@@ -1019,127 +1038,35 @@ impl<'a> Parser<'a> {
         Ok(List::LabelLists { offsets, data })
     }
 
-    fn fast_labels(&mut self, cap: usize) -> Option<Vec<i64>> {
-        let mut v = Vec::with_capacity(cap);
-        loop {
-            self.skip_ws().ok()?;
-            let r = self.rest();
-            if r.first() == Some(&b')') {
-                self.pos += 1;
-                return Some(v);
-            }
-            let (x, n) = lexer::fast_label(r)?;
-            if r.get(n) == Some(&b'(') {
-                return None;
-            }
-            v.push(x);
-            self.pos += n;
-        }
+    // The fast paths live in `fast.rs` (sequential, or chunked in parallel for long lists).
+
+    fn fast_labels(&mut self, cap: usize, len: Option<usize>) -> Option<Vec<i64>> {
+        let (v, end) = super::fast::labels(self.src, self.pos, cap, len)?;
+        self.pos = end;
+        Some(v)
     }
 
-    fn fast_scalars(&mut self, cap: usize) -> Option<Vec<f64>> {
-        let mut v = Vec::with_capacity(cap);
-        loop {
-            self.skip_ws().ok()?;
-            let r = self.rest();
-            if r.first() == Some(&b')') {
-                self.pos += 1;
-                return Some(v);
-            }
-            let (x, n) = lexer::fast_scalar(r)?;
-            if r.get(n) == Some(&b'(') {
-                return None;
-            }
-            v.push(x);
-            self.pos += n;
-        }
+    fn fast_scalars(&mut self, cap: usize, len: Option<usize>) -> Option<Vec<f64>> {
+        let (v, end) = super::fast::scalars(self.src, self.pos, cap, len)?;
+        self.pos = end;
+        Some(v)
     }
 
-    fn fast_label_lists(&mut self, cap: usize) -> Option<List> {
-        let mut offsets = Vec::with_capacity(cap + 1);
-        offsets.push(0);
-        let mut data = Vec::with_capacity(cap * 4);
-        loop {
-            self.skip_ws().ok()?;
-            let r = self.rest();
-            if r.first() == Some(&b')') {
-                self.pos += 1;
-                return Some(List::LabelLists { offsets, data });
-            }
-            let (m, n) = lexer::fast_label(r)?;
-            if m < 0 {
-                return None;
-            }
-            self.pos += n;
-            self.skip_ws().ok()?;
-            if self.rest().first() != Some(&b'(') {
-                return None;
-            }
-            self.pos += 1;
-            let before = data.len();
-            loop {
-                self.skip_ws().ok()?;
-                let r = self.rest();
-                if r.first() == Some(&b')') {
-                    self.pos += 1;
-                    break;
-                }
-                let (x, n) = lexer::fast_label(r)?;
-                data.push(x);
-                self.pos += n;
-            }
-            if (data.len() - before) as i64 != m {
-                return None; // let the generic parse report the count error
-            }
-            offsets.push(data.len());
-        }
+    fn fast_label_lists(&mut self, cap: usize, len: Option<usize>) -> Option<List> {
+        let (offsets, data, end) = super::fast::label_lists(self.src, self.pos, cap, len)?;
+        self.pos = end;
+        Some(List::LabelLists { offsets, data })
     }
 
-    fn fast_tuples(&mut self, cap: usize, hint: Hint) -> Option<List> {
-        let mut width = match hint {
+    fn fast_tuples(&mut self, cap: usize, len: Option<usize>, hint: Hint) -> Option<List> {
+        let width = match hint {
             Hint::Tuple(w) => w,
             Hint::None | Hint::Scalar => 0,
             _ => return None,
         };
-        let mut data = Vec::with_capacity(cap * width.max(3));
-        let mut count = 0usize;
-        loop {
-            self.skip_ws().ok()?;
-            let r = self.rest();
-            match r.first() {
-                Some(b')') => {
-                    self.pos += 1;
-                    if width == 0 {
-                        return None;
-                    }
-                    return Some(List::Tuples { width, data });
-                }
-                Some(b'(') => self.pos += 1,
-                _ => return None,
-            }
-            let mut k = 0;
-            loop {
-                self.skip_ws().ok()?;
-                let r = self.rest();
-                if r.first() == Some(&b')') {
-                    self.pos += 1;
-                    break;
-                }
-                let (x, n) = lexer::fast_scalar(r)?;
-                data.push(x);
-                self.pos += n;
-                k += 1;
-            }
-            if count == 0 && width == 0 {
-                if k == 0 {
-                    return None;
-                }
-                width = k;
-            } else if k != width {
-                return None;
-            }
-            count += 1;
-        }
+        let (width, data, end) = super::fast::tuples(self.src, self.pos, cap, len, width)?;
+        self.pos = end;
+        Some(List::Tuples { width, data })
     }
 
     // ----- macros -------------------------------------------------------------------------
@@ -1374,6 +1301,10 @@ impl<'a> Parser<'a> {
                 };
                 Ok(())
             }
+            "eval" => Err(self.err_at(
+                start,
+                "#eval gives a value: write it after a keyword, e.g. 'x #eval{ 2*pi() };'",
+            )),
             "default" | "overwrite" | "merge" | "protect" | "warn" => {
                 let mode = match d {
                     "overwrite" => InputMode::Overwrite,
@@ -1501,10 +1432,20 @@ fn list_hint(w: &str) -> Hint {
         .unwrap_or(Hint::None)
 }
 
+/// A number of a scalar list: also `nan`, `inf`, `-inf` (which lex as words).
+fn list_number(i: &Item) -> Option<f64> {
+    match i {
+        Item::Word(w) if matches!(w.trim_start_matches(['-', '+']).to_ascii_lowercase().as_str(), "nan" | "inf" | "infinity") => {
+            w.parse().ok()
+        }
+        _ => i.as_f64(),
+    }
+}
+
 fn type_items(items: Vec<Item>, hint: Hint) -> List {
     match hint {
-        Hint::Scalar if items.iter().all(|i| i.as_f64().is_some()) => {
-            List::Scalars(items.iter().filter_map(|i| i.as_f64()).collect())
+        Hint::Scalar if items.iter().all(|i| list_number(i).is_some()) => {
+            List::Scalars(items.iter().filter_map(list_number).collect())
         }
         Hint::Label | Hint::Bool if items.iter().all(|i| matches!(i, Item::Label(_))) => {
             List::Labels(

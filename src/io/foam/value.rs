@@ -172,6 +172,9 @@ impl PartialEq for Dict {
     }
 }
 
+/// Longest uniform word list `N{word}` that [`Dict::word_list`] expands (groups, names).
+pub const MAX_UNIFORM_WORDS: usize = 1 << 16;
+
 impl Dict {
     /// An empty dictionary.
     pub fn new() -> Self {
@@ -262,6 +265,8 @@ impl Dict {
                     })
                     .collect(),
             ),
+            // a damaged file's N{word} is not expanded into N strings
+            List::Uniform { len, .. } if *len > MAX_UNIFORM_WORDS => None,
             List::Uniform { len, value } => match value.as_ref() {
                 Item::Word(w) | Item::Str(w) => Some(vec![w.clone(); *len]),
                 _ => None,

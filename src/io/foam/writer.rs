@@ -42,7 +42,8 @@ fn fmt_scalar(out: &mut Vec<u8>, x: f64) {
             // integral values: OpenFOAM style "1" rather than "1.0"
             let mut b = itoa::Buffer::new();
             if x == 0.0 && x.is_sign_negative() {
-                out.extend_from_slice(b"-0");
+                // "-0" would read back as the integer 0: keep the sign of -0.0
+                out.extend_from_slice(b"-0.0");
             } else {
                 out.extend_from_slice(b.format(x as i64).as_bytes());
             }
@@ -81,6 +82,16 @@ fn quote(out: &mut Vec<u8>, s: &str) {
         out.push(c);
     }
     out.push(b'"');
+}
+
+/// The numbers of a uniform list's tuple value `(x y z)`.
+fn uniform_tuple(v: &Item) -> Option<Vec<f64>> {
+    match v.as_list()? {
+        List::Labels(x) => Some(x.iter().map(|&a| a as f64).collect()),
+        List::Scalars(x) => Some(x.clone()),
+        List::Items(x) => x.iter().map(|i| i.as_f64()).collect(),
+        _ => None,
+    }
 }
 
 fn list_hint(w: &str) -> Hint {
@@ -246,10 +257,15 @@ impl Writer {
                 List::Scalars(_) | List::Tuples { .. } => {
                     matches!(hint, Hint::Scalar | Hint::Tuple(_))
                 }
-                List::Uniform { value, .. } => {
-                    matches!(value.as_ref(), Item::Label(_) | Item::Scalar(_))
-                        && matches!(hint, Hint::Label | Hint::Scalar)
-                }
+                List::Uniform { value, .. } => match hint {
+                    Hint::Label | Hint::Scalar | Hint::Bool => {
+                        matches!(value.as_ref(), Item::Label(_) | Item::Scalar(_))
+                    }
+                    Hint::Tuple(w) => uniform_tuple(value).is_some_and(|t| t.len() == w),
+                    _ => false,
+                },
+                // faceList, labelListList: each sub-list `m(<m labels>)` in binary
+                List::LabelLists { .. } => hint == Hint::LabelLists,
                 _ => false,
             }
     }
@@ -262,13 +278,40 @@ impl Writer {
                 List::Uniform { len, value } => {
                     fmt_label(&mut self.out, *len as i64);
                     self.out.push(b'{');
-                    let v = value.as_f64().unwrap_or(0.0);
-                    if hint == Hint::Label {
-                        self.out.extend_from_slice(&(v as i32).to_le_bytes());
-                    } else {
-                        self.out.extend_from_slice(&v.to_le_bytes());
+                    match (hint, value.as_ref()) {
+                        (Hint::Tuple(_), v) => {
+                            for x in uniform_tuple(v).unwrap_or_default() {
+                                self.out.extend_from_slice(&x.to_le_bytes());
+                            }
+                        }
+                        (Hint::Label, Item::Label(x)) => {
+                            self.out.extend_from_slice(&(*x as i32).to_le_bytes())
+                        }
+                        (Hint::Label, v) => self
+                            .out
+                            .extend_from_slice(&(v.as_f64().unwrap_or(0.0) as i32).to_le_bytes()),
+                        (Hint::Bool, v) => self.out.push((v.as_f64().unwrap_or(0.0) != 0.0) as u8),
+                        (_, v) => self
+                            .out
+                            .extend_from_slice(&v.as_f64().unwrap_or(0.0).to_le_bytes()),
                     }
                     self.out.push(b'}');
+                    return;
+                }
+                List::LabelLists { offsets, data } => {
+                    self.out.push(b'\n');
+                    fmt_label(&mut self.out, n as i64);
+                    self.out.extend_from_slice(b"\n(\n");
+                    for w in offsets.windows(2) {
+                        let s = &data[w[0]..w[1]];
+                        fmt_label(&mut self.out, s.len() as i64);
+                        self.out.push(b'(');
+                        for &x in s {
+                            self.out.extend_from_slice(&(x as i32).to_le_bytes());
+                        }
+                        self.out.extend_from_slice(b")\n");
+                    }
+                    self.out.push(b')');
                     return;
                 }
                 _ => {
@@ -346,8 +389,10 @@ impl Writer {
                     if short && k > 0 {
                         self.out.push(b' ');
                     }
-                    let h = match hint {
-                        Hint::LabelLists => Hint::Label,
+                    // as the reader types it: after `List<T>`, or a face of a face list
+                    let h = match (k.checked_sub(1).map(|j| &v[j]), hint) {
+                        (Some(Item::Word(w)), _) => list_hint(w),
+                        (_, Hint::LabelLists) => Hint::Label,
                         _ => Hint::None,
                     };
                     self.item(i, level, h);
