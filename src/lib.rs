@@ -3,12 +3,18 @@
 //!
 //! See `ARCHITECTURE.md` for the module map and the data flow of a time step.
 #![warn(missing_docs)]
+// Index loops over cells and faces are the natural form of FV code.
+#![allow(clippy::needless_range_loop)]
 
 pub mod app;
 pub mod case;
+pub mod discretisation;
 pub mod fields;
+pub mod fvc;
+pub mod fvm;
 pub mod io;
+pub mod matrix;
 pub mod mesh;
 /// Mesh generators (drum) and importers.
 pub mod meshgen;
-pub mod matrix;
+pub mod solver;

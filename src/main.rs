@@ -22,6 +22,12 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Cmd {
+    /// Run the case's application (controlDict `application`: icoFoam, pimpleFoam).
+    Run {
+        /// No log output.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Report mesh statistics and quality as OpenFOAM's checkMesh does (exit 1 if a check fails).
     CheckMesh {
         /// Machine-readable JSON output.
@@ -114,6 +120,13 @@ fn foam_args() -> Vec<String> {
 fn run(cli: Cli) -> Result<i32, AppError> {
     let case = cli.case;
     match cli.cmd {
+        Cmd::Run { quiet } => {
+            let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+            let s2 = stop.clone();
+            let _ = ctrlc::set_handler(move || s2.store(true, std::sync::atomic::Ordering::SeqCst));
+            granfoam::solver::run::run(&app::case_dir(&case)?, quiet, stop)?;
+            Ok(0)
+        }
         Cmd::CheckMesh { json } => app::mesh_cmds::check_mesh(&app::case_dir(&case)?, json),
         Cmd::ToVtk { time, latest } => {
             let sel = match (time, latest) {

@@ -25,7 +25,7 @@ pub fn convert(case: &Path, format: Format) -> Result<i32, AppError> {
         for p in entries {
             if !p.is_file()
                 || p.file_name()
-                    .map_or(true, |n| n.to_string_lossy().starts_with('.'))
+                    .is_none_or(|n| n.to_string_lossy().starts_with('.'))
             {
                 continue;
             }
@@ -38,7 +38,7 @@ pub fn convert(case: &Path, format: Format) -> Result<i32, AppError> {
                 continue;
             }
             f.header.format = format;
-            let gz = p.extension().map_or(false, |e| e == "gz");
+            let gz = p.extension().is_some_and(|e| e == "gz");
             let plain = if gz { p.with_extension("") } else { p.clone() };
             write_atomic(&plain, &file_bytes(&f.header, &f.dict, &f.body), gz)?;
             n += 1;

@@ -35,7 +35,12 @@ fn fields_in(dir: &Path, mesh: &PolyMesh) -> Result<Vec<AnyField>, AppError> {
         .flatten()
         .flatten()
         .filter(|e| e.path().is_file())
-        .map(|e| e.file_name().to_string_lossy().trim_end_matches(".gz").to_string())
+        .map(|e| {
+            e.file_name()
+                .to_string_lossy()
+                .trim_end_matches(".gz")
+                .to_string()
+        })
         .filter(|n| !n.starts_with('.'))
         .collect();
     names.sort();
@@ -59,11 +64,18 @@ fn fields_in(dir: &Path, mesh: &PolyMesh) -> Result<Vec<AnyField>, AppError> {
     Ok(out)
 }
 
-fn patch_values<T: crate::fields::FieldValue>(f: &VolField<T>, mesh: &PolyMesh, p: usize) -> Vec<T> {
+fn patch_values<T: crate::fields::FieldValue>(
+    f: &VolField<T>,
+    mesh: &PolyMesh,
+    p: usize,
+) -> Vec<T> {
     let patch = &mesh.patches[p];
     match f.boundary.get(p).and_then(|b| b.value.clone()) {
         Some(v) => v,
-        None => patch.range().map(|face| f.internal[mesh.owner[face] as usize]).collect(),
+        None => patch
+            .range()
+            .map(|face| f.internal[mesh.owner[face] as usize])
+            .collect(),
     }
 }
 
@@ -77,8 +89,9 @@ pub fn to_vtk(case: &Path, sel: &TimeSelection) -> Result<i32, AppError> {
             times = times.pop().into_iter().collect();
         }
         TimeSelection::Time(t) => {
-            let d = crate::case::time_dirs::find_time(case, t)
-                .ok_or_else(|| AppError::Other(format!("{}: no time directory {t}", case.display())))?;
+            let d = crate::case::time_dirs::find_time(case, t).ok_or_else(|| {
+                AppError::Other(format!("{}: no time directory {t}", case.display()))
+            })?;
             times = vec![d];
         }
     }
@@ -89,11 +102,18 @@ pub fn to_vtk(case: &Path, sel: &TimeSelection) -> Result<i32, AppError> {
     let vtk_dir = case.join("VTK");
     let mesh_only = times.is_empty();
     if mesh_only {
-        times.push(TimeDir { value: 0.0, name: "0".into() });
+        times.push(TimeDir {
+            value: 0.0,
+            name: "0".into(),
+        });
     }
     let mut pvd = vec![];
     for t in &times {
-        let fields = if mesh_only { vec![] } else { fields_in(&case.join(&t.name), &mesh)? };
+        let fields = if mesh_only {
+            vec![]
+        } else {
+            fields_in(&case.join(&t.name), &mesh)?
+        };
         let sub = format!("{case_name}_{}", t.name);
         let internal = vtk_dir.join(&sub).join("internal.vtu");
         let tensors: Vec<Vec<[f64; 6]>> = fields
@@ -113,7 +133,11 @@ pub fn to_vtk(case: &Path, sel: &TimeSelection) -> Result<i32, AppError> {
             })
             .collect();
         write_vtu(&internal, &mesh, &cd).map_err(|e| AppError::Other(e.to_string()))?;
-        pvd.push(PvdEntry::new(t.value, format!("{sub}/internal.vtu")).with_part(0).with_name("internal"));
+        pvd.push(
+            PvdEntry::new(t.value, format!("{sub}/internal.vtu"))
+                .with_part(0)
+                .with_name("internal"),
+        );
         for (pi, p) in mesh.patches.iter().enumerate() {
             if p.patch_type == "empty" || p.size == 0 {
                 continue;
@@ -127,7 +151,10 @@ pub fn to_vtk(case: &Path, sel: &TimeSelection) -> Result<i32, AppError> {
                     AnyField::V(x) => vv.push((x.name.as_str(), patch_values(x, &mesh, pi))),
                     AnyField::T(x) => tv.push((
                         x.name.as_str(),
-                        patch_values(x, &mesh, pi).iter().map(|t| t.0).collect::<Vec<[f64; 6]>>(),
+                        patch_values(x, &mesh, pi)
+                            .iter()
+                            .map(|t| t.0)
+                            .collect::<Vec<[f64; 6]>>(),
                     )),
                 }
             }
@@ -136,10 +163,20 @@ pub fn to_vtk(case: &Path, sel: &TimeSelection) -> Result<i32, AppError> {
             fd.extend(vv.iter().map(|(n, v)| (*n, CellData::Vector(v))));
             fd.extend(tv.iter().map(|(n, v)| (*n, CellData::SymmTensor(v))));
             let file = format!("{sub}/boundary/{}.vtu", p.name);
-            write_patch_vtu(&vtk_dir.join(&file), &mesh, pi, &fd).map_err(|e| AppError::Other(e.to_string()))?;
-            pvd.push(PvdEntry::new(t.value, file).with_part(pi as u32 + 1).with_name(&p.name));
+            write_patch_vtu(&vtk_dir.join(&file), &mesh, pi, &fd)
+                .map_err(|e| AppError::Other(e.to_string()))?;
+            pvd.push(
+                PvdEntry::new(t.value, file)
+                    .with_part(pi as u32 + 1)
+                    .with_name(&p.name),
+            );
         }
-        println!("time {}: {} fields -> {}", t.name, fields.len(), internal.display());
+        println!(
+            "time {}: {} fields -> {}",
+            t.name,
+            fields.len(),
+            internal.display()
+        );
     }
     let pvd_path = vtk_dir.join(format!("{case_name}.pvd"));
     write_pvd(&pvd_path, &pvd).map_err(|e| AppError::Other(e.to_string()))?;

@@ -1,8 +1,10 @@
 //! Fields: cell-centred values with boundary conditions, and their file I/O.
 
 pub mod bc;
+pub mod geometric;
 pub mod vol_field;
 
+pub use geometric::GeoField;
 pub use vol_field::{FieldValue, PatchField, SymmTensor, VolField};
 
 use crate::io::foam::{read_file, write_atomic, FoamError, Format};

@@ -12,6 +12,10 @@
 //! Products are evaluated per cell over that cell's faces in a fixed order ([`LduAddressing`]'s
 //! cell-to-face table), so results do not depend on the number of threads.
 
+pub mod fv_matrix;
+
+pub use fv_matrix::FvMatrix;
+
 use rayon::prelude::*;
 use std::sync::Arc;
 
@@ -57,13 +61,23 @@ impl LduAddressing {
             cell_faces[fill[u as usize]] = f as u32;
             fill[u as usize] += 1;
         }
-        LduAddressing { n_cells, lower, upper, cell_offsets: count, cell_faces }
+        LduAddressing {
+            n_cells,
+            lower,
+            upper,
+            cell_offsets: count,
+            cell_faces,
+        }
     }
 
     /// From a mesh's internal faces.
     pub fn from_mesh(mesh: &crate::mesh::PolyMesh) -> Self {
         let ni = mesh.n_internal_faces();
-        Self::new(mesh.n_cells, mesh.owner[..ni].to_vec(), mesh.neighbour.clone())
+        Self::new(
+            mesh.n_cells,
+            mesh.owner[..ni].to_vec(),
+            mesh.neighbour.clone(),
+        )
     }
 
     /// Number of internal faces (off-diagonal pairs).
@@ -118,7 +132,13 @@ impl LduMatrix {
     pub fn new(addr: Arc<LduAddressing>) -> Self {
         let n = addr.n_cells;
         let nf = addr.n_faces();
-        LduMatrix { addr, diag: vec![0.0; n], lower: vec![0.0; nf], upper: vec![0.0; nf], interfaces: vec![] }
+        LduMatrix {
+            addr,
+            diag: vec![0.0; n],
+            lower: vec![0.0; nf],
+            upper: vec![0.0; nf],
+            interfaces: vec![],
+        }
     }
 
     /// Number of equations.
@@ -197,7 +217,13 @@ impl LduMatrix {
             .map(|c| {
                 self.addr
                     .faces_of(c)
-                    .map(|(f, own)| if own { self.upper[f].abs() } else { self.lower[f].abs() })
+                    .map(|(f, own)| {
+                        if own {
+                            self.upper[f].abs()
+                        } else {
+                            self.lower[f].abs()
+                        }
+                    })
                     .sum()
             })
             .collect()

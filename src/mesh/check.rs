@@ -119,6 +119,33 @@ fn classify(mesh: &PolyMesh, g: &Geometry, c: usize, pts: &mut Vec<u32>) -> usiz
     }
 }
 
+/// Solution directions of a mesh (1 solved, −1 normal to its `empty` patches), as
+/// OpenFOAM's `polyMesh::solutionD`.
+pub fn solution_directions(mesh: &PolyMesh, g: &Geometry) -> [i32; 3] {
+    let mut empty_dir = Vec3::zeros();
+    let mut n_empty = 0;
+    for p in &mesh.patches {
+        if p.patch_type == "empty" {
+            for f in p.range() {
+                let a = g.face_areas[f];
+                let n = a / (a.norm() + ROOTVSMALL);
+                empty_dir += n.component_mul(&n);
+                n_empty += 1;
+            }
+        }
+    }
+    let mut d = [1, 1, 1];
+    if n_empty > 0 {
+        let e = empty_dir / (empty_dir.norm() + ROOTVSMALL);
+        for k in 0..3 {
+            if e[k] > 1e-6 {
+                d[k] = -1;
+            }
+        }
+    }
+    d
+}
+
 /// Build the report.
 pub fn check(mesh: &PolyMesh, g: &Geometry) -> MeshReport {
     let mut r = MeshReport {
@@ -166,28 +193,7 @@ pub fn check(mesh: &PolyMesh, g: &Geometry) -> MeshReport {
         hi = Vec3::zeros();
     }
     r.bounding_box = (lo, hi);
-    // solution directions from empty patches
-    let mut empty_dir = Vec3::zeros();
-    let mut n_empty = 0;
-    for p in &mesh.patches {
-        if p.patch_type == "empty" {
-            for f in p.range() {
-                let a = g.face_areas[f];
-                let n = a / (a.norm() + ROOTVSMALL);
-                empty_dir += n.component_mul(&n);
-                n_empty += 1;
-            }
-        }
-    }
-    r.solution_directions = [1, 1, 1];
-    if n_empty > 0 {
-        let e = empty_dir / (empty_dir.norm() + ROOTVSMALL);
-        for k in 0..3 {
-            if e[k] > 1e-6 {
-                r.solution_directions[k] = -1;
-            }
-        }
-    }
+    r.solution_directions = solution_directions(mesh, g);
     let n_dims = r.solution_directions.iter().filter(|&&d| d == 1).count();
     // boundary openness
     let mut bo = Vec3::zeros();

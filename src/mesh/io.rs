@@ -629,7 +629,12 @@ pub fn read_poly_mesh_dir(dir: &Path) -> Result<PolyMesh, MeshError> {
     // the order of a sequential read (points, faces, owner, neighbour).
     let has_neighbour = exists(&dir.join("neighbour"));
     let ((points, faces), (owner_src, neighbour_src)) = rayon::join(
-        || rayon::join(|| read_points(&dir.join("points")), || read_faces(&dir.join("faces"))),
+        || {
+            rayon::join(
+                || read_points(&dir.join("points")),
+                || read_faces(&dir.join("faces")),
+            )
+        },
         || {
             rayon::join(
                 || read_label_src(&dir.join("owner")),

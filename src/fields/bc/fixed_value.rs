@@ -23,7 +23,6 @@ impl FixedValue {
     }
 }
 
-
 impl<T: FieldValue> BoundaryCondition<T> for FixedValue {
     fn type_name(&self) -> &str {
         self.name
@@ -40,7 +39,11 @@ impl<T: FieldValue> BoundaryCondition<T> for FixedValue {
         ctx.delta_coeffs().iter().map(|&d| one.scale(-d)).collect()
     }
     fn gradient_boundary_coeffs(&self, ctx: &PatchCtx, values: &[T]) -> Vec<T> {
-        ctx.delta_coeffs().iter().zip(values).map(|(&d, v)| v.scale(d)).collect()
+        ctx.delta_coeffs()
+            .iter()
+            .zip(values)
+            .map(|(&d, v)| v.scale(d))
+            .collect()
     }
     fn fixes_value(&self) -> bool {
         true

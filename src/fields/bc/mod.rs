@@ -91,43 +91,58 @@ pub(crate) fn unit_coeffs<T: FieldValue>(n: usize) -> Vec<T> {
     vec![T::from_components(&c); n]
 }
 
+/// A selected condition and its initial face values.
+pub type Selected<T> = (Box<dyn BoundaryCondition<T>>, Vec<T>);
+
 /// Build the condition of a patch entry (its type, keywords and `value`).
 pub fn select<T: FieldValue>(
     pf: &PatchField<T>,
     ctx: &PatchCtx,
     field: &str,
     file: &str,
-) -> Result<(Box<dyn BoundaryCondition<T>>, Vec<T>), FoamError> {
+) -> Result<Selected<T>, FoamError> {
     let n = ctx.size();
     let value = pf.value.clone();
     let need_value = |v: Option<Vec<T>>| -> Result<Vec<T>, FoamError> {
         v.ok_or_else(|| {
             FoamError::content(
                 file.to_string(),
-                format!("field {field}, patch '{}': type {} needs a 'value' entry", pf.patch, pf.bc_type),
+                format!(
+                    "field {field}, patch '{}': type {} needs a 'value' entry",
+                    pf.patch, pf.bc_type
+                ),
             )
         })
     };
     Ok(match pf.bc_type.as_str() {
-        "fixedValue" => (Box::new(fixed_value::FixedValue::new("fixedValue")), need_value(value)?),
-        "movingWallVelocity" => (Box::new(fixed_value::FixedValue::new("movingWallVelocity")), need_value(value)?),
-        "noSlip" => (Box::new(fixed_value::FixedValue::new("noSlip")), vec![T::default(); n]),
-        "zeroGradient" => (Box::new(zero_gradient::ZeroGradient), value.unwrap_or_else(|| vec![T::default(); n])),
+        "fixedValue" => (
+            Box::new(fixed_value::FixedValue::new("fixedValue")),
+            need_value(value)?,
+        ),
+        "movingWallVelocity" => (
+            Box::new(fixed_value::FixedValue::new("movingWallVelocity")),
+            need_value(value)?,
+        ),
+        "noSlip" => (
+            Box::new(fixed_value::FixedValue::new("noSlip")),
+            vec![T::default(); n],
+        ),
+        "zeroGradient" => (
+            Box::new(zero_gradient::ZeroGradient),
+            value.unwrap_or_else(|| vec![T::default(); n]),
+        ),
         "calculated" | "extrapolatedCalculated" => (
             Box::new(calculated::Calculated),
             value.unwrap_or_else(|| vec![T::default(); n]),
         ),
         "empty" => (Box::new(empty::Empty), vec![]),
-        other => {
-            return Err(FoamError::content(
-                file.to_string(),
-                format!(
-                    "field {field}, patch '{}': unknown boundary condition type '{other}' (valid: {})",
-                    pf.patch,
-                    VALID_TYPES.join(", ")
-                ),
-            ))
-        }
+        other => return Err(FoamError::content(
+            file.to_string(),
+            format!(
+                "field {field}, patch '{}': unknown boundary condition type '{other}' (valid: {})",
+                pf.patch,
+                VALID_TYPES.join(", ")
+            ),
+        )),
     })
 }
-

@@ -68,7 +68,13 @@ trait Run: Sync {
 /// Parse the list whose elements start at `start` (just after its `(`), declared with `len`
 /// elements; `cap` sizes the sequential accumulator. Returns the accumulators in order and
 /// the position after the `)`.
-fn drive<R: Run>(src: &[u8], start: usize, cap: usize, len: Option<usize>, r: &R) -> Option<(Vec<R::Acc>, usize)> {
+fn drive<R: Run>(
+    src: &[u8],
+    start: usize,
+    cap: usize,
+    len: Option<usize>,
+    r: &R,
+) -> Option<(Vec<R::Acc>, usize)> {
     let remaining = src.len() - start;
     let threads = rayon::current_num_threads();
     let n = match len {
@@ -103,7 +109,9 @@ fn drive<R: Run>(src: &[u8], start: usize, cap: usize, len: Option<usize>, r: &R
     let mut starts = vec![p0];
     for i in 1..k {
         let cut = p0 + span * i / k;
-        let Some(nl) = src[cut..].iter().position(|&c| c == b'\n') else { break };
+        let Some(nl) = src[cut..].iter().position(|&c| c == b'\n') else {
+            break;
+        };
         let mut s = cut + nl + 1;
         while s < src.len() && matches!(src[s], b' ' | b'\n' | b'\t' | b'\r') {
             s += 1;
@@ -115,7 +123,11 @@ fn drive<R: Run>(src: &[u8], start: usize, cap: usize, len: Option<usize>, r: &R
     if starts.len() < 2 {
         return sequential_rest(src, p0, first, r);
     }
-    let stops: Vec<usize> = starts[1..].iter().copied().chain(std::iter::once(usize::MAX)).collect();
+    let stops: Vec<usize> = starts[1..]
+        .iter()
+        .copied()
+        .chain(std::iter::once(usize::MAX))
+        .collect();
     let results: Vec<Option<(R::Acc, End)>> = starts
         .par_iter()
         .zip(stops.par_iter())
@@ -137,7 +149,9 @@ fn drive<R: Run>(src: &[u8], start: usize, cap: usize, len: Option<usize>, r: &R
                 return Some((accs, p));
             }
             // ... or stopped exactly where chunk i + 1 begins
-            Some((a, End::Boundary(p))) if i + 1 < starts.len() && p == starts[i + 1] => accs.push(a),
+            Some((a, End::Boundary(p))) if i + 1 < starts.len() && p == starts[i + 1] => {
+                accs.push(a)
+            }
             // a cut inside an element or comment, or an element the fast loop refuses:
             // continue sequentially from the last good boundary
             _ => {
@@ -156,7 +170,12 @@ fn drive<R: Run>(src: &[u8], start: usize, cap: usize, len: Option<usize>, r: &R
     None
 }
 
-fn sequential_rest<R: Run>(src: &[u8], p0: usize, mut first: R::Acc, r: &R) -> Option<(Vec<R::Acc>, usize)> {
+fn sequential_rest<R: Run>(
+    src: &[u8],
+    p0: usize,
+    mut first: R::Acc,
+    r: &R,
+) -> Option<(Vec<R::Acc>, usize)> {
     match r.run(src, p0, usize::MAX, &mut first)? {
         End::Closed(p) => Some((vec![first], p)),
         End::Boundary(_) => None,
@@ -370,13 +389,23 @@ impl Run for Tuples {
 }
 
 /// A list of integers; the position after `)`.
-pub(crate) fn labels(src: &[u8], start: usize, cap: usize, len: Option<usize>) -> Option<(Vec<i64>, usize)> {
+pub(crate) fn labels(
+    src: &[u8],
+    start: usize,
+    cap: usize,
+    len: Option<usize>,
+) -> Option<(Vec<i64>, usize)> {
     let (parts, end) = drive(src, start, cap, len, &Labels)?;
     Some((concat(parts), end))
 }
 
 /// A list of numbers; the position after `)`.
-pub(crate) fn scalars(src: &[u8], start: usize, cap: usize, len: Option<usize>) -> Option<(Vec<f64>, usize)> {
+pub(crate) fn scalars(
+    src: &[u8],
+    start: usize,
+    cap: usize,
+    len: Option<usize>,
+) -> Option<(Vec<f64>, usize)> {
     let (parts, end) = drive(src, start, cap, len, &Scalars)?;
     Some((concat(parts), end))
 }
@@ -455,7 +484,10 @@ mod tests {
     pub(super) static SPLIT_CHUNKS: AtomicUsize = AtomicUsize::new(0);
 
     fn pool(n: usize) -> rayon::ThreadPool {
-        rayon::ThreadPoolBuilder::new().num_threads(n).build().unwrap()
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .unwrap()
     }
 
     /// Run `f` with 1 thread (sequential) and with 4 and 7; all results must agree.
@@ -507,14 +539,21 @@ mod tests {
         let st = start_of(&src);
         let before = SPLIT_CHUNKS.load(Ordering::Relaxed);
         let (off, data, end) = same(|| label_lists(&src, st, 1 << 20, Some(n))).unwrap();
-        assert!(SPLIT_CHUNKS.load(Ordering::Relaxed) >= before + 8, "the parallel split was not used");
+        assert!(
+            SPLIT_CHUNKS.load(Ordering::Relaxed) >= before + 8,
+            "the parallel split was not used"
+        );
         assert_eq!(off.len(), n + 1);
         assert_eq!(data.len(), 4 * n);
         assert_eq!(&src[end..end + 1], b"\n");
         // a wrong declared size changes only the split, not the result
         for claimed in [n / 3, 2 * n, n + 1] {
             let r = same(|| label_lists(&src, st, 1 << 20, Some(claimed)));
-            assert_eq!(r, Some((off.clone(), data.clone(), end)), "claimed {claimed}");
+            assert_eq!(
+                r,
+                Some((off.clone(), data.clone(), end)),
+                "claimed {claimed}"
+            );
         }
     }
 
@@ -523,13 +562,43 @@ mod tests {
         let n = 300_000;
         let cases: Vec<(&str, Box<dyn Fn(usize) -> Option<String> + Sync>, bool)> = vec![
             // line breaks inside elements near every cut: the split must be refused or fixed
-            ("breaks", Box::new(|i| (i % 997 == 0).then(|| "4(1\n2\n3\n4)\n".to_string())), true),
-            ("blank lines", Box::new(|i| (i % 5000 == 0).then(|| "\n\n  \t\r\n3(7 8 9)\n".to_string())), true),
-            ("line comments", Box::new(|i| (i % 3001 == 0).then(|| "// c (1 2)\n3(1 2 3)\n".to_string())), true),
-            ("block comments", Box::new(|i| (i % 40_000 == 7).then(|| "/* x\n4(1 2 3 4)\n y */ 3(1 2 3)\n".to_string())), true),
-            ("count mismatch", Box::new(|i| (i == 250_000).then(|| "4(1 2 3)\n".to_string())), false),
-            ("word", Box::new(|i| (i == 200_001).then(|| "4(1 2 x 3)\n".to_string())), false),
-            ("unterminated", Box::new(|i| (i == n - 1).then(|| "/* 4(1 2 3 4)\n".to_string())), false),
+            (
+                "breaks",
+                Box::new(|i| (i % 997 == 0).then(|| "4(1\n2\n3\n4)\n".to_string())),
+                true,
+            ),
+            (
+                "blank lines",
+                Box::new(|i| (i % 5000 == 0).then(|| "\n\n  \t\r\n3(7 8 9)\n".to_string())),
+                true,
+            ),
+            (
+                "line comments",
+                Box::new(|i| (i % 3001 == 0).then(|| "// c (1 2)\n3(1 2 3)\n".to_string())),
+                true,
+            ),
+            (
+                "block comments",
+                Box::new(|i| {
+                    (i % 40_000 == 7).then(|| "/* x\n4(1 2 3 4)\n y */ 3(1 2 3)\n".to_string())
+                }),
+                true,
+            ),
+            (
+                "count mismatch",
+                Box::new(|i| (i == 250_000).then(|| "4(1 2 3)\n".to_string())),
+                false,
+            ),
+            (
+                "word",
+                Box::new(|i| (i == 200_001).then(|| "4(1 2 x 3)\n".to_string())),
+                false,
+            ),
+            (
+                "unterminated",
+                Box::new(|i| (i == n - 1).then(|| "/* 4(1 2 3 4)\n".to_string())),
+                false,
+            ),
         ];
         for (name, odd, ok) in cases {
             let src = faces_text(n, odd, "");
@@ -554,7 +623,12 @@ mod tests {
             let x = r.next();
             lab += &format!("{}\n", x % 3_000_000);
             sca += &format!("{}\n", (x % 1_000_000_007) as f64 * 1.37e-7);
-            tup += &format!("({} {} {:e})\n", (x % 1000) as f64 / 7.0, i, (x >> 20) as f64 * 1e-9);
+            tup += &format!(
+                "({} {} {:e})\n",
+                (x % 1000) as f64 / 7.0,
+                i,
+                (x >> 20) as f64 * 1e-9
+            );
         }
         // more numbers after the list: chunks that run past its end must not matter
         let trailer = format!("{}\n", "1 2 3 4 5 6 7 8 9\n".repeat(200_000));
@@ -577,7 +651,9 @@ mod tests {
             }
         }
         // a tuple of another width deep inside the list
-        let bad = String::from_utf8(tup.clone()).unwrap().replacen("(1 ", "(1 2 ", 1);
+        let bad = String::from_utf8(tup.clone())
+            .unwrap()
+            .replacen("(1 ", "(1 2 ", 1);
         let bad = bad.into_bytes();
         // only if the replacement happened inside the list
         if bad.len() != tup.len() {

@@ -373,30 +373,28 @@ impl<'a> Parser<'a> {
             // Bare list bodies of polyMesh files: a count or a '(' at top level.
             let negative_count =
                 c == b'-' && self.rest().get(1).is_some_and(|d| d.is_ascii_digit());
-            if closing.is_none()
-                && (c == b'(' || c.is_ascii_digit() || negative_count)
-                && body.is_some()
-            {
-                let b = body.as_mut().unwrap();
-                while self.peek_byte()?.is_some() {
-                    let hint = self.body_hint;
-                    let at = self.pos;
-                    if let Some(items) = self.parse_item(scopes, hint)? {
-                        // `N (...)` whose count does not match is a wrong count here, not a
-                        // number followed by a list (that is only for values, `arc 0 5 (...)`)
-                        if let [Item::Label(n), Item::Paren(l)] = items.as_slice() {
-                            return Err(self.err_at(
-                                at,
-                                format!(
-                                    "list declares {n} elements but contains {}",
-                                    element_count(l)
-                                ),
-                            ));
+            if closing.is_none() && (c == b'(' || c.is_ascii_digit() || negative_count) {
+                if let Some(b) = body.as_mut() {
+                    while self.peek_byte()?.is_some() {
+                        let hint = self.body_hint;
+                        let at = self.pos;
+                        if let Some(items) = self.parse_item(scopes, hint)? {
+                            // `N (...)` whose count does not match is a wrong count here, not a
+                            // number followed by a list (that is only for values, `arc 0 5 (...)`)
+                            if let [Item::Label(n), Item::Paren(l)] = items.as_slice() {
+                                return Err(self.err_at(
+                                    at,
+                                    format!(
+                                        "list declares {n} elements but contains {}",
+                                        element_count(l)
+                                    ),
+                                ));
+                            }
+                            b.extend(items);
                         }
-                        b.extend(items);
                     }
+                    return Ok(());
                 }
-                return Ok(());
             }
             let tok = self
                 .next_tok()?
@@ -407,8 +405,8 @@ impl<'a> Parser<'a> {
                 Tok::Var(v) => {
                     let name = self.expand_name(scopes, v, start)?;
                     // OpenFOAM ignores an undefined variable at keyword position.
-                    let val =
-                        lookup_scoped(scopes, &self.keys, &name).unwrap_or(EntryValue::Dict(Dict::default()));
+                    let val = lookup_scoped(scopes, &self.keys, &name)
+                        .unwrap_or(EntryValue::Dict(Dict::default()));
                     match val {
                         EntryValue::Dict(d) => {
                             for e in d.entries {
@@ -724,7 +722,9 @@ impl<'a> Parser<'a> {
                 (&b[..e], b.get(e + 1..).unwrap_or(""))
             } else {
                 let e = after
-                    .find(|c: char| !(c.is_ascii_alphanumeric() || matches!(c, '_' | '.' | ':' | '/')))
+                    .find(|c: char| {
+                        !(c.is_ascii_alphanumeric() || matches!(c, '_' | '.' | ':' | '/'))
+                    })
                     .unwrap_or(after.len());
                 (&after[..e], &after[e..])
             };
@@ -733,7 +733,10 @@ impl<'a> Parser<'a> {
                 _ => None,
             };
             let v = v.ok_or_else(|| {
-                self.err_at(start, format!("#eval: '${name}' is undefined or not a single number"))
+                self.err_at(
+                    start,
+                    format!("#eval: '${name}' is undefined or not a single number"),
+                )
             })?;
             out.push_str(&format!("({v:e})"));
             rest = tail;
@@ -787,13 +790,11 @@ impl<'a> Parser<'a> {
                 _ => return Err(self.err_at(open, "bad uniform list")),
             }
         } else {
-            let v = self
-                .parse_item(scopes, Hint::None)?
+            self.parse_item(scopes, Hint::None)?
                 .and_then(|mut v| if v.len() == 1 { v.pop() } else { None })
                 .ok_or_else(|| {
                     self.err_at(open, "expected one value inside '{...}' of a uniform list")
-                })?;
-            v
+                })?
         };
         if self.peek_byte()? != Some(b'}') {
             return Err(self.err_at(open, "uniform list 'N{value}' is not closed by '}'"));
@@ -818,7 +819,7 @@ impl<'a> Parser<'a> {
     /// Read `n` binary elements at the current position and the closing delimiter.
     fn read_binary(&mut self, n: usize, hint: Hint, open: usize) -> Result<List, FoamError> {
         let eb = self.elem_bytes(hint).unwrap_or(1);
-        let nbytes = n.checked_mul(eb).unwrap_or(usize::MAX);
+        let nbytes = n.saturating_mul(eb);
         if nbytes > self.src.len() - self.pos {
             return Err(self.err_at(
                 open,
@@ -979,7 +980,9 @@ impl<'a> Parser<'a> {
                     let at = self.line_col(self.pos).0;
                     return Err(self.err_at(
                         open,
-                        format!("list opened here is not closed: found ';' on line {at} before ')'"),
+                        format!(
+                            "list opened here is not closed: found ';' on line {at} before ')'"
+                        ),
                     ));
                 }
                 Some(b'}') => {
@@ -1435,7 +1438,14 @@ fn list_hint(w: &str) -> Hint {
 /// A number of a scalar list: also `nan`, `inf`, `-inf` (which lex as words).
 fn list_number(i: &Item) -> Option<f64> {
     match i {
-        Item::Word(w) if matches!(w.trim_start_matches(['-', '+']).to_ascii_lowercase().as_str(), "nan" | "inf" | "infinity") => {
+        Item::Word(w)
+            if matches!(
+                w.trim_start_matches(['-', '+'])
+                    .to_ascii_lowercase()
+                    .as_str(),
+                "nan" | "inf" | "infinity"
+            ) =>
+        {
             w.parse().ok()
         }
         _ => i.as_f64(),
@@ -1483,7 +1493,11 @@ pub(crate) fn lookup_scoped(scopes: &[Dict], keys: &[String], name: &str) -> Opt
         // follow the chain of dictionaries still being read while the path matches it
         let mut level = 0;
         let mut k = 0;
-        while k < parts.len() && level < keys.len() && level + 1 < scopes.len() && keys[level] == parts[k] {
+        while k < parts.len()
+            && level < keys.len()
+            && level + 1 < scopes.len()
+            && keys[level] == parts[k]
+        {
             level += 1;
             k += 1;
         }

@@ -1,0 +1,409 @@
+//! The solvers' working copy of an [`LduMatrix`]: compressed rows.
+//!
+//! OpenFOAM's LDU storage keeps one `upper`/`lower` coefficient per internal face f with owner
+//! O(f) < neighbour N(f):
+//!
+//! (A x)_P = d_P x_P + Σ_{f: O(f)=P} u_f x_{N(f)} + Σ_{f: N(f)=P} l_f x_{O(f)}.
+//!
+//! Row P of the compressed-row copy holds the same terms with the column indices sorted: first
+//! the *lower part* (columns j < P, coefficients l_f), then the *upper part* (j > P,
+//! coefficients u_f). Products, Gauss-Seidel sweeps and triangular solves then stream through
+//! contiguous memory, and each row is an independent, fixed-order sum, so parallel products are
+//! exact. The pattern (columns, the map back to faces, the transposed entry of each entry) is
+//! built once per mesh and shared; the values are refilled from the LDU matrix on every solve.
+//!
+//! Coupled-interface terms ([`LduInterface`]) are not copied: [`Op`] adds them after the rows.
+
+use super::par::{self, Partials};
+use crate::matrix::{LduAddressing, LduInterface, LduMatrix};
+use std::sync::Arc;
+
+/// Bit marking an entry whose row is the face owner (coefficient `upper`).
+const OWN: u32 = 1 << 31;
+
+/// Sparsity pattern in compressed rows, with the map back to LDU faces.
+#[derive(Debug, Clone)]
+pub(crate) struct CsrPattern {
+    /// Number of rows.
+    pub n: usize,
+    /// `n + 1` row offsets.
+    pub offsets: Vec<u32>,
+    /// End of the lower part (columns < row) of each row.
+    pub lo_end: Vec<u32>,
+    /// Column of each entry.
+    pub cols: Vec<u32>,
+    /// Index of the transposed entry (row and column swapped).
+    pub mirror: Vec<u32>,
+    /// LDU face of each entry, with [`OWN`] set for upper coefficients.
+    pub src: Vec<u32>,
+}
+
+impl CsrPattern {
+    /// From owner ("lower") and neighbour ("upper") addresses of the faces.
+    pub fn new(n: usize, lower: &[u32], upper: &[u32]) -> Self {
+        let nf = lower.len();
+        let mut count = vec![0u32; n + 1];
+        for (&l, &u) in lower.iter().zip(upper) {
+            count[l as usize + 1] += 1;
+            count[u as usize + 1] += 1;
+        }
+        for i in 0..n {
+            count[i + 1] += count[i];
+        }
+        let offsets = count;
+        let mut fill: Vec<u32> = offsets[..n].to_vec();
+        let nnz = 2 * nf;
+        let mut cols = vec![0u32; nnz];
+        let mut src = vec![0u32; nnz];
+        for f in 0..nf {
+            let (l, u) = (lower[f] as usize, upper[f] as usize);
+            let k = fill[l] as usize;
+            cols[k] = u as u32;
+            src[k] = f as u32 | OWN;
+            fill[l] += 1;
+            let k = fill[u] as usize;
+            cols[k] = l as u32;
+            src[k] = f as u32;
+            fill[u] += 1;
+        }
+        let mut lo_end = vec![0u32; n];
+        let mut row: Vec<(u32, u32)> = Vec::new();
+        for r in 0..n {
+            let (a, b) = (offsets[r] as usize, offsets[r + 1] as usize);
+            row.clear();
+            row.extend(cols[a..b].iter().copied().zip(src[a..b].iter().copied()));
+            row.sort_unstable();
+            let mut le = a;
+            for (k, &(c, s)) in row.iter().enumerate() {
+                cols[a + k] = c;
+                src[a + k] = s;
+                if (c as usize) < r {
+                    le = a + k + 1;
+                }
+            }
+            lo_end[r] = le as u32;
+        }
+        // the transposed entry shares the face, with the other side
+        let mut at_face = vec![[0u32; 2]; nf];
+        for (k, &s) in src.iter().enumerate() {
+            at_face[(s & !OWN) as usize][(s & OWN != 0) as usize] = k as u32;
+        }
+        let mirror = src
+            .iter()
+            .map(|&s| at_face[(s & !OWN) as usize][(s & OWN == 0) as usize])
+            .collect();
+        CsrPattern {
+            n,
+            offsets,
+            lo_end,
+            cols,
+            mirror,
+            src,
+        }
+    }
+
+    /// From an LDU addressing.
+    pub fn from_ldu(a: &LduAddressing) -> Self {
+        Self::new(a.n_cells, &a.lower, &a.upper)
+    }
+
+    /// Number of off-diagonal entries.
+    pub fn nnz(&self) -> usize {
+        self.cols.len()
+    }
+}
+
+/// Values on a [`CsrPattern`].
+#[derive(Debug, Clone)]
+pub(crate) struct Csr {
+    /// The pattern.
+    pub pat: Arc<CsrPattern>,
+    /// Diagonal.
+    pub diag: Vec<f64>,
+    /// Off-diagonal values, per entry.
+    pub vals: Vec<f64>,
+    /// Row sums Σⱼ a_ij including interface coefficients (OpenFOAM's `sumA`).
+    pub row_sum: Vec<f64>,
+    /// True when the values are symmetric.
+    pub symmetric: bool,
+}
+
+impl Csr {
+    /// Zero values on `pat`.
+    pub fn zeros(pat: Arc<CsrPattern>) -> Self {
+        let (n, nnz) = (pat.n, pat.nnz());
+        Csr {
+            pat,
+            diag: vec![0.0; n],
+            vals: vec![0.0; nnz],
+            row_sum: vec![0.0; n],
+            symmetric: true,
+        }
+    }
+
+    /// Number of rows.
+    pub fn n(&self) -> usize {
+        self.pat.n
+    }
+
+    /// Copy the values of an LDU matrix given by its coefficient arrays.
+    pub fn fill(
+        &mut self,
+        diag: &[f64],
+        lower: &[f64],
+        upper: &[f64],
+        interfaces: &[Arc<dyn LduInterface>],
+        parts: &mut Partials,
+    ) {
+        let pat = &*self.pat;
+        par::copy(diag, &mut self.diag, parts);
+        par::map_ranges::<(), _>(pat.n, parts, |_, _| ());
+        // values, chunked by rows so that each chunk's entries are one contiguous range
+        let vals = &mut self.vals;
+        fill_vals(pat, vals, lower, upper, parts);
+        let (vals, d) = (&self.vals, &self.diag);
+        par::map_chunks1::<(), _>(&mut self.row_sum, parts, |s, rc| {
+            for (i, r) in rc.iter_mut().enumerate() {
+                let c = s + i;
+                let (a, b) = (pat.offsets[c] as usize, pat.offsets[c + 1] as usize);
+                *r = d[c] + vals[a..b].iter().sum::<f64>();
+            }
+        });
+        if !interfaces.is_empty() {
+            let ones = vec![1.0; pat.n];
+            let mut extra = vec![0.0; pat.n];
+            for i in interfaces {
+                i.add_product(&ones, &mut extra);
+            }
+            for (r, e) in self.row_sum.iter_mut().zip(&extra) {
+                *r += e;
+            }
+        }
+        self.symmetric = lower == upper;
+    }
+
+    /// Load `m` (values only; the pattern must be `m`'s).
+    pub fn fill_from(&mut self, m: &LduMatrix, parts: &mut Partials) {
+        self.fill(&m.diag, &m.lower, &m.upper, &m.interfaces, parts);
+    }
+}
+
+fn fill_vals(pat: &CsrPattern, vals: &mut [f64], lower: &[f64], upper: &[f64], parts: &mut Partials) {
+    // entries are split into fixed chunks; each entry depends on its own index only
+    par::map_chunks1::<(), _>(vals, parts, |s, vc| {
+        for (i, v) in vc.iter_mut().enumerate() {
+            let src = pat.src[s + i];
+            let f = (src & !OWN) as usize;
+            *v = if src & OWN != 0 { upper[f] } else { lower[f] };
+        }
+    });
+}
+
+/// A matrix with its coupled interfaces: the operator the Krylov methods and smoothers see.
+#[derive(Clone, Copy)]
+pub(crate) struct Op<'a> {
+    /// Rows.
+    pub a: &'a Csr,
+    /// Interface terms, added after the rows.
+    pub interfaces: &'a [Arc<dyn LduInterface>],
+}
+
+impl<'a> Op<'a> {
+    /// Without interfaces.
+    pub fn new(a: &'a Csr) -> Self {
+        Op { a, interfaces: &[] }
+    }
+
+    /// Number of rows.
+    pub fn n(&self) -> usize {
+        self.a.n()
+    }
+
+    /// y = A x; returns Σ yᵢ wᵢ when `w` is given (fused, deterministic) and there are no
+    /// interfaces, else 0.
+    fn amul_impl(&self, x: &[f64], y: &mut [f64], w: Option<&[f64]>, parts: &mut Partials) -> f64 {
+        let a = self.a;
+        let pat = &*a.pat;
+        let fused = w.is_some() && self.interfaces.is_empty();
+        let s = par::map_chunks1::<f64, _>(y, parts, |s, yc| {
+            let mut acc = 0.0;
+            for (i, yv) in yc.iter_mut().enumerate() {
+                let c = s + i;
+                let (lo, hi) = (pat.offsets[c] as usize, pat.offsets[c + 1] as usize);
+                let mut t = a.diag[c] * x[c];
+                for k in lo..hi {
+                    t += a.vals[k] * x[pat.cols[k] as usize];
+                }
+                *yv = t;
+                if fused {
+                    acc += t * w.unwrap()[c];
+                }
+            }
+            acc
+        });
+        for i in self.interfaces {
+            i.add_product(x, y);
+        }
+        if fused {
+            s
+        } else {
+            0.0
+        }
+    }
+
+    /// y = A x.
+    pub fn amul(&self, x: &[f64], y: &mut [f64], parts: &mut Partials) {
+        self.amul_impl(x, y, None, parts);
+    }
+
+    /// y = A x and Σ yᵢ wᵢ.
+    pub fn amul_dot(&self, x: &[f64], y: &mut [f64], w: &[f64], parts: &mut Partials) -> f64 {
+        if self.interfaces.is_empty() {
+            self.amul_impl(x, y, Some(w), parts)
+        } else {
+            self.amul_impl(x, y, None, parts);
+            par::dot(y, w, parts)
+        }
+    }
+
+    /// y = Aᵀ x (interfaces are taken as symmetric, as OpenFOAM's `Tmul` does).
+    pub fn tmul(&self, x: &[f64], y: &mut [f64], parts: &mut Partials) {
+        let a = self.a;
+        let pat = &*a.pat;
+        par::map_chunks1::<(), _>(y, parts, |s, yc| {
+            for (i, yv) in yc.iter_mut().enumerate() {
+                let c = s + i;
+                let (lo, hi) = (pat.offsets[c] as usize, pat.offsets[c + 1] as usize);
+                let mut t = a.diag[c] * x[c];
+                for k in lo..hi {
+                    t += a.vals[pat.mirror[k] as usize] * x[pat.cols[k] as usize];
+                }
+                *yv = t;
+            }
+        });
+        for i in self.interfaces {
+            i.add_product(x, y);
+        }
+    }
+
+    /// r = b − A x and Σ |rᵢ|.
+    pub fn residual_mag(&self, x: &[f64], b: &[f64], r: &mut [f64], parts: &mut Partials) -> f64 {
+        if self.interfaces.is_empty() {
+            let a = self.a;
+            let pat = &*a.pat;
+            par::map_chunks1::<f64, _>(r, parts, |s, rc| {
+                let mut acc = 0.0;
+                for (i, rv) in rc.iter_mut().enumerate() {
+                    let c = s + i;
+                    let (lo, hi) = (pat.offsets[c] as usize, pat.offsets[c + 1] as usize);
+                    let mut t = b[c] - a.diag[c] * x[c];
+                    for k in lo..hi {
+                        t -= a.vals[k] * x[pat.cols[k] as usize];
+                    }
+                    *rv = t;
+                    acc += t.abs();
+                }
+                acc
+            })
+        } else {
+            self.amul(x, r, parts);
+            par::map_chunks1::<f64, _>(r, parts, |s, rc| {
+                let mut acc = 0.0;
+                for (i, rv) in rc.iter_mut().enumerate() {
+                    *rv = b[s + i] - *rv;
+                    acc += rv.abs();
+                }
+                acc
+            })
+        }
+    }
+
+    /// OpenFOAM's normalisation factor (`lduMatrix::solver::normFactor`):
+    ///
+    /// n = Σᵢ ( |(A x)ᵢ − (A x̄)ᵢ| + |bᵢ − (A x̄)ᵢ| ) + 10⁻²⁰,   x̄ = average(x),
+    ///
+    /// with A x̄ evaluated as OpenFOAM does, `sumA · x̄` (row sums times the average).
+    pub fn norm_factor(&self, x: &[f64], b: &[f64], ax: &[f64], parts: &mut Partials) -> f64 {
+        let n = self.n();
+        if n == 0 {
+            return 1e-20;
+        }
+        let xref = par::sum(x, parts) / n as f64;
+        let rs = &self.a.row_sum;
+        par::map_ranges::<f64, _>(n, parts, |s, e| {
+            let mut acc = 0.0;
+            for i in s..e {
+                let pa = rs[i] * xref;
+                acc += (ax[i] - pa).abs() + (b[i] - pa).abs();
+            }
+            acc
+        }) + 1e-20
+    }
+}
+
+/// The compressed-row copy of a user's [`LduMatrix`], with its pattern cached per addressing.
+#[derive(Debug, Default)]
+pub(crate) struct Loaded {
+    addr: Option<Arc<LduAddressing>>,
+    /// The values (None before the first load).
+    pub csr: Option<Csr>,
+}
+
+impl Loaded {
+    /// Load `m`'s values; rebuilds the pattern when `m` lives on another addressing. Returns
+    /// true when the pattern is new.
+    pub fn load(&mut self, m: &LduMatrix, parts: &mut Partials) -> bool {
+        let same = match &self.addr {
+            Some(a) => {
+                Arc::ptr_eq(a, &m.addr)
+                    || (a.n_cells == m.addr.n_cells && a.lower == m.addr.lower && a.upper == m.addr.upper)
+            }
+            None => false,
+        };
+        if !same || self.csr.is_none() {
+            let pat = Arc::new(CsrPattern::from_ldu(&m.addr));
+            self.csr = Some(Csr::zeros(pat));
+            self.addr = Some(m.addr.clone());
+        }
+        self.csr.as_mut().unwrap().fill_from(m, parts);
+        !same
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::linear::test_util::{convection_diffusion, poisson_box};
+
+    #[test]
+    fn csr_products_match_ldu() {
+        for m in [poisson_box(5, 4, 3).0, convection_diffusion(6, 5, 4, 3.0).0] {
+            let mut p = Partials::default();
+            let mut l = Loaded::default();
+            l.load(&m, &mut p);
+            let a = l.csr.as_ref().unwrap();
+            let op = Op::new(a);
+            let n = m.n();
+            let x: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
+            let (mut y1, mut y2) = (vec![0.0; n], vec![0.0; n]);
+            m.amul(&x, &mut y1);
+            op.amul(&x, &mut y2, &mut p);
+            for (a, b) in y1.iter().zip(&y2) {
+                assert!((a - b).abs() < 1e-12 * (1.0 + a.abs()));
+            }
+            m.tmul(&x, &mut y1);
+            op.tmul(&x, &mut y2, &mut p);
+            for (a, b) in y1.iter().zip(&y2) {
+                assert!((a - b).abs() < 1e-12 * (1.0 + a.abs()));
+            }
+            // lower parts hold columns below the row, sorted
+            let pat = &a.pat;
+            for r in 0..n {
+                let (s, le, e) = (pat.offsets[r] as usize, pat.lo_end[r] as usize, pat.offsets[r + 1] as usize);
+                assert!(pat.cols[s..le].iter().all(|&c| (c as usize) < r));
+                assert!(pat.cols[le..e].iter().all(|&c| (c as usize) > r));
+                assert!(pat.cols[s..e].windows(2).all(|w| w[0] < w[1]));
+            }
+        }
+    }
+}

@@ -1,0 +1,203 @@
+//! The finite-volume matrix of a field of `T` (OpenFOAM's fvMatrix): an [`LduMatrix`] shared
+//! by all components, a source, and per-patch coefficients. The equation for cell P is
+//!
+//! (d_P + Σ_b ic_b) φ_P + Σ_N a_N φ_N = s_P + Σ_b bc_b
+//!
+//! with `ic` (internalCoeffs) and `bc` (boundaryCoeffs) from the boundary conditions,
+//! component-wise for vectors. `A = (d + ⟨ic⟩)/V` and `H = (s + Σ bc − Σ_N a_N φ_N +
+//! (⟨ic⟩ − ic) φ_P)/V` are the pieces of the pressure-velocity coupling (⟨·⟩ the component
+//! average).
+
+use super::{LduAddressing, LduMatrix};
+use crate::fields::{FieldValue, GeoField};
+use crate::mesh::{Geometry, PolyMesh};
+use std::sync::Arc;
+
+/// A finite-volume matrix.
+pub struct FvMatrix<T: FieldValue> {
+    /// Coefficients.
+    pub ldu: LduMatrix,
+    /// Right-hand side.
+    pub source: Vec<T>,
+    /// Per patch and face: coefficient added to the diagonal of the face's cell.
+    pub internal_coeffs: Vec<Vec<T>>,
+    /// Per patch and face: term added to the source of the face's cell.
+    pub boundary_coeffs: Vec<Vec<T>>,
+    /// Face-flux correction of a non-orthogonal laplacian (added to `flux`).
+    pub face_flux_correction: Option<Vec<f64>>,
+}
+
+impl<T: FieldValue> FvMatrix<T> {
+    /// A zero matrix.
+    pub fn new(addr: Arc<LduAddressing>, mesh: &PolyMesh) -> Self {
+        let n = addr.n_cells;
+        FvMatrix {
+            ldu: LduMatrix::new(addr),
+            source: vec![T::default(); n],
+            internal_coeffs: mesh
+                .patches
+                .iter()
+                .map(|p| vec![T::default(); p.size])
+                .collect(),
+            boundary_coeffs: mesh
+                .patches
+                .iter()
+                .map(|p| vec![T::default(); p.size])
+                .collect(),
+            face_flux_correction: None,
+        }
+    }
+
+    /// self += s·other.
+    pub fn add_scaled(&mut self, other: &FvMatrix<T>, s: f64) {
+        for (a, b) in self.ldu.diag.iter_mut().zip(&other.ldu.diag) {
+            *a += s * b;
+        }
+        for (a, b) in self.ldu.lower.iter_mut().zip(&other.ldu.lower) {
+            *a += s * b;
+        }
+        for (a, b) in self.ldu.upper.iter_mut().zip(&other.ldu.upper) {
+            *a += s * b;
+        }
+        for (a, b) in self.source.iter_mut().zip(&other.source) {
+            *a = a.add(&b.scale(s));
+        }
+        for (pa, pb) in self.internal_coeffs.iter_mut().zip(&other.internal_coeffs) {
+            for (a, b) in pa.iter_mut().zip(pb) {
+                *a = a.add(&b.scale(s));
+            }
+        }
+        for (pa, pb) in self.boundary_coeffs.iter_mut().zip(&other.boundary_coeffs) {
+            for (a, b) in pa.iter_mut().zip(pb) {
+                *a = a.add(&b.scale(s));
+            }
+        }
+        match (&mut self.face_flux_correction, &other.face_flux_correction) {
+            (Some(a), Some(b)) => a.iter_mut().zip(b).for_each(|(x, y)| *x += s * y),
+            (None, Some(b)) => self.face_flux_correction = Some(b.iter().map(|y| s * y).collect()),
+            _ => {}
+        }
+    }
+
+    /// `self == su`: source += V su (su per unit volume).
+    pub fn add_volume_source(&mut self, su: &[T], geo: &Geometry) {
+        for ((s, v), x) in self.source.iter_mut().zip(&geo.cell_volumes).zip(su) {
+            *s = s.add(&x.scale(*v));
+        }
+    }
+
+    /// Diagonal with the component average of the internal coefficients: `D`.
+    pub fn d(&self, mesh: &PolyMesh) -> Vec<f64> {
+        let mut d = self.ldu.diag.clone();
+        for (pi, p) in mesh.patches.iter().enumerate() {
+            for (k, f) in p.range().enumerate() {
+                if let Some(ic) = self.internal_coeffs[pi].get(k) {
+                    d[mesh.owner[f] as usize] += ic.cmpt_av();
+                }
+            }
+        }
+        d
+    }
+
+    /// `A = D / V`.
+    pub fn a(&self, mesh: &PolyMesh, geo: &Geometry) -> Vec<f64> {
+        self.d(mesh)
+            .iter()
+            .zip(&geo.cell_volumes)
+            .map(|(d, v)| d / v)
+            .collect()
+    }
+
+    /// `H(φ)` per unit volume.
+    pub fn h(&self, psi: &[T], mesh: &PolyMesh, geo: &Geometry) -> Vec<T> {
+        let n = self.ldu.n();
+        let mut h: Vec<T> = self.source.clone();
+        let mut xk = vec![0.0; n];
+        for k in 0..T::N {
+            for (x, p) in xk.iter_mut().zip(psi) {
+                *x = p.cmpt(k);
+            }
+            for (c, hc) in h.iter_mut().enumerate() {
+                let off = self.ldu.row_off_diag(c, &xk);
+                hc.set_cmpt(k, hc.cmpt(k) - off);
+            }
+        }
+        for (pi, p) in mesh.patches.iter().enumerate() {
+            for (j, f) in p.range().enumerate() {
+                let c = mesh.owner[f] as usize;
+                if let (Some(ic), Some(bc)) = (
+                    self.internal_coeffs[pi].get(j),
+                    self.boundary_coeffs[pi].get(j),
+                ) {
+                    let av = ic.cmpt_av();
+                    let mut v = h[c];
+                    for k in 0..T::N {
+                        v.set_cmpt(
+                            k,
+                            v.cmpt(k) + bc.cmpt(k) + (av - ic.cmpt(k)) * psi[c].cmpt(k),
+                        );
+                    }
+                    h[c] = v;
+                }
+            }
+        }
+        for (hc, v) in h.iter_mut().zip(&geo.cell_volumes) {
+            *hc = hc.scale(1.0 / v);
+        }
+        h
+    }
+
+    /// Component `k` as a scalar system: (matrix with ic_k on the diagonal, rhs with bc_k).
+    pub fn component_system(&self, k: usize, mesh: &PolyMesh) -> (LduMatrix, Vec<f64>) {
+        let mut m = self.ldu.clone();
+        let mut b: Vec<f64> = self.source.iter().map(|s| s.cmpt(k)).collect();
+        for (pi, p) in mesh.patches.iter().enumerate() {
+            for (j, f) in p.range().enumerate() {
+                let c = mesh.owner[f] as usize;
+                if let Some(ic) = self.internal_coeffs[pi].get(j) {
+                    m.diag[c] += ic.cmpt(k);
+                }
+                if let Some(bc) = self.boundary_coeffs[pi].get(j) {
+                    b[c] += bc.cmpt(k);
+                }
+            }
+        }
+        (m, b)
+    }
+
+    /// Fix the value of cell `cell` (pressure reference): s += d v, d *= 2, as OpenFOAM.
+    pub fn set_reference(&mut self, cell: usize, value: T) {
+        let d = self.ldu.diag[cell];
+        self.source[cell] = self.source[cell].add(&value.scale(d));
+        self.ldu.diag[cell] += d;
+    }
+}
+
+impl FvMatrix<f64> {
+    /// Face flux of the matrix's operator for `psi` (the flux a laplacian implies):
+    /// internal u_f φ_N − l_f φ_P, boundary ic φ_P − bc, plus the non-orthogonal correction.
+    pub fn flux(&self, psi: &GeoField<f64>, mesh: &PolyMesh) -> Vec<f64> {
+        let ni = mesh.n_internal_faces();
+        let mut phi = vec![0.0; mesh.n_faces()];
+        for f in 0..ni {
+            phi[f] = self.ldu.upper[f] * psi.internal[mesh.neighbour[f] as usize]
+                - self.ldu.lower[f] * psi.internal[mesh.owner[f] as usize];
+        }
+        for (pi, p) in mesh.patches.iter().enumerate() {
+            for (j, f) in p.range().enumerate() {
+                if let (Some(ic), Some(bc)) = (
+                    self.internal_coeffs[pi].get(j),
+                    self.boundary_coeffs[pi].get(j),
+                ) {
+                    phi[f] = ic * psi.internal[mesh.owner[f] as usize] - bc;
+                }
+            }
+        }
+        if let Some(c) = &self.face_flux_correction {
+            for (p, x) in phi.iter_mut().zip(c) {
+                *p += x;
+            }
+        }
+        phi
+    }
+}

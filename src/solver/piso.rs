@@ -1,0 +1,367 @@
+//! Incompressible laminar flow with PISO pressure-velocity coupling (the icoFoam algorithm):
+//!
+//! ∂U/∂t + ∇·(φ U) − ∇·(ν ∇U) = −∇p,   ∇·U = 0
+//!
+//! Per time step: momentum predictor `M U = −∇p` (M = ddt + div(φ,·) − laplacian(ν,·));
+//! then `nCorrectors` times: A = diag(M)/V, HbyA = H(U)/A, φ* = S·(HbyA)_f + ddtCorr,
+//! pressure `∇·((1/A)_f ∇p) = ∇·φ*` (nNonOrthogonalCorrectors + 1 times), φ = φ* − flux(p),
+//! U = HbyA − ∇p/A. The face flux φ is the primary variable (momentum interpolation, no
+//! checkerboarding). ddtCorr = c (φ⁰ − S·U⁰_f)/Δt with c = 1 − min(|φ⁰ − S·U⁰_f|/|φ⁰|, 1)
+//! (0 on patches that fix U).
+
+use super::linsolve::solve_scalar;
+use super::log::RunLog;
+use crate::case::{ControlDict, FvSchemes, FvSolution};
+use crate::discretisation::{convection_scheme, ddt_scheme, laplacian_scheme, DdtScheme};
+use crate::fields::{GeoField, VolField};
+use crate::io::foam::{read_file, FoamError};
+use crate::matrix::{FvMatrix, LduAddressing};
+use crate::mesh::{check::solution_directions, Geometry, PolyMesh, Vec3};
+use crate::{fvc, fvm};
+use std::path::Path;
+use std::sync::Arc;
+
+/// State of an incompressible run.
+pub struct PisoState {
+    /// Velocity.
+    pub u: GeoField<Vec3>,
+    /// Kinematic pressure.
+    pub p: GeoField<f64>,
+    /// Face volume flux.
+    pub phi: Vec<f64>,
+    /// Old-time flux.
+    pub phi_old: Vec<f64>,
+    /// Cumulative continuity error.
+    pub cumulative_cont_err: f64,
+}
+
+/// The constant inputs.
+pub struct PisoSetup {
+    /// Mesh.
+    pub mesh: PolyMesh,
+    /// Geometry.
+    pub geo: Geometry,
+    /// Matrix pattern.
+    pub addr: Arc<LduAddressing>,
+    /// Kinematic viscosity.
+    pub nu: f64,
+    /// Schemes.
+    pub schemes: FvSchemes,
+    /// Solution controls.
+    pub solution: FvSolution,
+    /// Corrector counts.
+    pub n_correctors: usize,
+    /// Non-orthogonal correctors.
+    pub n_non_orth: usize,
+    /// Whether to solve the momentum predictor.
+    pub momentum_predictor: bool,
+    /// Pressure reference cell and value (when no patch fixes p).
+    pub p_ref: Option<(usize, f64)>,
+    /// Solved components of U.
+    pub directions: [bool; 3],
+}
+
+fn read_nu(case: &Path) -> Result<f64, FoamError> {
+    let tp = read_file(&case.join("constant/transportProperties"))?;
+    let d = &tp.dict;
+    // `nu [0 2 -1 0 0 0 0] 0.01;` or `nu 0.01;` or `nu nu [..] 0.01;`
+    let items = d.stream("nu").ok_or_else(|| {
+        FoamError::content(
+            d.location("nu"),
+            "missing keyword 'nu' (kinematic viscosity) in transportProperties",
+        )
+    })?;
+    items
+        .iter()
+        .rev()
+        .find_map(|i| i.as_f64())
+        .ok_or_else(|| FoamError::content(d.location("nu"), "'nu' must give a number"))
+}
+
+impl PisoSetup {
+    /// Read what the algorithm needs from the case.
+    pub fn read(case: &Path, mesh: PolyMesh, algorithm: &str) -> Result<Self, FoamError> {
+        let geo = Geometry::new(&mesh);
+        let addr = Arc::new(LduAddressing::from_mesh(&mesh));
+        let schemes = FvSchemes::read(case)?;
+        let solution = FvSolution::read(case)?;
+        let alg = solution.algorithm(algorithm);
+        let nu = read_nu(case)?;
+        let dirs = solution_directions(&mesh, &geo);
+        let p_ref = Some((
+            alg.opt_label("pRefCell")?.unwrap_or(0).max(0) as usize,
+            alg.opt_scalar("pRefValue")?.unwrap_or(0.0),
+        ));
+        Ok(PisoSetup {
+            n_correctors: alg.opt_label("nCorrectors")?.unwrap_or(1).max(1) as usize,
+            n_non_orth: alg
+                .opt_label("nNonOrthogonalCorrectors")?
+                .unwrap_or(0)
+                .max(0) as usize,
+            momentum_predictor: alg.opt_switch("momentumPredictor")?.unwrap_or(true),
+            mesh,
+            geo,
+            addr,
+            nu,
+            schemes,
+            solution,
+            p_ref,
+            directions: [dirs[0] == 1, dirs[1] == 1, dirs[2] == 1],
+        })
+    }
+}
+
+impl PisoState {
+    /// Read U and p from time directory `dir`; φ from the file or from U.
+    pub fn read(dir: &Path, s: &PisoSetup) -> Result<Self, FoamError> {
+        let uf = read_file(&dir.join("U"))?;
+        let u = GeoField::from_vol(
+            VolField::<Vec3>::from_file(&uf, &s.mesh)?,
+            &s.mesh,
+            &s.geo,
+            &uf.path.display().to_string(),
+        )?;
+        let pf = read_file(&dir.join("p"))?;
+        let p = GeoField::from_vol(
+            VolField::<f64>::from_file(&pf, &s.mesh)?,
+            &s.mesh,
+            &s.geo,
+            &pf.path.display().to_string(),
+        )?;
+        let phi = fvc::flux(&s.mesh, &s.geo, &u);
+        Ok(PisoState {
+            phi_old: phi.clone(),
+            u,
+            p,
+            phi,
+            cumulative_cont_err: 0.0,
+        })
+    }
+}
+
+/// Courant number (mean, max) of the flux for time step `dt`.
+pub fn courant(mesh: &PolyMesh, geo: &Geometry, phi: &[f64], dt: f64) -> (f64, f64) {
+    let mut sum = vec![0.0; mesh.n_cells];
+    for f in 0..mesh.n_internal_faces() {
+        sum[mesh.owner[f] as usize] += phi[f].abs();
+        sum[mesh.neighbour[f] as usize] += phi[f].abs();
+    }
+    for f in mesh.n_internal_faces()..mesh.n_faces() {
+        sum[mesh.owner[f] as usize] += phi[f].abs();
+    }
+    let max = sum
+        .iter()
+        .zip(&geo.cell_volumes)
+        .map(|(s, v)| s / v)
+        .fold(0.0, f64::max)
+        * 0.5
+        * dt;
+    let mean = 0.5 * sum.iter().sum::<f64>() / geo.cell_volumes.iter().sum::<f64>() * dt;
+    (mean, max)
+}
+
+/// One PISO time step from `t - dt` to `t`.
+pub fn step(s: &PisoSetup, st: &mut PisoState, dt: f64, log: &mut RunLog) -> Result<(), FoamError> {
+    let mesh = &s.mesh;
+    let geo = &s.geo;
+    st.u.store_old();
+    st.phi_old = st.phi.clone();
+    let (co_mean, co_max) = courant(mesh, geo, &st.phi, dt);
+    log.line(&format!(
+        "Courant Number mean: {} max: {}",
+        g6(co_mean),
+        g6(co_max)
+    ));
+
+    if ddt_scheme(&s.schemes, "ddt(U)")? != DdtScheme::Euler {
+        return Err(FoamError::content(
+            s.schemes.dict.location("ddtSchemes"),
+            "the PISO solver needs ddt(U) Euler",
+        ));
+    }
+    let conv = convection_scheme(&s.schemes, "div(phi,U)")?;
+    let lap_u = laplacian_scheme(&s.schemes, "laplacian(nu,U)")?;
+    let lap_p = laplacian_scheme(&s.schemes, "laplacian((1|A(U)),p)")?;
+
+    let nu_f = vec![s.nu; mesh.n_faces()];
+    let mut ueqn: FvMatrix<Vec3> = fvm::ddt(&s.addr, mesh, geo, &st.u, dt);
+    ueqn.add_scaled(&fvm::div(&s.addr, mesh, geo, &st.phi, &st.u, conv), 1.0);
+    ueqn.add_scaled(
+        &fvm::laplacian(&s.addr, mesh, geo, &nu_f, &st.u, lap_u, None),
+        -1.0,
+    );
+
+    if s.momentum_predictor {
+        let gp = fvc::grad(mesh, geo, &st.p);
+        let mut m = FvMatrix::new(s.addr.clone(), mesh);
+        m.add_scaled(&ueqn, 1.0);
+        let minus_gp: Vec<Vec3> = gp.iter().map(|g| -g).collect();
+        m.add_volume_source(&minus_gp, geo);
+        solve_vector(s, &m, &mut st.u, "U", false, log)?;
+    }
+
+    let p_fixed = st.p.bcs.iter().any(|b| b.fixes_value());
+    for corr in 0..s.n_correctors {
+        let a = ueqn.a(mesh, geo);
+        let rau: Vec<f64> = a.iter().map(|x| 1.0 / x).collect();
+        let h = ueqn.h(&st.u.internal, mesh, geo);
+        let hbya: Vec<Vec3> = h.iter().zip(&rau).map(|(h, r)| h * *r).collect();
+        // constrainHbyA: patches that fix U keep U's values
+        let mut hb: Vec<Vec<Vec3>> = Vec::with_capacity(mesh.patches.len());
+        for (pi, p) in mesh.patches.iter().enumerate() {
+            if st.u.bcs[pi].is_empty() {
+                hb.push(vec![]);
+            } else if st.u.bcs[pi].fixes_value() {
+                hb.push(st.u.boundary[pi].clone());
+            } else {
+                hb.push(p.range().map(|f| hbya[mesh.owner[f] as usize]).collect());
+            }
+        }
+        let mut phi_hbya = fvc::flux_of(mesh, geo, &hbya, &hb);
+        // ddtCorr
+        let rau_f = fvc::interpolate(mesh, geo, &rau);
+        let u0 = st.u.old_values();
+        let phi_u0 = fvc::flux_of(mesh, geo, u0, &st.u.boundary);
+        for f in 0..mesh.n_faces() {
+            let corr_flux = st.phi_old[f] - phi_u0[f];
+            let mut coeff = 1.0 - (corr_flux.abs() / (st.phi_old[f].abs() + 1e-15)).min(1.0);
+            if f >= mesh.n_internal_faces() {
+                let pi = mesh.which_patch(f).unwrap_or(0);
+                if st.u.bcs[pi].fixes_value() || st.u.bcs[pi].is_empty() {
+                    coeff = 0.0;
+                }
+            }
+            phi_hbya[f] += rau_f[f] * coeff * corr_flux / dt;
+        }
+        for nonorth in 0..=s.n_non_orth {
+            let final_inner = corr == s.n_correctors - 1 && nonorth == s.n_non_orth;
+            let gp = fvc::grad(mesh, geo, &st.p);
+            let mut peqn = fvm::laplacian(&s.addr, mesh, geo, &rau_f, &st.p, lap_p, Some(&gp));
+            let div = fvc::div_flux(mesh, geo, &phi_hbya);
+            // laplacian == div  ->  source += V div
+            peqn.add_volume_source(&div, geo);
+            if !p_fixed {
+                if let Some((cell, v)) = s.p_ref {
+                    if cell < mesh.n_cells {
+                        peqn.set_reference(cell, v);
+                    }
+                }
+            }
+            let (m, b) = peqn.component_system(0, mesh);
+            let name = if final_inner { "pFinal" } else { "p" };
+            let controls = s
+                .solution
+                .solver(name)
+                .or_else(|_| s.solution.solver("p"))?;
+            let perf = solve_scalar(&m, &mut st.p.internal, &b, &controls, "p")?;
+            log.line(&perf.to_string());
+            st.p.correct_bcs(mesh, geo);
+            if nonorth == s.n_non_orth {
+                let pflux = peqn.flux(&st.p, mesh);
+                for f in 0..mesh.n_faces() {
+                    st.phi[f] = phi_hbya[f] - pflux[f];
+                }
+            }
+        }
+        // continuity errors
+        let cont = fvc::div_flux(mesh, geo, &st.phi);
+        let vt: f64 = geo.cell_volumes.iter().sum();
+        let local = dt
+            * cont
+                .iter()
+                .zip(&geo.cell_volumes)
+                .map(|(c, v)| c.abs() * v)
+                .sum::<f64>()
+            / vt;
+        let global = dt
+            * cont
+                .iter()
+                .zip(&geo.cell_volumes)
+                .map(|(c, v)| c * v)
+                .sum::<f64>()
+            / vt;
+        st.cumulative_cont_err += global;
+        log.line(&format!(
+            "time step continuity errors : sum local = {}, global = {}, cumulative = {}",
+            g6(local),
+            g6(global),
+            g6(st.cumulative_cont_err)
+        ));
+        let gp = fvc::grad(mesh, geo, &st.p);
+        for c in 0..mesh.n_cells {
+            st.u.internal[c] = hbya[c] - gp[c] * rau[c];
+        }
+        st.u.correct_bcs(mesh, geo);
+    }
+    Ok(())
+}
+
+fn solve_vector(
+    s: &PisoSetup,
+    m: &FvMatrix<Vec3>,
+    u: &mut GeoField<Vec3>,
+    name: &str,
+    final_iter: bool,
+    log: &mut RunLog,
+) -> Result<(), FoamError> {
+    let controls = if final_iter {
+        s.solution
+            .solver(&format!("{name}Final"))
+            .or_else(|_| s.solution.solver(name))?
+    } else {
+        s.solution.solver(name)?
+    };
+    for k in 0..3 {
+        if !s.directions[k] {
+            continue;
+        }
+        let (mk, bk) = m.component_system(k, &s.mesh);
+        let mut x: Vec<f64> = u.internal.iter().map(|v| v[k]).collect();
+        let cname = format!("{name}{}", ["x", "y", "z"][k]);
+        let perf = solve_scalar(&mk, &mut x, &bk, &controls, &cname)?;
+        log.line(&perf.to_string());
+        for (v, xi) in u.internal.iter_mut().zip(&x) {
+            v[k] = *xi;
+        }
+    }
+    u.correct_bcs(&s.mesh, &s.geo);
+    Ok(())
+}
+
+/// `%g`-like formatting with 6 significant digits (OpenFOAM's log style).
+pub fn g6(x: f64) -> String {
+    if x == 0.0 {
+        return "0".into();
+    }
+    let e = x.abs().log10().floor() as i32;
+    if !(-5..6).contains(&e) {
+        let s = format!("{:.5e}", x);
+        let (m, ex) = s.split_once('e').unwrap_or((&s, "0"));
+        let m = m.trim_end_matches('0').trim_end_matches('.');
+        let ex: i32 = ex.parse().unwrap_or(0);
+        format!("{m}e{}{:02}", if ex < 0 { '-' } else { '+' }, ex.abs())
+    } else {
+        let d = (5 - e).max(0) as usize;
+        let s = format!("{:.*}", d, x);
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    }
+}
+
+/// Write U, p and phi at `time_name`.
+pub fn write_state(
+    case: &Path,
+    time_name: &str,
+    st: &PisoState,
+    cd: &ControlDict,
+) -> Result<(), FoamError> {
+    crate::case::write_time_dir(case, time_name, |dir| {
+        crate::fields::write_vol_field(dir, &st.u.to_vol(), cd.write_format, time_name)?;
+        crate::fields::write_vol_field(dir, &st.p.to_vol(), cd.write_format, time_name)?;
+        Ok(())
+    })?;
+    Ok(())
+}
