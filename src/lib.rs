@@ -13,6 +13,7 @@ pub mod fields;
 pub mod fvc;
 pub mod fvm;
 pub mod io;
+pub mod linear;
 pub mod matrix;
 pub mod mesh;
 /// Mesh generators (drum) and importers.

@@ -157,10 +157,7 @@ impl Csr {
     ) {
         let pat = &*self.pat;
         par::copy(diag, &mut self.diag, parts);
-        par::map_ranges::<(), _>(pat.n, parts, |_, _| ());
-        // values, chunked by rows so that each chunk's entries are one contiguous range
-        let vals = &mut self.vals;
-        fill_vals(pat, vals, lower, upper, parts);
+        fill_vals(pat, &mut self.vals, lower, upper, parts);
         let (vals, d) = (&self.vals, &self.diag);
         par::map_chunks1::<(), _>(&mut self.row_sum, parts, |s, rc| {
             for (i, r) in rc.iter_mut().enumerate() {
@@ -188,7 +185,13 @@ impl Csr {
     }
 }
 
-fn fill_vals(pat: &CsrPattern, vals: &mut [f64], lower: &[f64], upper: &[f64], parts: &mut Partials) {
+fn fill_vals(
+    pat: &CsrPattern,
+    vals: &mut [f64],
+    lower: &[f64],
+    upper: &[f64],
+    parts: &mut Partials,
+) {
     // entries are split into fixed chunks; each entry depends on its own index only
     par::map_chunks1::<(), _>(vals, parts, |s, vc| {
         for (i, v) in vc.iter_mut().enumerate() {
@@ -225,6 +228,7 @@ impl<'a> Op<'a> {
         let a = self.a;
         let pat = &*a.pat;
         let fused = w.is_some() && self.interfaces.is_empty();
+        let w = w.unwrap_or(&[]);
         let s = par::map_chunks1::<f64, _>(y, parts, |s, yc| {
             let mut acc = 0.0;
             for (i, yv) in yc.iter_mut().enumerate() {
@@ -236,7 +240,7 @@ impl<'a> Op<'a> {
                 }
                 *yv = t;
                 if fused {
-                    acc += t * w.unwrap()[c];
+                    acc += t * w[c];
                 }
             }
             acc
@@ -356,7 +360,9 @@ impl Loaded {
         let same = match &self.addr {
             Some(a) => {
                 Arc::ptr_eq(a, &m.addr)
-                    || (a.n_cells == m.addr.n_cells && a.lower == m.addr.lower && a.upper == m.addr.upper)
+                    || (a.n_cells == m.addr.n_cells
+                        && a.lower == m.addr.lower
+                        && a.upper == m.addr.upper)
             }
             None => false,
         };
@@ -399,7 +405,11 @@ mod tests {
             // lower parts hold columns below the row, sorted
             let pat = &a.pat;
             for r in 0..n {
-                let (s, le, e) = (pat.offsets[r] as usize, pat.lo_end[r] as usize, pat.offsets[r + 1] as usize);
+                let (s, le, e) = (
+                    pat.offsets[r] as usize,
+                    pat.lo_end[r] as usize,
+                    pat.offsets[r + 1] as usize,
+                );
                 assert!(pat.cols[s..le].iter().all(|&c| (c as usize) < r));
                 assert!(pat.cols[le..e].iter().all(|&c| (c as usize) > r));
                 assert!(pat.cols[s..e].windows(2).all(|w| w[0] < w[1]));

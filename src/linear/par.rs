@@ -178,15 +178,22 @@ pub(crate) fn sum(x: &[f64], p: &mut Partials) -> f64 {
 }
 
 /// Σ |xᵢ|.
+#[allow(dead_code)]
 pub(crate) fn sum_mag(x: &[f64], p: &mut Partials) -> f64 {
-    map_ranges(x.len(), p, |a, b| x[a..b].iter().map(|v| v.abs()).sum::<f64>())
+    map_ranges(x.len(), p, |a, b| {
+        x[a..b].iter().map(|v| v.abs()).sum::<f64>()
+    })
 }
 
 /// Σ xᵢ yᵢ.
 pub(crate) fn dot(x: &[f64], y: &[f64], p: &mut Partials) -> f64 {
     debug_assert_eq!(x.len(), y.len());
     map_ranges(x.len(), p, |a, b| {
-        x[a..b].iter().zip(&y[a..b]).map(|(u, v)| u * v).sum::<f64>()
+        x[a..b]
+            .iter()
+            .zip(&y[a..b])
+            .map(|(u, v)| u * v)
+            .sum::<f64>()
     })
 }
 
@@ -206,7 +213,9 @@ mod tests {
 
     #[test]
     fn sums_do_not_depend_on_threads() {
-        let x: Vec<f64> = (0..100_000).map(|i| ((i * 7919) % 1000) as f64 * 1e-3 + 1e-9).collect();
+        let x: Vec<f64> = (0..100_000)
+            .map(|i| ((i * 7919) % 1000) as f64 * 1e-3 + 1e-9)
+            .collect();
         let run = |t: usize| {
             rayon::ThreadPoolBuilder::new()
                 .num_threads(t)
@@ -225,7 +234,10 @@ mod tests {
         // the sequential path (short vectors) uses the same chunking
         let short = &x[..PAR_MIN - 1];
         let mut p = Partials::default();
-        let s: f64 = short.chunks(CHUNK).map(|c| c.iter().sum::<f64>()).fold(0.0, |a, b| a + b);
+        let s: f64 = short
+            .chunks(CHUNK)
+            .map(|c| c.iter().sum::<f64>())
+            .fold(0.0, |a, b| a + b);
         assert_eq!(sum(short, &mut p).to_bits(), s.to_bits());
     }
 }

@@ -294,6 +294,14 @@ fn labels_u32(v: &[i64]) -> Option<Vec<Label>> {
     }
 }
 
+/// The first `i < n` with `bad(i)`, searched in parallel blocks.
+fn first_index(n: usize, bad: impl Fn(usize) -> bool + Sync) -> Option<usize> {
+    const BLOCK: usize = 1 << 15;
+    (0..n.div_ceil(BLOCK))
+        .into_par_iter()
+        .find_map_first(|b| (b * BLOCK..((b + 1) * BLOCK).min(n)).find(|&i| bad(i)))
+}
+
 /// A label-list file (owner, neighbour) read and parsed, with its labels already converted
 /// when its first list is a plain list of valid labels (what `to_labels` would return); the
 /// parsed list is then dropped, and the caller converts (and reports) any other case.
@@ -388,6 +396,18 @@ fn read_faces(path: &Path) -> Result<(Vec<usize>, Vec<Label>, Src), MeshError> {
         // the parsed lists are converted; only the bytes are kept (for messages)
         src.file.body = Vec::new();
         return Ok((off, pts, src));
+    }
+    // the common case, a faceList of valid labels: its offsets are moved out, not copied
+    let first = src.file.body.iter_mut().find_map(|i| match i {
+        Item::List(l) | Item::Paren(l) => Some(l),
+        _ => None,
+    });
+    if let Some(List::LabelLists { offsets, data }) = first {
+        if let Some(data) = labels_u32(data) {
+            let offsets = std::mem::take(offsets);
+            src.file.body = Vec::new();
+            return Ok((offsets, data, src));
+        }
     }
     let l = src.one_list("faces")?;
     let mut offsets = vec![0usize];
@@ -647,14 +667,11 @@ pub fn read_poly_mesh_dir(dir: &Path) -> Result<PolyMesh, MeshError> {
     let n_faces = face_offsets.len() - 1;
     let np = points.len();
     // the first bad face, found in parallel; the loop below reports it
-    let first_bad = (0..n_faces)
-        .into_par_iter()
-        .with_min_len(1 << 14)
-        .position_first(|f| {
-            let s = &face_points[face_offsets[f]..face_offsets[f + 1]];
-            s.len() < 3 || s.iter().any(|&p| p as usize >= np)
-        })
-        .unwrap_or(n_faces);
+    let first_bad = first_index(n_faces, |f| {
+        let s = &face_points[face_offsets[f]..face_offsets[f + 1]];
+        s.len() < 3 || s.iter().any(|&p| p as usize >= np)
+    })
+    .unwrap_or(n_faces);
     for f in first_bad..n_faces {
         let s = &face_points[face_offsets[f]..face_offsets[f + 1]];
         if s.len() < 3 {
@@ -704,12 +721,7 @@ pub fn read_poly_mesh_dir(dir: &Path) -> Result<PolyMesh, MeshError> {
                 nb.len()
             )));
         }
-        let first_bad = owner
-            .par_iter()
-            .zip(&nb)
-            .with_min_len(1 << 14)
-            .position_first(|(&o, &n)| n <= o)
-            .unwrap_or(nb.len());
+        let first_bad = first_index(nb.len(), |f| nb[f] <= owner[f]).unwrap_or(nb.len());
         for (f, (&o, &n)) in owner.iter().zip(&nb).enumerate().skip(first_bad) {
             if n <= o {
                 return Err(nsrc.invalid(

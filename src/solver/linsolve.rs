@@ -1,28 +1,19 @@
 //! Solve one scalar system with the solver fvSolution names for the field.
-//! (Temporary: waits for crate::linear.)
 
 use crate::case::SolverControls;
 use crate::io::foam::FoamError;
+use crate::linear::{self, SolverPerformance};
 use crate::matrix::LduMatrix;
 
-/// Placeholder until the linear solvers land.
-pub struct SolverPerformance;
-impl std::fmt::Display for SolverPerformance {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "")
-    }
-}
-
-/// Not yet available.
+/// Select and run the linear solver; a selection error names fvSolution's entry.
 pub fn solve_scalar(
-    _: &LduMatrix,
-    _: &mut [f64],
-    _: &[f64],
-    c: &SolverControls,
-    _: &str,
+    m: &LduMatrix,
+    x: &mut [f64],
+    b: &[f64],
+    controls: &SolverControls,
+    field: &str,
 ) -> Result<SolverPerformance, FoamError> {
-    Err(FoamError::content(
-        c.dict.location("solver"),
-        "linear solvers not built yet",
-    ))
+    let mut s = linear::select(controls, field, m)
+        .map_err(|e| FoamError::content(controls.dict.location("solver"), e.to_string()))?;
+    Ok(s.solve(m, x, b))
 }

@@ -136,13 +136,15 @@ pub fn select<T: FieldValue>(
             value.unwrap_or_else(|| vec![T::default(); n]),
         ),
         "empty" => (Box::new(empty::Empty), vec![]),
-        other => return Err(FoamError::content(
-            file.to_string(),
-            format!(
+        other => {
+            return Err(FoamError::content(
+                file.to_string(),
+                format!(
                 "field {field}, patch '{}': unknown boundary condition type '{other}' (valid: {})",
                 pf.patch,
                 VALID_TYPES.join(", ")
             ),
-        )),
+            ))
+        }
     })
 }

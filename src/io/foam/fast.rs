@@ -8,8 +8,13 @@
 //! past the start of the next chunk; the split is accepted only when every chunk stops
 //! exactly where the next one starts, so by induction from the list's start every chunk
 //! began at an element boundary of the sequential parse and the joined result is the
-//! sequential result, bit for bit, whatever the number of threads. Any mismatch (a line
-//! break inside an element or a comment) falls back to the sequential loop.
+//! sequential result, bit for bit, whatever the number of threads. A chunk that does not
+//! (a line break inside an element or a comment) is parsed again sequentially from where
+//! the previous chunk ended.
+//!
+//! The chunks write into regions of one buffer, sized from the prefix's density with some
+//! slack (a chunk that would overflow its region is parsed again sequentially); the regions
+//! are then moved together in place, so a list costs its own size in memory, not twice that.
 
 use super::lexer;
 use rayon::prelude::*;
@@ -54,61 +59,213 @@ const PREFIX_BYTES: usize = 256 << 10;
 /// Smallest chunk.
 const MIN_CHUNK_BYTES: usize = 1 << 20;
 
-/// One element parser: from `p`, parse elements into the accumulator until the list closes or
-/// the next element starts at or past `stop`.
-trait Run: Sync {
-    type Acc: Send;
-    /// A fresh accumulator sized for about `elems` elements.
-    fn acc(&self, elems: usize) -> Self::Acc;
-    /// Elements in an accumulator.
-    fn count(&self, a: &Self::Acc) -> usize;
-    fn run(&self, src: &[u8], p: usize, stop: usize, a: &mut Self::Acc) -> Option<End>;
+/// Where parsed values go: a growing vector, or a fixed region of a shared buffer.
+trait Sink<T> {
+    /// Append; `None` when a region is full.
+    fn put(&mut self, x: T) -> Option<()>;
+    fn count(&self) -> usize;
+}
+
+impl<T> Sink<T> for Vec<T> {
+    #[inline(always)]
+    fn put(&mut self, x: T) -> Option<()> {
+        self.push(x);
+        Some(())
+    }
+    #[inline(always)]
+    fn count(&self) -> usize {
+        self.len()
+    }
+}
+
+/// A fixed region of a buffer, filled from its start.
+struct Region<'a, T> {
+    buf: &'a mut [T],
+    n: usize,
+}
+
+impl<T> Sink<T> for Region<'_, T> {
+    #[inline(always)]
+    fn put(&mut self, x: T) -> Option<()> {
+        *self.buf.get_mut(self.n)? = x;
+        self.n += 1;
+        Some(())
+    }
+    #[inline(always)]
+    fn count(&self) -> usize {
+        self.n
+    }
+}
+
+/// For the kinds without sub-list offsets.
+struct NoSink;
+impl Sink<usize> for NoSink {
+    #[inline(always)]
+    fn put(&mut self, _: usize) -> Option<()> {
+        Some(())
+    }
+    fn count(&self) -> usize {
+        0
+    }
+}
+
+/// One kind of list: its element loop and its per-chunk state.
+trait Kind: Sync {
+    /// Data element.
+    type D: Copy + Default + Send + Sync;
+    /// Whether the kind records sub-list ends (label lists).
+    const OFFSETS: bool;
+    /// Per-chunk state besides the outputs (tuple width and count).
+    type St: Copy + Send + Sync;
+    fn init(&self) -> Self::St;
+    /// Top-level elements parsed so far.
+    fn elements(&self, st: &Self::St, offsets: usize, data: usize) -> usize;
+    /// From `p`, parse elements until the list closes or the next element starts at or past
+    /// `stop`. Offsets are ends of sub-lists relative to this run's first datum.
+    fn run<O: Sink<usize>, S: Sink<Self::D>>(
+        &self,
+        src: &[u8],
+        p: usize,
+        stop: usize,
+        st: &mut Self::St,
+        offsets: &mut O,
+        data: &mut S,
+    ) -> Option<End>;
+}
+
+/// A parsed list: offsets (label lists: `n + 1`, from 0), data, the state of every part
+/// (in order) and the position after the `)`.
+struct Parsed<K: Kind> {
+    offsets: Vec<usize>,
+    data: Vec<K::D>,
+    states: Vec<K::St>,
+    end: usize,
+}
+
+/// Sequential run from `p` to the end of the list, appending to the vectors.
+fn run_to_end<K: Kind>(
+    k: &K,
+    src: &[u8],
+    p: usize,
+    st: &mut K::St,
+    offsets: &mut Vec<usize>,
+    data: &mut Vec<K::D>,
+) -> Option<usize> {
+    // offsets of this run are relative to its first datum
+    let base = data.len();
+    let first_off = offsets.len();
+    let r = if K::OFFSETS {
+        k.run(src, p, usize::MAX, st, offsets, data)?
+    } else {
+        k.run(src, p, usize::MAX, st, &mut NoSink, data)?
+    };
+    if base > 0 {
+        for o in &mut offsets[first_off..] {
+            *o += base;
+        }
+    }
+    match r {
+        End::Closed(e) => Some(e),
+        End::Boundary(_) => None,
+    }
 }
 
 /// Parse the list whose elements start at `start` (just after its `(`), declared with `len`
-/// elements; `cap` sizes the sequential accumulator. Returns the accumulators in order and
-/// the position after the `)`.
-fn drive<R: Run>(
+/// elements; `cap` sizes the sequential vectors (elements), `per_elem` data per element.
+fn drive<K: Kind>(
+    k: &K,
     src: &[u8],
     start: usize,
     cap: usize,
+    per_elem: usize,
     len: Option<usize>,
-    r: &R,
-) -> Option<(Vec<R::Acc>, usize)> {
+) -> Option<Parsed<K>> {
     let remaining = src.len() - start;
     let threads = rayon::current_num_threads();
+    let mut offsets: Vec<usize> = Vec::new();
+    if K::OFFSETS {
+        offsets.reserve(cap + 1);
+        offsets.push(0);
+    }
     let n = match len {
         Some(n) if threads > 1 && remaining >= PAR_MIN_BYTES && n >= 1024 => n,
         _ => {
-            let mut a = r.acc(cap);
-            return match r.run(src, start, usize::MAX, &mut a)? {
-                End::Closed(p) => Some((vec![a], p)),
-                End::Boundary(_) => None,
-            };
+            let mut data = Vec::with_capacity(cap * per_elem);
+            let mut st = k.init();
+            let end = run_to_end(k, src, start, &mut st, &mut offsets, &mut data)?;
+            return Some(Parsed {
+                offsets,
+                data,
+                states: vec![st],
+                end,
+            });
         }
     };
     // sequential prefix
-    let mut first = r.acc(cap.min(PREFIX_BYTES / 2));
-    let p0 = match r.run(src, start, start + PREFIX_BYTES, &mut first)? {
-        End::Closed(p) => return Some((vec![first], p)),
+    let mut data: Vec<K::D> = Vec::with_capacity(PREFIX_BYTES / 2);
+    let mut st0 = k.init();
+    let r = if K::OFFSETS {
+        k.run(
+            src,
+            start,
+            start + PREFIX_BYTES,
+            &mut st0,
+            &mut offsets,
+            &mut data,
+        )?
+    } else {
+        k.run(
+            src,
+            start,
+            start + PREFIX_BYTES,
+            &mut st0,
+            &mut NoSink,
+            &mut data,
+        )?
+    };
+    let p0 = match r {
+        End::Closed(e) => {
+            return Some(Parsed {
+                offsets,
+                data,
+                states: vec![st0],
+                end: e,
+            })
+        }
         End::Boundary(p) => p,
     };
-    let c0 = r.count(&first);
-    if c0 == 0 || c0 >= n {
-        return sequential_rest(src, p0, first, r);
+    let c0 = k.elements(&st0, offsets.len().saturating_sub(1), data.len());
+    let sequential = |mut st0, mut offsets, mut data| {
+        let end = run_to_end(k, src, p0, &mut st0, &mut offsets, &mut data)?;
+        Some(Parsed {
+            offsets,
+            data,
+            states: vec![st0],
+            end,
+        })
+    };
+    if c0 == 0 || c0 >= n || data.is_empty() {
+        return sequential(st0, offsets, data);
     }
-    // estimated end of the list from the prefix's density
-    let per = (p0 - start) as f64 / c0 as f64;
-    let est_end = ((p0 as f64 + (n - c0) as f64 * per) as usize).clamp(p0, src.len());
+    // estimated end of the list from the prefix's density; the file's last ')' when that is
+    // near (a polyMesh file ends with its list; the density may drift, e.g. labels that
+    // grow longer along owner)
+    let prefix = (p0 - start) as f64;
+    let by_density =
+        ((p0 as f64 + (n - c0) as f64 * prefix / c0 as f64) as usize).clamp(p0, src.len());
+    let last_paren = src.iter().rposition(|&c| c == b')').unwrap_or(0);
+    let (a, b) = (by_density - p0, last_paren.saturating_sub(p0));
+    let est_end = if b >= a / 2 && b <= a.saturating_mul(2) {
+        last_paren
+    } else {
+        by_density
+    };
     let span = est_end - p0;
-    let k = (threads * 4).min(64).min(span / MIN_CHUNK_BYTES).max(1);
-    if k < 2 {
-        return sequential_rest(src, p0, first, r);
-    }
+    let nk = (threads * 4).min(64).min(span / MIN_CHUNK_BYTES).max(1);
     // chunk starts: the first non-blank byte of the line after each cut
     let mut starts = vec![p0];
-    for i in 1..k {
-        let cut = p0 + span * i / k;
+    for i in 1..nk {
+        let cut = p0 + span * i / nk;
         let Some(nl) = src[cut..].iter().position(|&c| c == b'\n') else {
             break;
         };
@@ -121,102 +278,163 @@ fn drive<R: Run>(
         }
     }
     if starts.len() < 2 {
-        return sequential_rest(src, p0, first, r);
+        return sequential(st0, offsets, data);
     }
-    let stops: Vec<usize> = starts[1..]
-        .iter()
-        .copied()
-        .chain(std::iter::once(usize::MAX))
-        .collect();
-    let results: Vec<Option<(R::Acc, End)>> = starts
-        .par_iter()
-        .zip(stops.par_iter())
-        .map(|(&s, &e)| {
-            let bytes = e.min(src.len()) - s;
-            let mut a = r.acc(((bytes as f64 / per) * 1.02) as usize + 16);
-            let end = r.run(src, s, e, &mut a)?;
-            Some((a, end))
+    let nc = starts.len();
+    let stops: Vec<usize> = starts[1..].to_vec();
+    // region sizes from the prefix's densities, with 10% slack (a chunk that overflows its
+    // region is parsed again sequentially)
+    let d_rate = data.len() as f64 / prefix;
+    let o_rate = offsets.len() as f64 / prefix;
+    let region = |bytes: usize, rate: f64| (bytes as f64 * rate * 1.1) as usize + 64;
+    // the last chunk may run to the end of the file
+    let bytes = |i: usize| {
+        if i + 1 < nc {
+            stops[i] - starts[i]
+        } else {
+            src.len() - starts[i]
+        }
+    };
+    let d_caps: Vec<usize> = (0..nc).map(|i| region(bytes(i), d_rate)).collect();
+    let o_caps: Vec<usize> = (0..nc)
+        .map(|i| {
+            if K::OFFSETS {
+                region(bytes(i), o_rate)
+            } else {
+                0
+            }
         })
         .collect();
-    let mut accs = vec![first];
-    for (i, res) in results.into_iter().enumerate() {
-        match res {
-            // chunk i began at an element boundary (induction); it either closed the list ...
-            Some((a, End::Closed(p))) => {
-                accs.push(a);
-                #[cfg(test)]
-                tests::SPLIT_CHUNKS.fetch_add(accs.len(), std::sync::atomic::Ordering::Relaxed);
-                return Some((accs, p));
-            }
-            // ... or stopped exactly where chunk i + 1 begins
-            Some((a, End::Boundary(p))) if i + 1 < starts.len() && p == starts[i + 1] => {
-                accs.push(a)
-            }
-            // a cut inside an element or comment, or an element the fast loop refuses:
-            // continue sequentially from the last good boundary
-            _ => {
-                let at = starts[i];
-                let mut a = r.acc(16);
-                return match r.run(src, at, usize::MAX, &mut a)? {
-                    End::Closed(p) => {
-                        accs.push(a);
-                        Some((accs, p))
-                    }
-                    End::Boundary(_) => None,
+    // one buffer for the data: the prefix, then the regions (zeroed by the allocator, so the
+    // pages of the slack are never touched)
+    let d0 = data.len();
+    let mut dbuf: Vec<K::D> = vec![K::D::default(); d0 + d_caps.iter().sum::<usize>()];
+    dbuf[..d0].copy_from_slice(&data);
+    drop(data);
+    let o0 = offsets.len();
+    let mut obuf: Vec<usize> = vec![0; o0 + o_caps.iter().sum::<usize>()];
+    obuf[..o0].copy_from_slice(&offsets);
+    drop(offsets);
+    // parse the chunks into their regions
+    type ChunkOut<St> = Option<(usize, usize, St, End)>;
+    let results: Vec<ChunkOut<K::St>> = {
+        let mut dregions = Vec::with_capacity(nc);
+        let mut rest: &mut [K::D] = &mut dbuf[d0..];
+        for &c in &d_caps {
+            let (a, b) = rest.split_at_mut(c);
+            dregions.push(a);
+            rest = b;
+        }
+        let mut oregions = Vec::with_capacity(nc);
+        let mut rest: &mut [usize] = &mut obuf[o0..];
+        for &c in &o_caps {
+            let (a, b) = rest.split_at_mut(c);
+            oregions.push(a);
+            rest = b;
+        }
+        dregions
+            .into_par_iter()
+            .zip(oregions.into_par_iter())
+            .enumerate()
+            .map(|(i, (dr, or))| {
+                let stop = if i + 1 < nc {
+                    starts[i + 1]
+                } else {
+                    usize::MAX
                 };
+                let mut st = k.init();
+                let mut d = Region { buf: dr, n: 0 };
+                let end = if K::OFFSETS {
+                    let mut o = Region { buf: or, n: 0 };
+                    let e = k.run(src, starts[i], stop, &mut st, &mut o, &mut d)?;
+                    return Some((o.n, d.n, st, e));
+                } else {
+                    k.run(src, starts[i], stop, &mut st, &mut NoSink, &mut d)?
+                };
+                Some((0, d.n, st, end))
+            })
+            .collect()
+    };
+    // accept the chunks in order; compact them in place
+    let mut states = vec![st0];
+    let (mut dlen, mut olen) = (d0, o0);
+    let (mut dsrc, mut osrc) = (d0, o0);
+    for (i, res) in results.into_iter().enumerate() {
+        let accepted = match res {
+            Some((on, dn, st, End::Closed(e))) => Some((on, dn, st, Some(e))),
+            Some((on, dn, st, End::Boundary(p))) if i + 1 < nc && p == starts[i + 1] => {
+                Some((on, dn, st, None))
+            }
+            _ => None,
+        };
+        match accepted {
+            Some((on, dn, st, closed)) => {
+                dbuf.copy_within(dsrc..dsrc + dn, dlen);
+                obuf.copy_within(osrc..osrc + on, olen);
+                for o in &mut obuf[olen..olen + on] {
+                    *o += dlen;
+                }
+                dlen += dn;
+                olen += on;
+                states.push(st);
+                if let Some(end) = closed {
+                    dbuf.truncate(dlen);
+                    dbuf.shrink_to_fit();
+                    obuf.truncate(olen);
+                    obuf.shrink_to_fit();
+                    #[cfg(test)]
+                    tests::SPLIT_CHUNKS.fetch_add(i + 2, std::sync::atomic::Ordering::Relaxed);
+                    return Some(Parsed {
+                        offsets: obuf,
+                        data: dbuf,
+                        states,
+                        end,
+                    });
+                }
+            }
+            // a cut inside an element or a comment, an element the fast loop refuses or a
+            // full region: go on sequentially from the last good boundary
+            None => {
+                dbuf.truncate(dlen);
+                obuf.truncate(olen);
+                let mut st = k.init();
+                let end = run_to_end(k, src, starts[i], &mut st, &mut obuf, &mut dbuf)?;
+                states.push(st);
+                dbuf.shrink_to_fit();
+                obuf.shrink_to_fit();
+                return Some(Parsed {
+                    offsets: obuf,
+                    data: dbuf,
+                    states,
+                    end,
+                });
             }
         }
+        dsrc += d_caps[i];
+        osrc += o_caps[i];
     }
     None
 }
 
-fn sequential_rest<R: Run>(
-    src: &[u8],
-    p0: usize,
-    mut first: R::Acc,
-    r: &R,
-) -> Option<(Vec<R::Acc>, usize)> {
-    match r.run(src, p0, usize::MAX, &mut first)? {
-        End::Closed(p) => Some((vec![first], p)),
-        End::Boundary(_) => None,
-    }
-}
-
-/// Join the chunks' vectors; the copies run in parallel (each chunk into its own slice of
-/// the result), and each chunk is freed as soon as it is copied.
-fn concat<T: Copy + Send + Sync + Default>(mut parts: Vec<Vec<T>>) -> Vec<T> {
-    if parts.len() == 1 {
-        return parts.pop().unwrap();
-    }
-    let total: usize = parts.iter().map(|v| v.len()).sum();
-    // zeros come from the allocator untouched (calloc), so the pages are first touched by
-    // the parallel copies below
-    let mut out = vec![T::default(); total];
-    let mut slices = Vec::with_capacity(parts.len());
-    let mut rest: &mut [T] = &mut out;
-    for v in &parts {
-        let (a, b) = rest.split_at_mut(v.len());
-        slices.push(a);
-        rest = b;
-    }
-    slices
-        .into_par_iter()
-        .zip(parts.into_par_iter())
-        .for_each(|(dst, src)| dst.copy_from_slice(&src));
-    out
-}
-
 struct Labels;
-impl Run for Labels {
-    type Acc = Vec<i64>;
-    fn acc(&self, elems: usize) -> Vec<i64> {
-        Vec::with_capacity(elems)
-    }
-    fn count(&self, a: &Vec<i64>) -> usize {
-        a.len()
+impl Kind for Labels {
+    type D = i64;
+    const OFFSETS: bool = false;
+    type St = ();
+    fn init(&self) {}
+    fn elements(&self, _: &(), _: usize, data: usize) -> usize {
+        data
     }
     #[inline]
-    fn run(&self, src: &[u8], mut p: usize, stop: usize, v: &mut Vec<i64>) -> Option<End> {
+    fn run<O: Sink<usize>, S: Sink<i64>>(
+        &self,
+        src: &[u8],
+        mut p: usize,
+        stop: usize,
+        _: &mut (),
+        _: &mut O,
+        v: &mut S,
+    ) -> Option<End> {
         loop {
             p = skip_blank(src, p)?;
             if p >= stop {
@@ -230,23 +448,31 @@ impl Run for Labels {
             if r.get(n) == Some(&b'(') {
                 return None;
             }
-            v.push(x);
+            v.put(x)?;
             p += n;
         }
     }
 }
 
 struct Scalars;
-impl Run for Scalars {
-    type Acc = Vec<f64>;
-    fn acc(&self, elems: usize) -> Vec<f64> {
-        Vec::with_capacity(elems)
-    }
-    fn count(&self, a: &Vec<f64>) -> usize {
-        a.len()
+impl Kind for Scalars {
+    type D = f64;
+    const OFFSETS: bool = false;
+    type St = ();
+    fn init(&self) {}
+    fn elements(&self, _: &(), _: usize, data: usize) -> usize {
+        data
     }
     #[inline]
-    fn run(&self, src: &[u8], mut p: usize, stop: usize, v: &mut Vec<f64>) -> Option<End> {
+    fn run<O: Sink<usize>, S: Sink<f64>>(
+        &self,
+        src: &[u8],
+        mut p: usize,
+        stop: usize,
+        _: &mut (),
+        _: &mut O,
+        v: &mut S,
+    ) -> Option<End> {
         loop {
             p = skip_blank(src, p)?;
             if p >= stop {
@@ -260,35 +486,31 @@ impl Run for Scalars {
             if r.get(n) == Some(&b'(') {
                 return None;
             }
-            v.push(x);
+            v.put(x)?;
             p += n;
         }
     }
 }
 
-/// Accumulator of label lists: offsets relative to this chunk's data (starting with 0).
-struct LabelListsAcc {
-    offsets: Vec<usize>,
-    data: Vec<i64>,
-}
-
 struct LabelLists;
-impl Run for LabelLists {
-    type Acc = LabelListsAcc;
-    fn acc(&self, elems: usize) -> LabelListsAcc {
-        let mut offsets = Vec::with_capacity(elems + 1);
-        offsets.push(0);
-        LabelListsAcc {
-            offsets,
-            data: Vec::with_capacity(elems * 4),
-        }
-    }
-    fn count(&self, a: &LabelListsAcc) -> usize {
-        a.offsets.len() - 1
+impl Kind for LabelLists {
+    type D = i64;
+    const OFFSETS: bool = true;
+    type St = ();
+    fn init(&self) {}
+    fn elements(&self, _: &(), offsets: usize, _: usize) -> usize {
+        offsets
     }
     #[inline]
-    fn run(&self, src: &[u8], mut p: usize, stop: usize, a: &mut LabelListsAcc) -> Option<End> {
-        let data = &mut a.data;
+    fn run<O: Sink<usize>, S: Sink<i64>>(
+        &self,
+        src: &[u8],
+        mut p: usize,
+        stop: usize,
+        _: &mut (),
+        offsets: &mut O,
+        data: &mut S,
+    ) -> Option<End> {
         loop {
             p = skip_blank(src, p)?;
             if p >= stop {
@@ -307,7 +529,7 @@ impl Run for LabelLists {
                 return None;
             }
             p += 1;
-            let before = data.len();
+            let before = data.count();
             loop {
                 p = skip_blank(src, p)?;
                 let r = &src[p..];
@@ -316,42 +538,42 @@ impl Run for LabelLists {
                     break;
                 }
                 let (x, n) = lexer::fast_label(r)?;
-                data.push(x);
+                data.put(x)?;
                 p += n;
             }
-            if (data.len() - before) as i64 != m {
+            if (data.count() - before) as i64 != m {
                 return None; // let the generic parse report the count error
             }
-            a.offsets.push(data.len());
+            offsets.put(data.count())?;
         }
     }
 }
 
-/// Accumulator of tuples: the width found (0 while unknown) and the numbers.
-struct TuplesAcc {
-    width: usize,
-    count: usize,
-    data: Vec<f64>,
-}
-
+/// Tuples: width (from the hint, or 0 until the first element) and count.
 struct Tuples {
-    /// Width from the type hint; 0 when it is taken from the first element.
     width: usize,
 }
-impl Run for Tuples {
-    type Acc = TuplesAcc;
-    fn acc(&self, elems: usize) -> TuplesAcc {
-        TuplesAcc {
-            width: self.width,
-            count: 0,
-            data: Vec::with_capacity(elems * self.width.max(3)),
-        }
+impl Kind for Tuples {
+    type D = f64;
+    const OFFSETS: bool = false;
+    type St = (usize, usize);
+    fn init(&self) -> (usize, usize) {
+        (self.width, 0)
     }
-    fn count(&self, a: &TuplesAcc) -> usize {
-        a.count
+    fn elements(&self, st: &(usize, usize), _: usize, _: usize) -> usize {
+        st.1
     }
     #[inline]
-    fn run(&self, src: &[u8], mut p: usize, stop: usize, a: &mut TuplesAcc) -> Option<End> {
+    fn run<O: Sink<usize>, S: Sink<f64>>(
+        &self,
+        src: &[u8],
+        mut p: usize,
+        stop: usize,
+        st: &mut (usize, usize),
+        _: &mut O,
+        data: &mut S,
+    ) -> Option<End> {
+        let (width, count) = st;
         loop {
             p = skip_blank(src, p)?;
             if p >= stop {
@@ -371,19 +593,19 @@ impl Run for Tuples {
                     break;
                 }
                 let (x, n) = lexer::fast_scalar(r)?;
-                a.data.push(x);
+                data.put(x)?;
                 p += n;
                 k += 1;
             }
-            if a.count == 0 && a.width == 0 {
+            if *count == 0 && *width == 0 {
                 if k == 0 {
                     return None;
                 }
-                a.width = k;
-            } else if k != a.width {
+                *width = k;
+            } else if k != *width {
                 return None;
             }
-            a.count += 1;
+            *count += 1;
         }
     }
 }
@@ -395,8 +617,8 @@ pub(crate) fn labels(
     cap: usize,
     len: Option<usize>,
 ) -> Option<(Vec<i64>, usize)> {
-    let (parts, end) = drive(src, start, cap, len, &Labels)?;
-    Some((concat(parts), end))
+    let p = drive(&Labels, src, start, cap, 1, len)?;
+    Some((p.data, p.end))
 }
 
 /// A list of numbers; the position after `)`.
@@ -406,8 +628,8 @@ pub(crate) fn scalars(
     cap: usize,
     len: Option<usize>,
 ) -> Option<(Vec<f64>, usize)> {
-    let (parts, end) = drive(src, start, cap, len, &Scalars)?;
-    Some((concat(parts), end))
+    let p = drive(&Scalars, src, start, cap, 1, len)?;
+    Some((p.data, p.end))
 }
 
 /// A list of integer lists `n(a b ...)` as (offsets, data); the position after `)`.
@@ -417,31 +639,8 @@ pub(crate) fn label_lists(
     cap: usize,
     len: Option<usize>,
 ) -> Option<(Vec<usize>, Vec<i64>, usize)> {
-    let (mut parts, end) = drive(src, start, cap, len, &LabelLists)?;
-    if parts.len() == 1 {
-        let a = parts.pop().unwrap();
-        return Some((a.offsets, a.data, end));
-    }
-    // each chunk's offsets, shifted by the data before it, and its data
-    let mut bases = Vec::with_capacity(parts.len());
-    let mut b = 0;
-    for a in &parts {
-        bases.push(b);
-        b += a.data.len();
-    }
-    let (offs, datas): (Vec<Vec<usize>>, Vec<Vec<i64>>) = parts
-        .into_par_iter()
-        .zip(bases.into_par_iter())
-        .enumerate()
-        .map(|(i, (a, base))| {
-            let skip = usize::from(i > 0); // the leading 0 of every chunk but the first
-            let o: Vec<usize> = a.offsets[skip..].iter().map(|&o| o + base).collect();
-            (o, a.data)
-        })
-        .unzip();
-    let offsets = concat(offs);
-    let data = concat(datas);
-    Some((offsets, data, end))
+    let p = drive(&LabelLists, src, start, cap, 4, len)?;
+    Some((p.offsets, p.data, p.end))
 }
 
 /// A list of `(x y ...)` tuples of one width as (width, data); `width` 0 takes it from the
@@ -453,14 +652,14 @@ pub(crate) fn tuples(
     len: Option<usize>,
     width: usize,
 ) -> Option<(usize, Vec<f64>, usize)> {
-    let (parts, end) = drive(src, start, cap, len, &Tuples { width })?;
-    // every chunk that saw an element must agree on the width
+    let p = drive(&Tuples { width }, src, start, cap, width.max(3), len)?;
+    // every part that saw an element must agree on the width
     let mut w = 0;
-    for a in &parts {
-        if a.count > 0 {
+    for &(pw, count) in &p.states {
+        if count > 0 {
             if w == 0 {
-                w = a.width;
-            } else if a.width != w {
+                w = pw;
+            } else if pw != w {
                 return None;
             }
         }
@@ -471,8 +670,7 @@ pub(crate) fn tuples(
     if w == 0 {
         return None;
     }
-    let data = concat(parts.into_iter().map(|a| a.data).collect());
-    Some((w, data, end))
+    Some((w, p.data, p.end))
 }
 
 #[cfg(test)]
@@ -608,6 +806,31 @@ mod tests {
             if let Some((off, _, end)) = r {
                 assert_eq!(off.len(), n + 1, "{name}");
                 assert_eq!(end, src.len() - 1, "{name}");
+            }
+        }
+    }
+
+    #[test]
+    fn density_drift() {
+        // labels that grow longer (as in owner) and shorter (regions overflow) along the list
+        let n = 1_500_000;
+        for grow in [true, false] {
+            let mut t = format!("{n}\n(\n");
+            for i in 0..n {
+                let x = if grow { i } else { n - i };
+                t += &format!("{}\n", if x % 3 == 0 { x * 1000 } else { x / 1000 });
+            }
+            t += ")\n\n// ****\n";
+            let t = t.into_bytes();
+            let before = SPLIT_CHUNKS.load(Ordering::Relaxed);
+            let (v, e) = same(|| labels(&t, start_of(&t), 1 << 20, Some(n))).unwrap();
+            assert_eq!(v.len(), n);
+            assert_eq!(&t[e - 1..e], b")");
+            if grow {
+                assert!(
+                    SPLIT_CHUNKS.load(Ordering::Relaxed) > before,
+                    "split not used"
+                );
             }
         }
     }

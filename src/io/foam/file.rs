@@ -71,10 +71,50 @@ pub fn resolve(path: &Path) -> PathBuf {
     }
 }
 
+/// `std::fs::read`, with a large file read in parallel parts (`pread` into disjoint slices
+/// of the buffer, so that the copies from the page cache and the page faults of the new
+/// buffer are shared by the threads). Any surprise (the file changed size meanwhile, an
+/// error) falls back to `std::fs::read`.
+#[cfg(not(unix))]
+fn read_whole(p: &Path) -> std::io::Result<Vec<u8>> {
+    std::fs::read(p)
+}
+
+#[cfg(unix)]
+fn read_whole(p: &Path) -> std::io::Result<Vec<u8>> {
+    use rayon::prelude::*;
+    use std::os::unix::fs::FileExt;
+    const PAR_MIN: usize = 8 << 20;
+    const PART: usize = 4 << 20;
+    let threads = rayon::current_num_threads();
+    let f = std::fs::File::open(p)?;
+    let len = match f.metadata() {
+        Ok(m) if m.is_file() => m.len() as usize,
+        _ => return std::fs::read(p),
+    };
+    if len < PAR_MIN || threads < 2 {
+        return std::fs::read(p);
+    }
+    // zeroed by the allocator: the pages are first touched by the reads
+    let mut buf = vec![0u8; len];
+    let ok = buf
+        .par_chunks_mut(PART)
+        .enumerate()
+        .all(|(i, part)| f.read_exact_at(part, (i * PART) as u64).is_ok());
+    // nothing may follow the size read from the metadata
+    let mut probe = [0u8; 1];
+    if ok && matches!(f.read_at(&mut probe, len as u64), Ok(0)) {
+        Ok(buf)
+    } else {
+        drop(buf);
+        std::fs::read(p)
+    }
+}
+
 /// Read a file's bytes, decompressing gzip (by magic number).
 pub fn read_bytes(path: &Path) -> Result<Vec<u8>, FoamError> {
     let p = resolve(path);
-    let raw = std::fs::read(&p).map_err(|e| FoamError::Io {
+    let raw = read_whole(&p).map_err(|e| FoamError::Io {
         file: p.display().to_string(),
         source: e,
     })?;

@@ -11,6 +11,7 @@
 use super::error::FoamError;
 use super::lexer::{self, Tok};
 use super::value::{Dict, Entry, EntryValue, Item, List};
+use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -850,13 +851,29 @@ impl<'a> Parser<'a> {
                 f32::from_le_bytes([c[0], c[1], c[2], c[3]]) as f64
             }
         };
+        // long lists are converted in parallel (same values, in order)
+        let par = |w: usize| nbytes >= 1 << 20 && rayon::current_num_threads() > 1 && w > 0;
+        let labels = |w: usize| -> Vec<i64> {
+            if par(w) {
+                b.par_chunks_exact(w).map(rd_label).collect()
+            } else {
+                b.chunks_exact(w).map(rd_label).collect()
+            }
+        };
+        let scalars = |w: usize| -> Vec<f64> {
+            if par(w) {
+                b.par_chunks_exact(w).map(rd_scalar).collect()
+            } else {
+                b.chunks_exact(w).map(rd_scalar).collect()
+            }
+        };
         Ok(match hint {
-            Hint::Label => List::Labels(b.chunks_exact(lb).map(rd_label).collect()),
+            Hint::Label => List::Labels(labels(lb)),
             Hint::Bool => List::Labels(b.iter().map(|&x| x as i64).collect()),
-            Hint::Scalar => List::Scalars(b.chunks_exact(sb).map(rd_scalar).collect()),
+            Hint::Scalar => List::Scalars(scalars(sb)),
             Hint::Tuple(w) => List::Tuples {
                 width: w,
-                data: b.chunks_exact(sb).map(rd_scalar).collect(),
+                data: scalars(sb),
             },
             _ => unreachable!("read_binary called without element size"),
         })

@@ -1,0 +1,396 @@
+//! Pairwise agglomeration (OpenFOAM's `pairGAMGAgglomeration`, used by `faceAreaPair` and
+//! `algebraicPair`), coarse addressing, and the transfer operators.
+//!
+//! **Pairing.** Each face f carries a weight w_f (face-area based for `faceAreaPair`,
+//! |a_f| for `algebraicPair`). The cells are visited in order (alternating forward and
+//! backward from level to level); an unassigned cell P is paired with the unassigned
+//! neighbour across its face of largest weight; when all its neighbours are taken, P joins
+//! the cluster across its face of largest weight; a cell without faces becomes its own
+//! cluster. Each pass roughly halves the number of cells. Ties go to the first face in
+//! OpenFOAM's per-cell face order (faces where P is the neighbour, then those where it is the
+//! owner, each ascending), so on the same mesh and weights the clusters are OpenFOAM's.
+//!
+//! **Levels.** Passes repeat on the coarse graphs, whose face weights are the sums of the fine
+//! weights, while a pass leaves at least `nCellsInCoarsestLevel` cells and still coarsens;
+//! `mergeLevels` m > 1 combines m consecutive passes into one level (2^m : 1).
+//!
+//! **Coarse addressing** (OpenFOAM's `agglomerateLduAddressing`). A fine face between
+//! clusters I ≠ J becomes (part of) the coarse face between min(I,J) and max(I,J); coarse faces
+//! are ordered by owner, then by first appearance, and a fine face is *flipped* when its owner
+//! lies in the coarse neighbour. A fine face inside a cluster is internal (it adds to the
+//! coarse diagonal).
+//!
+//! **Transfer.** Restriction is summation over a cluster, (R r)_I = Σ_{i∈I} r_i, prolongation
+//! is injection, (P e)_i = e_{I(i)}, and the coarse matrix is the Galerkin product A_c = R A P:
+//!
+//! d_I = Σ_{i∈I} d_i + Σ_{f inside I} (u_f + l_f),   u_F = Σ_{f→F} (u_f or l_f if flipped),
+//!
+//! summed in fine order as OpenFOAM does. For deterministic parallel evaluation each coarse
+//! cell keeps its member cells and internal faces, and each coarse face its fine faces.
+
+/// Flip flag in [`AggLevel::cface_fine`].
+pub(crate) const FLIP: u32 = 1 << 31;
+
+/// One agglomeration step, fine level → coarse level.
+#[derive(Debug, Clone)]
+pub(crate) struct AggLevel {
+    /// Fine cells.
+    pub n_fine: usize,
+    /// Coarse cells.
+    pub n_coarse: usize,
+    /// Fine cell → coarse cell.
+    pub restrict: Vec<u32>,
+    /// Fine face → coarse face (≥ 0) or −(coarse cell + 1) for a face inside a cluster.
+    pub face_restrict: Vec<i64>,
+    /// Fine face orientation opposite to its coarse face.
+    pub face_flip: Vec<bool>,
+    /// Coarse owner per coarse face.
+    pub lower: Vec<u32>,
+    /// Coarse neighbour per coarse face.
+    pub upper: Vec<u32>,
+    /// `n_coarse + 1` offsets into `members`.
+    pub members_off: Vec<u32>,
+    /// Fine cells of each coarse cell, ascending.
+    pub members: Vec<u32>,
+    /// `n_coarse + 1` offsets into `internal`.
+    pub internal_off: Vec<u32>,
+    /// Fine faces inside each coarse cell, ascending.
+    pub internal: Vec<u32>,
+    /// `n_coarse_faces + 1` offsets into `cface_fine`.
+    pub cface_off: Vec<u32>,
+    /// Fine faces of each coarse face, ascending, [`FLIP`] set when flipped.
+    pub cface_fine: Vec<u32>,
+}
+
+/// The whole hierarchy.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Agglomeration {
+    /// Steps from the finest level down.
+    pub levels: Vec<AggLevel>,
+}
+
+/// Per-cell face lists in OpenFOAM's order: faces where the cell is the neighbour, then where
+/// it is the owner, each in face order.
+fn cell_faces(n: usize, lower: &[u32], upper: &[u32]) -> (Vec<u32>, Vec<u32>) {
+    let mut off = vec![0u32; n + 1];
+    for (&l, &u) in lower.iter().zip(upper) {
+        off[l as usize + 1] += 1;
+        off[u as usize + 1] += 1;
+    }
+    for i in 0..n {
+        off[i + 1] += off[i];
+    }
+    let mut fill: Vec<u32> = off[..n].to_vec();
+    let mut faces = vec![0u32; 2 * lower.len()];
+    for (f, &u) in upper.iter().enumerate() {
+        faces[fill[u as usize] as usize] = f as u32;
+        fill[u as usize] += 1;
+    }
+    for (f, &l) in lower.iter().enumerate() {
+        faces[fill[l as usize] as usize] = f as u32;
+        fill[l as usize] += 1;
+    }
+    (off, faces)
+}
+
+/// One pairing pass (OpenFOAM's `pairGAMGAgglomeration::agglomerate`). Returns the fine →
+/// coarse map and the number of coarse cells.
+pub(crate) fn pair_pass(
+    n: usize,
+    lower: &[u32],
+    upper: &[u32],
+    weights: &[f64],
+    forward: bool,
+) -> (Vec<u32>, usize) {
+    let (off, faces) = cell_faces(n, lower, upper);
+    let mut map = vec![-1i64; n];
+    let mut nc: i64 = 0;
+    for ci in 0..n {
+        let c = if forward { ci } else { n - 1 - ci };
+        if map[c] >= 0 {
+            continue;
+        }
+        let fs = &faces[off[c] as usize..off[c + 1] as usize];
+        let mut best = None;
+        let mut wmax = f64::NEG_INFINITY;
+        for &f in fs {
+            let f = f as usize;
+            if map[upper[f] as usize] < 0 && map[lower[f] as usize] < 0 && weights[f] > wmax {
+                best = Some(f);
+                wmax = weights[f];
+            }
+        }
+        if let Some(f) = best {
+            map[upper[f] as usize] = nc;
+            map[lower[f] as usize] = nc;
+            nc += 1;
+        } else {
+            let mut best = None;
+            let mut wmax = f64::NEG_INFINITY;
+            for &f in fs {
+                let f = f as usize;
+                if weights[f] > wmax {
+                    best = Some(f);
+                    wmax = weights[f];
+                }
+            }
+            if let Some(f) = best {
+                map[c] = map[upper[f] as usize].max(map[lower[f] as usize]);
+            }
+        }
+    }
+    for ci in 0..n {
+        let c = if forward { ci } else { n - 1 - ci };
+        if map[c] < 0 {
+            map[c] = nc;
+            nc += 1;
+        }
+    }
+    if !forward {
+        let last = nc - 1;
+        for v in &mut map {
+            *v = last - *v;
+        }
+    }
+    (map.into_iter().map(|v| v as u32).collect(), nc as usize)
+}
+
+/// Coarse addressing for a fine → coarse map (OpenFOAM's `agglomerateLduAddressing`).
+pub(crate) fn coarse_level(
+    lower: &[u32],
+    upper: &[u32],
+    restrict: Vec<u32>,
+    n_coarse: usize,
+) -> AggLevel {
+    let nf = lower.len();
+    let mut face_restrict = vec![0i64; nf];
+    // coarse faces per coarse owner, in order of creation: (neighbour, provisional id)
+    let mut per_owner: Vec<Vec<(u32, u32)>> = vec![Vec::new(); n_coarse];
+    let mut n_cf = 0u32;
+    for f in 0..nf {
+        let ru = restrict[upper[f] as usize];
+        let rl = restrict[lower[f] as usize];
+        if ru == rl {
+            face_restrict[f] = -(ru as i64 + 1);
+            continue;
+        }
+        let (own, nei) = if ru > rl { (rl, ru) } else { (ru, rl) };
+        let list = &mut per_owner[own as usize];
+        match list.iter().find(|(nb, _)| *nb == nei) {
+            Some(&(_, id)) => face_restrict[f] = id as i64,
+            None => {
+                list.push((nei, n_cf));
+                face_restrict[f] = n_cf as i64;
+                n_cf += 1;
+            }
+        }
+    }
+    // renumber in upper-triangular order
+    let mut renum = vec![0u32; n_cf as usize];
+    let mut clower = Vec::with_capacity(n_cf as usize);
+    let mut cupper = Vec::with_capacity(n_cf as usize);
+    for (own, list) in per_owner.iter().enumerate() {
+        for &(nei, id) in list {
+            renum[id as usize] = clower.len() as u32;
+            clower.push(own as u32);
+            cupper.push(nei);
+        }
+    }
+    let mut face_flip = vec![false; nf];
+    for f in 0..nf {
+        if face_restrict[f] >= 0 {
+            let cf = renum[face_restrict[f] as usize];
+            face_restrict[f] = cf as i64;
+            face_flip[f] = clower[cf as usize] == restrict[upper[f] as usize];
+        }
+    }
+    with_tables(restrict, n_coarse, face_restrict, face_flip, clower, cupper)
+}
+
+/// Complete a step from its maps: members and internal faces per coarse cell, fine faces per
+/// coarse face.
+fn with_tables(
+    restrict: Vec<u32>,
+    n_coarse: usize,
+    face_restrict: Vec<i64>,
+    face_flip: Vec<bool>,
+    lower: Vec<u32>,
+    upper: Vec<u32>,
+) -> AggLevel {
+    fn table(n: usize, keys: impl Iterator<Item = Option<usize>> + Clone) -> (Vec<u32>, Vec<u32>) {
+        let mut off = vec![0u32; n + 1];
+        for k in keys.clone().flatten() {
+            off[k + 1] += 1;
+        }
+        for i in 0..n {
+            off[i + 1] += off[i];
+        }
+        let mut fill: Vec<u32> = off[..n].to_vec();
+        let mut items = vec![0u32; off[n] as usize];
+        for (i, k) in keys.enumerate() {
+            if let Some(k) = k {
+                items[fill[k] as usize] = i as u32;
+                fill[k] += 1;
+            }
+        }
+        (off, items)
+    }
+    let (members_off, members) = table(n_coarse, restrict.iter().map(|&c| Some(c as usize)));
+    let (internal_off, internal) = table(
+        n_coarse,
+        face_restrict
+            .iter()
+            .map(|&c| if c < 0 { Some((-c - 1) as usize) } else { None }),
+    );
+    let (cface_off, mut cface_fine) = table(
+        lower.len(),
+        face_restrict
+            .iter()
+            .map(|&c| if c >= 0 { Some(c as usize) } else { None }),
+    );
+    for v in &mut cface_fine {
+        if face_flip[*v as usize] {
+            *v |= FLIP;
+        }
+    }
+    AggLevel {
+        n_fine: restrict.len(),
+        n_coarse,
+        restrict,
+        face_restrict,
+        face_flip,
+        lower,
+        upper,
+        members_off,
+        members,
+        internal_off,
+        internal,
+        cface_off,
+        cface_fine,
+    }
+}
+
+/// Σ of fine face values into coarse faces (faces inside clusters dropped).
+pub(crate) fn restrict_faces(l: &AggLevel, fine: &[f64]) -> Vec<f64> {
+    let mut c = vec![0.0; l.lower.len()];
+    for (f, &cf) in l.face_restrict.iter().enumerate() {
+        if cf >= 0 {
+            c[cf as usize] += fine[f];
+        }
+    }
+    c
+}
+
+/// Compose two consecutive steps into one (OpenFOAM's `combineLevels`): the result maps
+/// `a`'s fine level onto `b`'s coarse level, with `b`'s coarse faces.
+fn combine(a: &AggLevel, b: &AggLevel) -> AggLevel {
+    let restrict: Vec<u32> = a.restrict.iter().map(|&c| b.restrict[c as usize]).collect();
+    let nf = a.face_restrict.len();
+    let mut face_restrict = vec![0i64; nf];
+    let mut face_flip = vec![false; nf];
+    for f in 0..nf {
+        let c1 = a.face_restrict[f];
+        if c1 < 0 {
+            let c = b.restrict[(-c1 - 1) as usize];
+            face_restrict[f] = -(c as i64 + 1);
+        } else {
+            let c2 = b.face_restrict[c1 as usize];
+            face_restrict[f] = c2;
+            face_flip[f] = c2 >= 0 && (a.face_flip[f] != b.face_flip[c1 as usize]);
+        }
+    }
+    with_tables(
+        restrict,
+        b.n_coarse,
+        face_restrict,
+        face_flip,
+        b.lower.clone(),
+        b.upper.clone(),
+    )
+}
+
+/// Build the hierarchy from the finest addressing and face weights.
+pub(crate) fn agglomerate(
+    n: usize,
+    lower: &[u32],
+    upper: &[u32],
+    weights: &[f64],
+    n_cells_in_coarsest: usize,
+    merge_levels: usize,
+) -> Agglomeration {
+    const MAX_LEVELS: usize = 50;
+    let merge = merge_levels.max(1);
+    let mut levels: Vec<AggLevel> = Vec::new();
+    // addressing of the current finest-unagglomerated level
+    let (mut cur_n, mut cur_lower, mut cur_upper, mut cur_w) =
+        (n, lower.to_vec(), upper.to_vec(), weights.to_vec());
+    let mut forward = true;
+    let mut n_pair = 0usize;
+    while levels.len() < MAX_LEVELS - 1 {
+        let (map, nc) = pair_pass(cur_n, &cur_lower, &cur_upper, &cur_w, forward);
+        forward = !forward;
+        if nc < n_cells_in_coarsest.max(1) || nc >= cur_n {
+            break;
+        }
+        let step = coarse_level(&cur_lower, &cur_upper, map, nc);
+        let w = restrict_faces(&step, &cur_w);
+        let (next_lower, next_upper) = (step.lower.clone(), step.upper.clone());
+        if n_pair % merge != 0 {
+            let prev = levels.pop().unwrap();
+            levels.push(combine(&prev, &step));
+        } else {
+            levels.push(step);
+        }
+        n_pair += 1;
+        cur_n = nc;
+        cur_lower = next_lower;
+        cur_upper = next_upper;
+        cur_w = w;
+    }
+    Agglomeration { levels }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::linear::test_util::poisson_box;
+
+    #[test]
+    fn hierarchy_is_consistent() {
+        let (m, _) = poisson_box(9, 8, 7);
+        let w: Vec<f64> = m.upper.iter().map(|v| v.abs()).collect();
+        for merge in [1, 2] {
+            let agg = agglomerate(m.n(), &m.addr.lower, &m.addr.upper, &w, 10, merge);
+            assert!(!agg.levels.is_empty());
+            let (mut lo, mut up) = (m.addr.lower.clone(), m.addr.upper.clone());
+            let mut n = m.n();
+            for l in &agg.levels {
+                assert_eq!(l.n_fine, n);
+                assert!(l.n_coarse < n && l.n_coarse >= 10);
+                assert!(l.restrict.iter().all(|&c| (c as usize) < l.n_coarse));
+                // every coarse cell has members; coarse faces owner < neighbour, owner-sorted
+                assert!(l.members_off.windows(2).all(|w| w[1] > w[0]));
+                assert!(l.lower.iter().zip(&l.upper).all(|(a, b)| a < b));
+                assert!(l.lower.windows(2).all(|w| w[0] <= w[1]));
+                for f in 0..lo.len() {
+                    let (ro, rn) = (l.restrict[lo[f] as usize], l.restrict[up[f] as usize]);
+                    let cf = l.face_restrict[f];
+                    if ro == rn {
+                        assert_eq!(cf, -(ro as i64 + 1));
+                    } else {
+                        let cf = cf as usize;
+                        let (co, cn) = if l.face_flip[f] { (rn, ro) } else { (ro, rn) };
+                        assert_eq!((l.lower[cf], l.upper[cf]), (co, cn));
+                    }
+                }
+                if merge == 1 {
+                    // pairwise: at most ~ half plus stragglers
+                    assert!(l.n_coarse <= (n * 3) / 4, "{} -> {}", n, l.n_coarse);
+                }
+                n = l.n_coarse;
+                lo = l.lower.clone();
+                up = l.upper.clone();
+            }
+        }
+    }
+}

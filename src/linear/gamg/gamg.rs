@@ -1,0 +1,615 @@
+//! The GAMG solver: agglomeration algebraic multigrid with V-cycles (OpenFOAM's `GAMG`).
+//!
+//! Levels 0 (the matrix) … L (coarsest) come from [`super::agglomeration`]; A_{l+1} =
+//! R_l A_l P_l (Galerkin, restriction = sum, prolongation = injection). One iteration is one
+//! V-cycle, exactly OpenFOAM's `GAMGSolver::Vcycle`:
+//!
+//! 1. r₀ = b − A x;  r₁ = R₀ r₀; on the way down, optionally pre-smooth e_l from 0 on
+//!    A_l e_l = r_l (`nPreSweeps`), r_l ← r_l − A_l e_l, then r_{l+1} = R_l r_l.
+//! 2. Solve A_L e_L = r_L ([`super::coarsest`]).
+//! 3. On the way up: e_l = P_l e_{l+1}; with `scaleCorrection`, rescale (below); add back the
+//!    pre-smoothed part; smooth A_l e_l = r_l with `nPostSweeps` (+1 per level, at most
+//!    `maxPostSweeps`).
+//! 4. e₀ = P₀ e₁, scaled; x ← x + e₀; smooth A x = b with `nFinestSweeps`.
+//!
+//! *Correction scaling* (OpenFOAM's `GAMGSolver::scale`) minimises the energy along e and adds
+//! a Jacobi step: s = (r·e) / (A e · e), e ← s e + (r − s A e) / diag(A). It is skipped on the
+//! level right above the coarsest, as in OpenFOAM.
+//!
+//! The residual normalisation and stopping test are those of all solvers ([`crate::linear`]).
+//! The agglomeration is built on the first solve and kept (`cacheAgglomeration yes`, the
+//! default) while the matrix addressing stays the same; coarse matrices, smoother
+//! factorisations and the coarsest factorisation are refreshed on every solve. Coupled
+//! interfaces act on the finest level only (residuals and smoothing); the coarse levels see
+//! the internal coefficients. All work vectors are allocated once.
+
+use super::agglomeration::{agglomerate, AggLevel, Agglomeration, FLIP};
+use super::coarsest::Coarsest;
+use crate::linear::blocks;
+use crate::linear::csr::{Csr, CsrPattern, Loaded, Op};
+use crate::linear::par::{self, Partials};
+use crate::linear::performance::{Convergence, Outcome, SolverPerformance};
+use crate::linear::smoother::{Smoother, SmootherKind};
+use crate::linear::LinearSolver;
+use crate::matrix::LduMatrix;
+use crate::mesh::Vec3;
+use std::sync::Arc;
+
+/// How the face weights for agglomeration are obtained (fvSolution `agglomerator`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Agglomerator {
+    /// `faceAreaPair`: OpenFOAM's face-area weights, see [`face_area_pair_weights`]; falls
+    /// back to `algebraicPair` weights when no face weights are supplied.
+    FaceAreaPair,
+    /// `algebraicPair`: |u_f| of the first matrix solved.
+    AlgebraicPair,
+}
+
+/// Parameters of [`Gamg`] (fvSolution keywords and OpenFOAM's defaults).
+#[derive(Debug, Clone, PartialEq)]
+pub struct GamgParams {
+    /// Tolerances and iteration limits (iterations = V-cycles).
+    pub convergence: Convergence,
+    /// `smoother` (required in fvSolution; default here GaussSeidel).
+    pub smoother: SmootherKind,
+    /// `nPreSweeps` (0).
+    pub n_pre_sweeps: usize,
+    /// `preSweepsLevelMultiplier` (1).
+    pub pre_sweeps_level_multiplier: usize,
+    /// `maxPreSweeps` (4).
+    pub max_pre_sweeps: usize,
+    /// `nPostSweeps` (2).
+    pub n_post_sweeps: usize,
+    /// `postSweepsLevelMultiplier` (1).
+    pub post_sweeps_level_multiplier: usize,
+    /// `maxPostSweeps` (4).
+    pub max_post_sweeps: usize,
+    /// `nFinestSweeps` (2).
+    pub n_finest_sweeps: usize,
+    /// `scaleCorrection` (yes).
+    pub scale_correction: bool,
+    /// `directSolveCoarsest` (no).
+    pub direct_solve_coarsest: bool,
+    /// `nCellsInCoarsestLevel` (10).
+    pub n_cells_in_coarsest_level: usize,
+    /// `mergeLevels` (1).
+    pub merge_levels: usize,
+    /// `agglomerator` (faceAreaPair).
+    pub agglomerator: Agglomerator,
+    /// `cacheAgglomeration` (yes).
+    pub cache_agglomeration: bool,
+    /// Face weights for `faceAreaPair` (one per internal face), e.g. from
+    /// [`face_area_pair_weights`]; `None`: algebraic weights |u_f|.
+    pub face_weights: Option<Arc<Vec<f64>>>,
+}
+
+impl Default for GamgParams {
+    fn default() -> Self {
+        GamgParams {
+            convergence: Convergence::default(),
+            smoother: SmootherKind::GaussSeidel,
+            n_pre_sweeps: 0,
+            pre_sweeps_level_multiplier: 1,
+            max_pre_sweeps: 4,
+            n_post_sweeps: 2,
+            post_sweeps_level_multiplier: 1,
+            max_post_sweeps: 4,
+            n_finest_sweeps: 2,
+            scale_correction: true,
+            direct_solve_coarsest: false,
+            n_cells_in_coarsest_level: 10,
+            merge_levels: 1,
+            agglomerator: Agglomerator::FaceAreaPair,
+            cache_agglomeration: true,
+            face_weights: None,
+        }
+    }
+}
+
+/// OpenFOAM's `faceAreaPair` weights of the internal faces:
+/// w_f = |(S_x, 1.01 S_y, 1.02 S_z)| / √|S_f| (the direction factors break ties between
+/// equal faces of structured meshes).
+pub fn face_area_pair_weights(face_areas: &[Vec3], n_internal_faces: usize) -> Vec<f64> {
+    face_areas[..n_internal_faces]
+        .iter()
+        .map(|s| {
+            let m = s.norm().sqrt();
+            if m == 0.0 {
+                0.0
+            } else {
+                Vec3::new(s.x / m, 1.01 * s.y / m, 1.02 * s.z / m).norm()
+            }
+        })
+        .collect()
+}
+
+/// A coarse level: LDU values (for the next Galerkin product) and the row copy.
+#[derive(Debug, Clone)]
+struct Level {
+    diag: Vec<f64>,
+    lower: Vec<f64>,
+    upper: Vec<f64>,
+    csr: Csr,
+}
+
+#[derive(Debug, Default)]
+struct Work {
+    apsi: Vec<f64>,
+    finest_corr: Vec<f64>,
+    finest_res: Vec<f64>,
+    scratch1: Vec<f64>,
+    scratch2: Vec<f64>,
+    corr: Vec<Vec<f64>>,
+    src: Vec<Vec<f64>>,
+}
+
+/// Geometric-agglomeration algebraic multigrid (OpenFOAM `solver GAMG;`).
+#[derive(Debug)]
+pub struct Gamg {
+    field: String,
+    params: GamgParams,
+    loaded: Loaded,
+    agg: Option<Arc<Agglomeration>>,
+    levels: Vec<Level>,
+    smoothers: Vec<Smoother>,
+    coarsest: Coarsest,
+    ws: Work,
+    parts: Partials,
+    block: usize,
+}
+
+impl Gamg {
+    /// A GAMG solver for `field`.
+    pub fn new(field: &str, params: GamgParams) -> Self {
+        let coarsest = Coarsest::new(params.direct_solve_coarsest, params.convergence);
+        Gamg {
+            field: field.into(),
+            params,
+            loaded: Loaded::default(),
+            agg: None,
+            levels: Vec::new(),
+            smoothers: Vec::new(),
+            coarsest,
+            ws: Work::default(),
+            parts: Partials::default(),
+            block: blocks::BLOCK,
+        }
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &GamgParams {
+        &self.params
+    }
+
+    /// Cells per level, finest first (empty before the first solve).
+    pub fn level_sizes(&self) -> Vec<usize> {
+        match &self.agg {
+            Some(a) if !a.levels.is_empty() => std::iter::once(a.levels[0].n_fine)
+                .chain(a.levels.iter().map(|l| l.n_coarse))
+                .collect(),
+            _ => self
+                .loaded
+                .csr
+                .as_ref()
+                .map(|c| vec![c.n()])
+                .unwrap_or_default(),
+        }
+    }
+
+    #[cfg(test)]
+    pub(crate) fn set_block(&mut self, block: usize) {
+        self.block = block;
+    }
+
+    fn build_hierarchy(&mut self, m: &LduMatrix) {
+        let nf = m.addr.n_faces();
+        let weights: Vec<f64> = match (&self.params.face_weights, self.params.agglomerator) {
+            (Some(w), Agglomerator::FaceAreaPair) if w.len() == nf => w.to_vec(),
+            _ => m.upper.iter().map(|v| v.abs()).collect(),
+        };
+        let agg = agglomerate(
+            m.n(),
+            &m.addr.lower,
+            &m.addr.upper,
+            &weights,
+            self.params.n_cells_in_coarsest_level,
+            self.params.merge_levels,
+        );
+        self.levels = agg
+            .levels
+            .iter()
+            .map(|l| {
+                let pat = Arc::new(CsrPattern::new(l.n_coarse, &l.lower, &l.upper));
+                Level {
+                    diag: vec![0.0; l.n_coarse],
+                    lower: vec![0.0; l.lower.len()],
+                    upper: vec![0.0; l.lower.len()],
+                    csr: Csr::zeros(pat),
+                }
+            })
+            .collect();
+        self.smoothers = (0..=self.levels.len())
+            .map(|_| Smoother::new(self.params.smoother, self.block))
+            .collect();
+        let n0 = m.n();
+        let ws = &mut self.ws;
+        for v in [
+            &mut ws.apsi,
+            &mut ws.finest_corr,
+            &mut ws.finest_res,
+            &mut ws.scratch1,
+            &mut ws.scratch2,
+        ] {
+            v.clear();
+            v.resize(n0, 0.0);
+        }
+        ws.corr = agg.levels.iter().map(|l| vec![0.0; l.n_coarse]).collect();
+        ws.src = ws.corr.clone();
+        self.agg = Some(Arc::new(agg));
+    }
+
+    /// Galerkin coarse matrices for the loaded fine matrix.
+    fn coarse_matrices(&mut self, m: &LduMatrix) {
+        let agg = self.agg.clone().unwrap();
+        let parts = &mut self.parts;
+        for (li, al) in agg.levels.iter().enumerate() {
+            let (done, rest) = self.levels.split_at_mut(li);
+            let (fd, fl, fu): (&[f64], &[f64], &[f64]) = if li == 0 {
+                (&m.diag, &m.lower, &m.upper)
+            } else {
+                let p = &done[li - 1];
+                (&p.diag, &p.lower, &p.upper)
+            };
+            let lev = &mut rest[0];
+            galerkin(al, fd, fl, fu, lev, parts);
+            lev.csr.fill(&lev.diag, &lev.lower, &lev.upper, &[], parts);
+        }
+    }
+}
+
+/// A_c = R A P on LDU values.
+fn galerkin(
+    al: &AggLevel,
+    fd: &[f64],
+    fl: &[f64],
+    fu: &[f64],
+    lev: &mut Level,
+    parts: &mut Partials,
+) {
+    par::map_chunks1::<(), _>(&mut lev.diag, parts, |s, dc| {
+        for (i, d) in dc.iter_mut().enumerate() {
+            let c = s + i;
+            let mut t = 0.0;
+            for &fc in &al.members[al.members_off[c] as usize..al.members_off[c + 1] as usize] {
+                t += fd[fc as usize];
+            }
+            for &f in &al.internal[al.internal_off[c] as usize..al.internal_off[c + 1] as usize] {
+                t += fu[f as usize] + fl[f as usize];
+            }
+            *d = t;
+        }
+    });
+    par::map_chunks2::<(), _>(&mut lev.upper, &mut lev.lower, parts, |s, uc, lc| {
+        for i in 0..uc.len() {
+            let cf = s + i;
+            let (mut u, mut l) = (0.0, 0.0);
+            for &e in &al.cface_fine[al.cface_off[cf] as usize..al.cface_off[cf + 1] as usize] {
+                let f = (e & !FLIP) as usize;
+                if e & FLIP == 0 {
+                    u += fu[f];
+                    l += fl[f];
+                } else {
+                    u += fl[f];
+                    l += fu[f];
+                }
+            }
+            uc[i] = u;
+            lc[i] = l;
+        }
+    });
+}
+
+/// r_c = R r (sum over each cluster, members ascending).
+fn restrict(al: &AggLevel, fine: &[f64], coarse: &mut [f64], parts: &mut Partials) {
+    par::map_chunks1::<(), _>(coarse, parts, |s, cc| {
+        for (i, v) in cc.iter_mut().enumerate() {
+            let c = s + i;
+            let mut t = 0.0;
+            for &fc in &al.members[al.members_off[c] as usize..al.members_off[c + 1] as usize] {
+                t += fine[fc as usize];
+            }
+            *v = t;
+        }
+    });
+}
+
+/// e = P e_c (injection).
+fn prolong(al: &AggLevel, coarse: &[f64], fine: &mut [f64], parts: &mut Partials) {
+    par::map_chunks1::<(), _>(fine, parts, |s, fc| {
+        for (i, v) in fc.iter_mut().enumerate() {
+            *v = coarse[al.restrict[s + i] as usize];
+        }
+    });
+}
+
+/// OpenFOAM's `GAMGSolver::scale`: e ← s e + (r − s A e)/diag(A), s = (r·e)/(Ae·e).
+fn scale(op: &Op, e: &mut [f64], ae: &mut [f64], r: &[f64], parts: &mut Partials) {
+    op.amul(e, ae, parts);
+    let (ev, aev): (&[f64], &[f64]) = (e, ae);
+    let [num, den] = par::map_ranges::<[f64; 2], _>(e.len(), parts, |a, b| {
+        let mut acc = [0.0, 0.0];
+        for i in a..b {
+            acc[0] += r[i] * ev[i];
+            acc[1] += aev[i] * ev[i];
+        }
+        acc
+    });
+    let vsmall = 1e-300;
+    let sf = num
+        / if den >= 0.0 {
+            den + vsmall
+        } else {
+            den - vsmall
+        };
+    let d = &op.a.diag;
+    let aev: &[f64] = ae;
+    par::map_chunks1::<(), _>(e, parts, |s, ec| {
+        for (i, v) in ec.iter_mut().enumerate() {
+            let c = s + i;
+            *v = sf * *v + (r[c] - sf * aev[c]) / d[c];
+        }
+    });
+}
+
+impl Gamg {
+    fn vcycle(&mut self, fine: &Op, x: &mut [f64], b: &[f64]) {
+        let agg = self.agg.clone().unwrap();
+        let p = &self.params;
+        let parts = &mut self.parts;
+        let ws = &mut self.ws;
+        let nl = self.levels.len();
+        let coarsest = nl - 1;
+        restrict(&agg.levels[0], &ws.finest_res, &mut ws.src[0], parts);
+        for ci in 0..coarsest {
+            let n = agg.levels[ci].n_coarse;
+            if p.n_pre_sweeps > 0 {
+                let op = Op::new(&self.levels[ci].csr);
+                let sweeps =
+                    (p.n_pre_sweeps + p.pre_sweeps_level_multiplier * ci).min(p.max_pre_sweeps);
+                let (corr, src) = (&mut ws.corr[ci], &mut ws.src[ci]);
+                corr.fill(0.0);
+                self.smoothers[ci + 1].smooth(&op, corr, src, sweeps, parts);
+                let acf = &mut ws.scratch1[..n];
+                if p.scale_correction && ci + 1 < coarsest {
+                    scale(&op, corr, acf, src, parts);
+                }
+                op.amul(corr, acf, parts);
+                let acf: &[f64] = acf;
+                par::map_chunks1::<(), _>(src, parts, |s, sc| {
+                    for (i, v) in sc.iter_mut().enumerate() {
+                        *v -= acf[s + i];
+                    }
+                });
+            }
+            let (a, bsrc) = ws.src.split_at_mut(ci + 1);
+            restrict(&agg.levels[ci + 1], &a[ci], &mut bsrc[0], parts);
+        }
+        self.coarsest.solve(
+            &self.levels[coarsest].csr,
+            &mut ws.corr[coarsest],
+            &ws.src[coarsest],
+            parts,
+        );
+        for ci in (0..coarsest).rev() {
+            let n = agg.levels[ci].n_coarse;
+            let op = Op::new(&self.levels[ci].csr);
+            let (lo, hi) = ws.corr.split_at_mut(ci + 1);
+            let corr = &mut lo[ci];
+            let pre = &mut ws.scratch2[..n];
+            if p.n_pre_sweeps > 0 {
+                pre.copy_from_slice(corr);
+            }
+            prolong(&agg.levels[ci + 1], &hi[0], corr, parts);
+            let src = &ws.src[ci];
+            if p.scale_correction && ci + 1 < coarsest {
+                scale(&op, corr, &mut ws.scratch1[..n], src, parts);
+            }
+            if p.n_pre_sweeps > 0 {
+                let pre: &[f64] = pre;
+                par::map_chunks1::<(), _>(corr, parts, |s, cc| {
+                    for (i, v) in cc.iter_mut().enumerate() {
+                        *v += pre[s + i];
+                    }
+                });
+            }
+            let sweeps =
+                (p.n_post_sweeps + p.post_sweeps_level_multiplier * ci).min(p.max_post_sweeps);
+            self.smoothers[ci + 1].smooth(&op, corr, src, sweeps, parts);
+        }
+        prolong(&agg.levels[0], &ws.corr[0], &mut ws.finest_corr, parts);
+        if p.scale_correction {
+            scale(
+                fine,
+                &mut ws.finest_corr,
+                &mut ws.apsi,
+                &ws.finest_res,
+                parts,
+            );
+        }
+        let fc: &[f64] = &ws.finest_corr;
+        par::map_chunks1::<(), _>(x, parts, |s, xc| {
+            for (i, v) in xc.iter_mut().enumerate() {
+                *v += fc[s + i];
+            }
+        });
+        self.smoothers[0].smooth(fine, x, b, p.n_finest_sweeps, parts);
+    }
+}
+
+impl LinearSolver for Gamg {
+    fn solve(&mut self, m: &LduMatrix, x: &mut [f64], b: &[f64]) -> SolverPerformance {
+        assert_eq!(x.len(), m.n(), "GAMG: x has the wrong length");
+        assert_eq!(b.len(), m.n(), "GAMG: b has the wrong length");
+        let new_pattern = self.loaded.load(m, &mut self.parts);
+        if new_pattern || self.agg.is_none() || !self.params.cache_agglomeration {
+            self.build_hierarchy(m);
+        }
+        self.coarse_matrices(m);
+        let a = self.loaded.csr.as_ref().unwrap();
+        self.smoothers[0].update(a);
+        for (s, l) in self.smoothers[1..].iter_mut().zip(&self.levels) {
+            s.update(&l.csr);
+        }
+        let coarsest_csr = self.levels.last().map(|l| &l.csr).unwrap_or(a);
+        self.coarsest.update(coarsest_csr, &mut self.parts);
+
+        let conv = self.params.convergence;
+        let fine = Op {
+            a,
+            interfaces: &m.interfaces,
+        };
+        let parts = &mut self.parts;
+        let ws = &mut self.ws;
+        fine.amul(x, &mut ws.apsi, parts);
+        let norm = fine.norm_factor(x, b, &ws.apsi, parts);
+        let apsi: &[f64] = &ws.apsi;
+        let s0 = par::map_chunks1::<f64, _>(&mut ws.finest_res, parts, |s, rc| {
+            let mut acc = 0.0;
+            for (i, v) in rc.iter_mut().enumerate() {
+                *v = b[s + i] - apsi[s + i];
+                acc += v.abs();
+            }
+            acc
+        });
+        let init = s0 / norm;
+        let mut out = Outcome {
+            initial: init,
+            final_: init,
+            iterations: 0,
+            converged: conv.converged(init, init),
+        };
+        if conv.min_iter > 0 || !out.converged {
+            // the loaded matrix is borrowed by `fine`; the V-cycle needs `self` mutably, so
+            // take the row copy out for the duration of the iterations
+            let fine_csr = self.loaded.csr.take().unwrap();
+            let fine = Op {
+                a: &fine_csr,
+                interfaces: &m.interfaces,
+            };
+            loop {
+                if self.levels.is_empty() {
+                    // too small to agglomerate: the coarsest solver on the matrix itself
+                    let ws = &mut self.ws;
+                    self.coarsest.solve(
+                        &fine_csr,
+                        &mut ws.finest_corr,
+                        &ws.finest_res,
+                        &mut self.parts,
+                    );
+                    let fc: &[f64] = &ws.finest_corr;
+                    par::map_chunks1::<(), _>(x, &mut self.parts, |s, xc| {
+                        for (i, v) in xc.iter_mut().enumerate() {
+                            *v += fc[s + i];
+                        }
+                    });
+                } else {
+                    self.vcycle(&fine, x, b);
+                }
+                let ws = &mut self.ws;
+                out.final_ = fine.residual_mag(x, b, &mut ws.finest_res, &mut self.parts) / norm;
+                out.iterations += 1;
+                out.converged = conv.converged(out.initial, out.final_);
+                if !conv.go_on(out.iterations, out.converged) {
+                    break;
+                }
+            }
+            self.loaded.csr = Some(fine_csr);
+        }
+        out.named("GAMG", &self.field)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::linear::test_util::*;
+    use crate::mesh::Geometry;
+
+    fn params(tol: f64) -> GamgParams {
+        GamgParams {
+            convergence: Convergence {
+                tolerance: tol,
+                ..Default::default()
+            },
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn converges_on_poisson_and_convection_diffusion() {
+        let (po, _) = poisson_box(14, 12, 10);
+        let (cd, _) = convection_diffusion(14, 12, 10, 20.0);
+        for m in [&po, &cd] {
+            let xr = reference_field(m.n());
+            let b = rhs_of(m, &xr);
+            for sm in [
+                SmootherKind::GaussSeidel,
+                SmootherKind::SymGaussSeidel,
+                SmootherKind::Dilu,
+            ] {
+                let mut p = params(1e-10);
+                p.smoother = sm;
+                let mut g = Gamg::new("p", p);
+                let mut x = vec![0.0; m.n()];
+                let perf = g.solve(m, &mut x, &b);
+                assert!(perf.converged, "{sm:?} {perf}");
+                assert!(perf.n_iterations < 60, "{sm:?} {perf}");
+                assert!(rel_err(&x, &xr) < 1e-7, "{sm:?}: {}", rel_err(&x, &xr));
+                assert!(g.level_sizes().len() > 3);
+            }
+        }
+    }
+
+    #[test]
+    fn options_and_face_weights() {
+        let mesh = box_mesh(12, 10, 8);
+        let g = Geometry::new(&mesh);
+        let (m, _) = poisson_box(12, 10, 8);
+        let xr = reference_field(m.n());
+        let b = rhs_of(&m, &xr);
+        let w = Arc::new(face_area_pair_weights(
+            &g.face_areas,
+            mesh.n_internal_faces(),
+        ));
+        let variants: Vec<Box<dyn Fn(&mut GamgParams)>> = vec![
+            Box::new(|p| p.face_weights = Some(w.clone())),
+            Box::new(|p| p.n_pre_sweeps = 2),
+            Box::new(|p| p.merge_levels = 2),
+            Box::new(|p| p.direct_solve_coarsest = true),
+            Box::new(|p| p.scale_correction = false),
+            Box::new(|p| p.smoother = SmootherKind::DicGaussSeidel),
+            Box::new(|p| p.cache_agglomeration = false),
+        ];
+        for (k, v) in variants.iter().enumerate() {
+            let mut p = params(1e-10);
+            v(&mut p);
+            let mut s = Gamg::new("p", p);
+            for _ in 0..2 {
+                let mut x = vec![0.0; m.n()];
+                let perf = s.solve(&m, &mut x, &b);
+                assert!(perf.converged, "variant {k}: {perf}");
+                assert!(rel_err(&x, &xr) < 1e-7, "variant {k}");
+            }
+        }
+    }
+
+    #[test]
+    fn tiny_matrix_without_levels() {
+        let (m, b) = poisson_box(2, 2, 2);
+        let mut g = Gamg::new("p", params(1e-12));
+        let mut x = vec![0.0; m.n()];
+        let perf = g.solve(&m, &mut x, &b);
+        assert!(perf.converged, "{perf}");
+        assert_eq!(g.level_sizes(), vec![8]);
+    }
+}

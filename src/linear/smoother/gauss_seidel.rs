@@ -1,0 +1,182 @@
+//! Gauss-Seidel smoothing (OpenFOAM's `GaussSeidelSmoother`, `symGaussSeidelSmoother`).
+//!
+//! One forward sweep visits the cells in ascending order and solves each equation for its own
+//! unknown with the newest neighbour values:
+//!
+//! x_P ← ( b_P − Σ_{j<P} a_Pj x_j^{new} − Σ_{j>P} a_Pj x_j^{old} ) / a_PP.
+//!
+//! A backward sweep visits the cells in descending order (new values for j > P). The symmetric
+//! variant does one forward and one backward sweep per sweep. Coupled-interface terms are
+//! evaluated with the values at the start of each sweep and moved to the source,
+//! b' = b − A_interfaces x^{old}, as OpenFOAM does.
+//!
+//! Parallelisation ([`crate::linear::blocks`]): the sweep runs independently on fixed blocks of
+//! consecutive cells; a neighbour in another block contributes its value from the start of the
+//! sweep (like a processor neighbour in a decomposed OpenFOAM run). The new values go to a
+//! second buffer, so reading start-of-sweep values while other blocks write is race-free; the
+//! buffers swap roles from sweep to sweep, and only an odd number of half-sweeps costs one
+//! final copy.
+
+use crate::linear::csr::{Csr, Op};
+use crate::linear::par::{self, Partials};
+
+/// Workspace of a Gauss-Seidel smoother.
+#[derive(Debug, Clone)]
+pub(crate) struct GaussSeidel {
+    block: usize,
+    other: Vec<f64>,
+    bprime: Vec<f64>,
+}
+
+impl GaussSeidel {
+    /// With `block` cells per block.
+    pub fn new(block: usize) -> Self {
+        GaussSeidel {
+            block,
+            other: Vec::new(),
+            bprime: Vec::new(),
+        }
+    }
+
+    /// `sweeps` forward sweeps, or forward+backward pairs when `symmetric`.
+    pub fn smooth(
+        &mut self,
+        op: &Op,
+        x: &mut [f64],
+        b: &[f64],
+        sweeps: usize,
+        symmetric: bool,
+        parts: &mut Partials,
+    ) {
+        let n = op.n();
+        if self.other.len() != n {
+            self.other.resize(n, 0.0);
+        }
+        let halves = if symmetric { 2 * sweeps } else { sweeps };
+        let mut in_x = true;
+        for h in 0..halves {
+            let backward = symmetric && h % 2 == 1;
+            let (old, new): (&[f64], &mut [f64]) = if in_x {
+                (&*x, &mut self.other[..])
+            } else {
+                (&self.other[..], &mut *x)
+            };
+            let src: &[f64] = if op.interfaces.is_empty() {
+                b
+            } else {
+                self.bprime.resize(n, 0.0);
+                par::fill(&mut self.bprime, 0.0, parts);
+                for i in op.interfaces {
+                    i.add_product(old, &mut self.bprime);
+                }
+                for (v, bv) in self.bprime.iter_mut().zip(b) {
+                    *v = bv - *v;
+                }
+                &self.bprime
+            };
+            if backward {
+                sweep_backward(op.a, src, old, new, self.block);
+            } else {
+                sweep_forward(op.a, src, old, new, self.block);
+            }
+            in_x = !in_x;
+        }
+        if !in_x {
+            par::copy(&self.other, x, parts);
+        }
+    }
+}
+
+/// Forward sweep: `new` ← GS(old) per block.
+pub(crate) fn sweep_forward(a: &Csr, b: &[f64], old: &[f64], new: &mut [f64], block: usize) {
+    let pat = &*a.pat;
+    let (off, lo_end, cols, vals, diag) = (&pat.offsets, &pat.lo_end, &pat.cols, &a.vals, &a.diag);
+    par::for_blocks(new, block, |s, nb| {
+        for c in s..s + nb.len() {
+            let mut t = b[c];
+            let (k0, k1, k2) = (off[c] as usize, lo_end[c] as usize, off[c + 1] as usize);
+            for k in k0..k1 {
+                let j = cols[k] as usize;
+                let xj = if j >= s { nb[j - s] } else { old[j] };
+                t -= vals[k] * xj;
+            }
+            for k in k1..k2 {
+                t -= vals[k] * old[cols[k] as usize];
+            }
+            nb[c - s] = t / diag[c];
+        }
+    });
+}
+
+/// Backward sweep: `new` ← GS(old) per block, cells descending.
+pub(crate) fn sweep_backward(a: &Csr, b: &[f64], old: &[f64], new: &mut [f64], block: usize) {
+    let pat = &*a.pat;
+    let (off, lo_end, cols, vals, diag) = (&pat.offsets, &pat.lo_end, &pat.cols, &a.vals, &a.diag);
+    par::for_blocks(new, block, |s, nb| {
+        let e = s + nb.len();
+        for c in (s..e).rev() {
+            let mut t = b[c];
+            let (k0, k1, k2) = (off[c] as usize, lo_end[c] as usize, off[c + 1] as usize);
+            for k in k0..k1 {
+                t -= vals[k] * old[cols[k] as usize];
+            }
+            for k in k1..k2 {
+                let j = cols[k] as usize;
+                let xj = if j < e { nb[j - s] } else { old[j] };
+                t -= vals[k] * xj;
+            }
+            nb[c - s] = t / diag[c];
+        }
+    });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::linear::csr::Loaded;
+    use crate::linear::test_util::convection_diffusion;
+
+    /// OpenFOAM's `GaussSeidelSmoother::smooth`, transcribed (face loops, `bPrime`).
+    fn openfoam_gs(m: &crate::matrix::LduMatrix, psi: &mut [f64], b: &[f64], sweeps: usize) {
+        let u = &m.addr.upper;
+        let n = m.n();
+        let mut own_start = vec![0usize; n + 1];
+        for &l in &m.addr.lower {
+            own_start[l as usize + 1] += 1;
+        }
+        for i in 0..n {
+            own_start[i + 1] += own_start[i];
+        }
+        for _ in 0..sweeps {
+            let mut bp = b.to_vec();
+            for c in 0..n {
+                let mut p = bp[c];
+                for f in own_start[c]..own_start[c + 1] {
+                    p -= m.upper[f] * psi[u[f] as usize];
+                }
+                p /= m.diag[c];
+                for f in own_start[c]..own_start[c + 1] {
+                    bp[u[f] as usize] -= m.lower[f] * p;
+                }
+                psi[c] = p;
+            }
+        }
+    }
+
+    #[test]
+    fn one_block_is_openfoams_gauss_seidel() {
+        let (m, b) = convection_diffusion(6, 5, 4, 4.0);
+        let mut p = Partials::default();
+        let mut l = Loaded::default();
+        l.load(&m, &mut p);
+        let a = l.csr.as_ref().unwrap();
+        let mut gs = GaussSeidel::new(usize::MAX);
+        let mut x = vec![0.5; m.n()];
+        let mut x0 = x.clone();
+        gs.smooth(&Op::new(a), &mut x, &b, 3, false, &mut p);
+        openfoam_gs(&m, &mut x0, &b, 3);
+        for (u, v) in x.iter().zip(&x0) {
+            assert!((u - v).abs() < 1e-12 * (1.0 + v.abs()));
+        }
+    }
+}
