@@ -2,6 +2,7 @@
 
 pub mod bc;
 pub mod geometric;
+pub mod surface;
 pub mod vol_field;
 
 pub use geometric::GeoField;

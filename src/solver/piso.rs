@@ -14,7 +14,7 @@ use super::log::RunLog;
 use crate::case::{ControlDict, FvSchemes, FvSolution};
 use crate::discretisation::{convection_scheme, ddt_scheme, laplacian_scheme, DdtScheme};
 use crate::fields::{GeoField, VolField};
-use crate::io::foam::{read_file, FoamError};
+use crate::io::foam::{read_file, FoamError, Item};
 use crate::matrix::{FvMatrix, LduAddressing};
 use crate::mesh::{check::solution_directions, Geometry, PolyMesh, Vec3};
 use crate::{fvc, fvm};
@@ -128,7 +128,12 @@ impl PisoState {
             &s.geo,
             &pf.path.display().to_string(),
         )?;
-        let phi = fvc::flux(&s.mesh, &s.geo, &u);
+        // the flux written with the fields (restart), else from U
+        let phi = if crate::io::foam::file::resolve(&dir.join("phi")).exists() {
+            crate::fields::surface::read_surface_scalar(dir, "phi", &s.mesh)?
+        } else {
+            fvc::flux(&s.mesh, &s.geo, &u)
+        };
         Ok(PisoState {
             phi_old: phi.clone(),
             u,
@@ -357,10 +362,26 @@ pub fn write_state(
     time_name: &str,
     st: &PisoState,
     cd: &ControlDict,
+    mesh: &PolyMesh,
 ) -> Result<(), FoamError> {
     crate::case::write_time_dir(case, time_name, |dir| {
         crate::fields::write_vol_field(dir, &st.u.to_vol(), cd.write_format, time_name)?;
         crate::fields::write_vol_field(dir, &st.p.to_vol(), cd.write_format, time_name)?;
+        let dims = Item::Sqr(
+            [0, 3, -1, 0, 0, 0, 0]
+                .iter()
+                .map(|&x| Item::Label(x))
+                .collect(),
+        );
+        crate::fields::surface::write_surface_scalar(
+            dir,
+            "phi",
+            &st.phi,
+            dims,
+            mesh,
+            cd.write_format,
+            time_name,
+        )?;
         Ok(())
     })?;
     Ok(())

@@ -57,27 +57,65 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
         case.display()
     ));
     log.line(&format!("Starting time loop at {}\n", start.name));
-    let dt = cd.delta_t;
+    let mut dt = cd.delta_t;
     let mut t = start.value;
     let mut step = 0usize;
-    let eps = 1e-9 * dt;
-    let mut last_write = t;
-    while t < cd.end_time - eps {
-        t = start.value + (step + 1) as f64 * dt;
+    let small = 1e-15;
+    if cd.adjust_time_step {
+        let (_, co) = piso::courant(&setup.mesh, &setup.geo, &st.phi, dt);
+        if co > small {
+            dt = (cd.max_co * dt / co).min(dt.min(cd.max_delta_t));
+        }
+    }
+    let mut next_write = start.value + cd.write_interval;
+    while t < cd.end_time - 1e-9 * dt {
+        if cd.adjust_time_step {
+            // OpenFOAM's setDeltaT: grow at most 20 % (and by 10 % of the margin) per step
+            let (_, co) = piso::courant(&setup.mesh, &setup.geo, &st.phi, dt);
+            let fact = cd.max_co / (co + small);
+            let f = fact.min(1.0 + 0.1 * fact).min(1.2);
+            dt = (f * dt).min(cd.max_delta_t);
+        }
+        if cd.write_control == WriteControl::AdjustableRunTime {
+            // Time::adjustDeltaT: land on the next write time in whole steps
+            let to_write = (next_write - t).max(0.0);
+            let n = (to_write / dt - 1e-9).floor() + 1.0;
+            if n.is_finite() && n >= 1.0 {
+                let nd = to_write / n;
+                dt = if nd >= dt {
+                    nd.min(2.0 * dt)
+                } else {
+                    nd.max(0.2 * dt)
+                };
+            }
+        }
+        if t + dt > cd.end_time {
+            dt = cd.end_time - t;
+        }
+        t += dt;
         step += 1;
         let tn = time_name(t, cd.time_precision);
         log.line(&format!("Time = {tn}\n"));
+        if cd.adjust_time_step {
+            log.line(&format!("deltaT = {}", piso::g6(dt)));
+        }
         piso::step(&setup, &mut st, dt, &mut log)?;
+        let eps = 1e-9 * dt.max(cd.delta_t);
         let write = match cd.write_control {
             WriteControl::TimeStep => {
                 step.is_multiple_of(cd.write_interval.round().max(1.0) as usize)
             }
-            _ => t - last_write >= cd.write_interval - eps,
+            _ => {
+                let w = t >= next_write - eps;
+                while next_write <= t + eps {
+                    next_write += cd.write_interval;
+                }
+                w
+            }
         } || t >= cd.end_time - eps;
         let interrupted = stop.load(Ordering::SeqCst);
         if write || interrupted {
-            piso::write_state(case, &tn, &st, &cd)?;
-            last_write = t;
+            piso::write_state(case, &tn, &st, &cd, &setup.mesh)?;
         }
         log.end_step(t, start.value, cd.end_time, step);
         if interrupted {
