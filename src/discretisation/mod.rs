@@ -1,4 +1,31 @@
 //! Schemes selected by their fvSchemes names, with errors listing the valid ones.
+//!
+//! | section                | entries understood |
+//! |------------------------|--------------------|
+//! | `ddtSchemes`           | `Euler`, `backward`, `steadyState` |
+//! | `divSchemes`           | `[bounded] Gauss linear / upwind / linearUpwind <grad> / limitedLinear <k> / vanLeer` |
+//! | `laplacianSchemes`     | `Gauss linear corrected / uncorrected / orthogonal / limited [corrected] <ψ>` |
+//! | `gradSchemes`          | `Gauss linear`, `leastSquares`, `cellLimited <scheme> <k>` |
+//! | `interpolationSchemes` | `linear` |
+//! | `snGradSchemes`        | `corrected`, `uncorrected`, `orthogonal`, `limited [corrected] <ψ>` |
+//!
+//! The time schemes (matrices in [`crate::fvm`]):
+//!
+//! * `Euler`:    ∂ψ/∂t ≈ (ψ − ψ⁰)/Δt;
+//! * `backward`: ∂ψ/∂t ≈ (c ψ − c₀ ψ⁰ + c₀₀ ψ⁰⁰)/Δt with c = 1 + Δt/(Δt + Δt⁰),
+//!   c₀₀ = Δt²/(Δt⁰ (Δt + Δt⁰)), c₀ = c + c₀₀ (second order; Euler while ψ⁰⁰ is missing);
+//! * `steadyState`: 0.
+//!
+//! The surface-normal gradient (laplacian and snGrad):
+//! (∂ψ/∂n)_f = Δ⊥_f (ψ_N − ψ_P) + λ_f k_f·(∇ψ)_f with Δ⊥ = 1/max(n·d, 0.05|d|),
+//! k = n − Δ⊥ d and λ = 1 (corrected), 0 (uncorrected; `orthogonal` also uses Δ = 1/|d|) or
+//! min(1, ψ/(1 − ψ) |Δ⊥ (ψ_N − ψ_P)| / |k·(∇ψ)_f|) (limited ψ).
+
+pub mod convection;
+pub mod grad;
+
+pub use convection::{ConvectionScheme, DivScheme};
+pub use grad::{GradBase, GradScheme};
 
 use crate::case::FvSchemes;
 use crate::io::foam::{FoamError, Item};
@@ -8,37 +35,13 @@ use crate::io::foam::{FoamError, Item};
 pub enum DdtScheme {
     /// First-order implicit.
     Euler,
+    /// Second-order backward differencing (three time levels).
+    Backward,
     /// No time derivative.
     Steady,
 }
 
-/// Face interpolation of convected values.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum ConvectionScheme {
-    /// Central (linear) interpolation.
-    Linear,
-    /// Upwind.
-    Upwind,
-}
-
-impl ConvectionScheme {
-    /// Owner-side weight for a face with linear weight `w` and flux `phi`.
-    #[inline]
-    pub fn weight(&self, w: f64, phi: f64) -> f64 {
-        match self {
-            ConvectionScheme::Linear => w,
-            ConvectionScheme::Upwind => {
-                if phi >= 0.0 {
-                    1.0
-                } else {
-                    0.0
-                }
-            }
-        }
-    }
-}
-
-/// Laplacian surface-normal gradient treatment.
+/// Laplacian / snGrad surface-normal gradient treatment.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum LaplacianScheme {
     /// Non-orthogonal correction.
@@ -49,6 +52,16 @@ pub enum LaplacianScheme {
     Orthogonal,
     /// Correction limited by ψ (0 = uncorrected, 1 = corrected).
     Limited(f64),
+}
+
+/// snGradSchemes entries are the laplacian's surface-normal gradient schemes.
+pub type SnGradScheme = LaplacianScheme;
+
+/// interpolationSchemes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum InterpolationScheme {
+    /// ψ_f = w ψ_P + (1 − w) ψ_N.
+    Linear,
 }
 
 fn words(items: &[Item]) -> Vec<String> {
@@ -86,21 +99,38 @@ pub fn ddt_scheme(s: &FvSchemes, term: &str) -> Result<DdtScheme, FoamError> {
     let w = words(&s.scheme("ddtSchemes", term)?);
     match w.first().map(|x| x.as_str()) {
         Some("Euler") => Ok(DdtScheme::Euler),
+        Some("backward") => Ok(DdtScheme::Backward),
         Some("steadyState") => Ok(DdtScheme::Steady),
         other => Err(bad(
             s,
             "ddtSchemes",
             term,
             other.unwrap_or(""),
-            "Euler, steadyState",
+            "Euler, backward, steadyState",
         )),
     }
 }
 
-/// divSchemes entry for `term` (e.g. `div(phi,U)`).
-pub fn convection_scheme(s: &FvSchemes, term: &str) -> Result<ConvectionScheme, FoamError> {
+/// gradSchemes entry for `term` (e.g. `grad(p)`).
+pub fn grad_scheme(s: &FvSchemes, term: &str) -> Result<GradScheme, FoamError> {
+    let w = words(&s.scheme("gradSchemes", term)?);
+    grad::parse_grad(&w).map_err(|got| bad(s, "gradSchemes", term, &got, grad::VALID_GRAD))
+}
+
+/// The convected field of a divSchemes term: `div(phi,U)` → `U`.
+fn convected_field(term: &str) -> &str {
+    let inner = term
+        .strip_prefix("div(")
+        .and_then(|t| t.strip_suffix(')'))
+        .unwrap_or(term);
+    inner.rsplit(',').next().unwrap_or(inner)
+}
+
+/// divSchemes entry for `term` (e.g. `div(phi,U)`), with the `bounded` prefix.
+pub fn div_scheme(s: &FvSchemes, term: &str) -> Result<DivScheme, FoamError> {
     let mut w = words(&s.scheme("divSchemes", term)?);
-    if w.first().map(|x| x.as_str()) == Some("bounded") {
+    let bounded = w.first().map(|x| x.as_str()) == Some("bounded");
+    if bounded {
         w.remove(0);
     }
     if w.first().map(|x| x.as_str()) != Some("Gauss") {
@@ -109,21 +139,76 @@ pub fn convection_scheme(s: &FvSchemes, term: &str) -> Result<ConvectionScheme, 
             "divSchemes",
             term,
             &w.join(" "),
-            "Gauss <interpolation>",
+            convection::VALID_CONVECTION,
         ));
     }
-    match w.get(1).map(|x| x.as_str()) {
-        Some("linear") => Ok(ConvectionScheme::Linear),
-        Some("upwind") => Ok(ConvectionScheme::Upwind),
-        other => Err(bad(
-            s,
-            "divSchemes",
-            term,
-            other.unwrap_or(""),
-            "Gauss linear, Gauss upwind",
-        )),
+    let field = convected_field(term);
+    let limiter_grad = || grad_scheme(s, &format!("grad({field})"));
+    let name = w.get(1).map(|x| x.as_str()).unwrap_or("");
+    let arg = w.get(2).map(|x| x.as_str());
+    let n_args = w.len() - 2.min(w.len());
+    let unsupported = |got: &str| bad(s, "divSchemes", term, got, convection::VALID_CONVECTION);
+    let scheme = match (name, n_args) {
+        ("linear", 0) => ConvectionScheme::Linear,
+        ("upwind", 0) => ConvectionScheme::Upwind,
+        ("linearUpwind", 1) => ConvectionScheme::LinearUpwind(grad_scheme(s, arg.unwrap_or(""))?),
+        ("limitedLinear", 1) => {
+            let a = arg.unwrap_or("");
+            let k: f64 = a.parse().map_err(|_| unsupported(&w[1..].join(" ")))?;
+            if !(0.0..=1.0).contains(&k) {
+                return Err(bad(
+                    s,
+                    "divSchemes",
+                    term,
+                    &w[1..].join(" "),
+                    "limitedLinear <k> with 0 <= k <= 1",
+                ));
+            }
+            ConvectionScheme::LimitedLinear {
+                k,
+                grad: limiter_grad()?,
+            }
+        }
+        ("vanLeer", 0) => ConvectionScheme::VanLeer {
+            grad: limiter_grad()?,
+        },
+        _ => return Err(unsupported(&w[1..].join(" "))),
+    };
+    Ok(DivScheme { scheme, bounded })
+}
+
+/// divSchemes entry for `term` (e.g. `div(phi,U)`): the interpolation only. A `bounded`
+/// prefix is accepted and dropped here (it vanishes for a conservative flux); use
+/// [`div_scheme`] and [`crate::fvm::div_bounded`] to honour it.
+pub fn convection_scheme(s: &FvSchemes, term: &str) -> Result<ConvectionScheme, FoamError> {
+    div_scheme(s, term).map(|d| d.scheme)
+}
+
+/// Parse the snGrad part (`corrected`, `limited corrected 0.33`, …); Err(word) when unknown.
+fn parse_sn_grad(w: &[String]) -> Result<LaplacianScheme, String> {
+    let at = |i: usize| w.get(i).map(|x| x.as_str());
+    match at(0) {
+        Some("corrected") if w.len() == 1 => Ok(LaplacianScheme::Corrected),
+        Some("uncorrected") if w.len() == 1 => Ok(LaplacianScheme::Uncorrected),
+        Some("orthogonal") if w.len() == 1 => Ok(LaplacianScheme::Orthogonal),
+        Some("limited") => {
+            // `limited <psi>` or `limited corrected <psi>` (the OpenFOAM ≥ v1712 form)
+            let num = match (at(1), at(2)) {
+                (Some("corrected"), Some(x)) if w.len() == 3 => x,
+                (Some(x), None) => x,
+                _ => return Err(w.join(" ")),
+            };
+            let v: f64 = num.parse().map_err(|_| w.join(" "))?;
+            if !(0.0..=1.0).contains(&v) {
+                return Err(format!("{} (psi must be in [0, 1])", w.join(" ")));
+            }
+            Ok(LaplacianScheme::Limited(v))
+        }
+        _ => Err(w.join(" ")),
     }
 }
+
+const VALID_SN_GRAD: &str = "corrected, uncorrected, orthogonal, limited [corrected] <psi>";
 
 /// laplacianSchemes entry for `term`.
 pub fn laplacian_scheme(s: &FvSchemes, term: &str) -> Result<LaplacianScheme, FoamError> {
@@ -134,7 +219,7 @@ pub fn laplacian_scheme(s: &FvSchemes, term: &str) -> Result<LaplacianScheme, Fo
             "laplacianSchemes",
             term,
             &w.join(" "),
-            "Gauss linear corrected|uncorrected|orthogonal|limited <psi>",
+            "Gauss linear corrected|uncorrected|orthogonal|limited [corrected] <psi>",
         ));
     }
     if w.get(1).map(|x| x.as_str()) != Some("linear") {
@@ -146,35 +231,114 @@ pub fn laplacian_scheme(s: &FvSchemes, term: &str) -> Result<LaplacianScheme, Fo
             "linear",
         ));
     }
-    match w.get(2).map(|x| x.as_str()) {
-        Some("corrected") => Ok(LaplacianScheme::Corrected),
-        Some("uncorrected") => Ok(LaplacianScheme::Uncorrected),
-        Some("orthogonal") => Ok(LaplacianScheme::Orthogonal),
-        Some("limited") => {
-            let v = match w.get(3).map(|x| x.as_str()) {
-                Some("corrected") => 1.0,
-                Some("uncorrected") => 0.0,
-                Some(x) => x
-                    .parse()
-                    .map_err(|_| bad(s, "laplacianSchemes", term, x, "limited <0..1>"))?,
-                None => {
-                    return Err(bad(
-                        s,
-                        "laplacianSchemes",
-                        term,
-                        "limited",
-                        "limited <0..1>",
-                    ))
-                }
-            };
-            Ok(LaplacianScheme::Limited(v))
+    parse_sn_grad(&w[2..]).map_err(|got| bad(s, "laplacianSchemes", term, &got, VALID_SN_GRAD))
+}
+
+/// snGradSchemes entry for `term`.
+pub fn sn_grad_scheme(s: &FvSchemes, term: &str) -> Result<SnGradScheme, FoamError> {
+    let w = words(&s.scheme("snGradSchemes", term)?);
+    parse_sn_grad(&w).map_err(|got| bad(s, "snGradSchemes", term, &got, VALID_SN_GRAD))
+}
+
+/// interpolationSchemes entry for `term`.
+pub fn interpolation_scheme(s: &FvSchemes, term: &str) -> Result<InterpolationScheme, FoamError> {
+    let w = words(&s.scheme("interpolationSchemes", term)?);
+    match (w.first().map(|x| x.as_str()), w.len()) {
+        (Some("linear"), 1) => Ok(InterpolationScheme::Linear),
+        _ => Err(bad(s, "interpolationSchemes", term, &w.join(" "), "linear")),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::io::foam::parse_str;
+
+    fn schemes(text: &str) -> FvSchemes {
+        FvSchemes {
+            dict: parse_str(text, "fvSchemes").unwrap().dict,
         }
-        other => Err(bad(
-            s,
-            "laplacianSchemes",
-            term,
-            other.unwrap_or(""),
-            "corrected, uncorrected, orthogonal, limited <psi>",
-        )),
+    }
+
+    const TEXT: &str = "ddtSchemes { default backward; }
+gradSchemes { default Gauss linear; grad(U) cellLimited leastSquares 0.5; grad(T) leastSquares; }
+divSchemes { default none; div(phi,U) bounded Gauss linearUpwind grad(U);
+  div(phi,T) Gauss limitedLinear 1; div(phi,k) Gauss vanLeer; div(phi,e) Gauss upwind;
+  div(phi,f) Gauss cubic; div(phi,g) Gauss limitedLinear 2; }
+laplacianSchemes { default Gauss linear limited corrected 0.33; lap(a) Gauss linear limited 0.5;
+  lap(b) Gauss linear skewed; }
+interpolationSchemes { default linear; }
+snGradSchemes { default corrected; sn(a) limited 0.5; }
+";
+
+    #[test]
+    fn selects_all_schemes() {
+        let s = schemes(TEXT);
+        assert_eq!(ddt_scheme(&s, "ddt(U)").unwrap(), DdtScheme::Backward);
+        assert_eq!(
+            div_scheme(&s, "div(phi,U)").unwrap(),
+            DivScheme {
+                scheme: ConvectionScheme::LinearUpwind(GradScheme::LEAST_SQUARES.cell_limited(0.5)),
+                bounded: true
+            }
+        );
+        assert_eq!(
+            convection_scheme(&s, "div(phi,T)").unwrap(),
+            ConvectionScheme::LimitedLinear {
+                k: 1.0,
+                grad: GradScheme::LEAST_SQUARES
+            }
+        );
+        assert_eq!(
+            convection_scheme(&s, "div(phi,k)").unwrap(),
+            ConvectionScheme::VanLeer {
+                grad: GradScheme::GAUSS_LINEAR
+            }
+        );
+        assert_eq!(
+            convection_scheme(&s, "div(phi,e)").unwrap(),
+            ConvectionScheme::Upwind
+        );
+        assert_eq!(
+            laplacian_scheme(&s, "lap(x)").unwrap(),
+            LaplacianScheme::Limited(0.33)
+        );
+        assert_eq!(
+            laplacian_scheme(&s, "lap(a)").unwrap(),
+            LaplacianScheme::Limited(0.5)
+        );
+        assert_eq!(
+            sn_grad_scheme(&s, "sn(a)").unwrap(),
+            LaplacianScheme::Limited(0.5)
+        );
+        assert_eq!(
+            sn_grad_scheme(&s, "sn(b)").unwrap(),
+            LaplacianScheme::Corrected
+        );
+        assert_eq!(
+            interpolation_scheme(&s, "interpolate(U)").unwrap(),
+            InterpolationScheme::Linear
+        );
+    }
+
+    #[test]
+    fn errors_name_location_and_valid_names() {
+        let s = schemes(TEXT);
+        for (e, want) in [
+            (convection_scheme(&s, "div(phi,f)").unwrap_err(), "cubic"),
+            (convection_scheme(&s, "div(phi,g)").unwrap_err(), "k <= 1"),
+            (convection_scheme(&s, "div(phi,h)").unwrap_err(), "default"),
+            (laplacian_scheme(&s, "lap(b)").unwrap_err(), "skewed"),
+        ] {
+            let m = e.to_string();
+            assert!(m.contains(want), "{m}");
+            assert!(m.contains("fvSchemes:") || m.contains("default"), "{m}");
+        }
+        let m = convection_scheme(&s, "div(phi,f)").unwrap_err().to_string();
+        assert!(m.contains("fvSchemes:5"), "{m}");
+        assert!(m.contains("valid:") && m.contains("Gauss linear"), "{m}");
+        let bad_grad = schemes("gradSchemes { default fourth; }");
+        let m = grad_scheme(&bad_grad, "grad(p)").unwrap_err().to_string();
+        assert!(m.contains("fourth") && m.contains("leastSquares"), "{m}");
     }
 }

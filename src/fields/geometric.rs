@@ -85,6 +85,9 @@ impl<T: FieldValue> GeoField<T> {
             if self.bcs[pi].write_value() {
                 pf.value = Some(self.boundary[pi].clone());
             }
+            for (k, v) in self.bcs[pi].write_entries() {
+                pf.dict.set_stream(&k, v);
+            }
         }
         v
     }

@@ -5,32 +5,102 @@
 //! * `flux(U)`: F_f = S_f · U_f (U_f linear inside, boundary values on patches);
 //! * `interpolate`: φ_f = w φ_P + (1 − w) φ_N inside, boundary value (or cell value) on patches.
 //!
-//! Empty patches take no part (their faces contribute nothing).
+//! * `sn_grad`: (∂ψ/∂n)_f = Δ⊥_f (ψ_N − ψ_P) + λ_f k_f·(∇ψ)_f inside (λ per snGrad scheme, see
+//!   [`crate::discretisation`]), gic ψ_P + gbc on patches.
+//!
+//! Empty patches take no part (their faces contribute nothing). Gradient schemes (Gauss
+//! linear, leastSquares, cellLimited) are in [`grad`](mod@grad).
 
+pub mod grad;
+
+pub mod tensor;
+
+use crate::discretisation::{GradScheme, SnGradScheme};
+use crate::fields::bc::PatchCtx;
 use crate::fields::{FieldValue, GeoField};
 use crate::mesh::{Geometry, PolyMesh, Vec3};
 
 /// Gauss linear gradient of a scalar field.
 pub fn grad(mesh: &PolyMesh, geo: &Geometry, psi: &GeoField<f64>) -> Vec<Vec3> {
-    let pf = psi.face_values(mesh, geo);
-    let mut g = vec![Vec3::zeros(); mesh.n_cells];
-    for f in 0..mesh.n_internal_faces() {
-        let s = geo.face_areas[f] * pf[f];
-        g[mesh.owner[f] as usize] += s;
-        g[mesh.neighbour[f] as usize] -= s;
+    grad::grad_scalar(mesh, geo, psi, GradScheme::GAUSS_LINEAR)
+}
+
+/// Gradient of a scalar field by a gradSchemes scheme.
+pub fn grad_with(
+    mesh: &PolyMesh,
+    geo: &Geometry,
+    psi: &GeoField<f64>,
+    scheme: GradScheme,
+) -> Vec<Vec3> {
+    grad::grad_scalar(mesh, geo, psi, scheme)
+}
+
+/// Surface-normal gradient of a scalar field on every face (0 on empty patches), with the
+/// non-orthogonal correction of `scheme` using the `grad` gradient.
+pub fn sn_grad(
+    mesh: &PolyMesh,
+    geo: &Geometry,
+    psi: &GeoField<f64>,
+    scheme: SnGradScheme,
+    grad: GradScheme,
+) -> Vec<f64> {
+    let ni = mesh.n_internal_faces();
+    let mut out = vec![0.0; mesh.n_faces()];
+    let g = match scheme {
+        SnGradScheme::Corrected | SnGradScheme::Limited(_) => Some(grad_with(mesh, geo, psi, grad)),
+        _ => None,
+    };
+    for (f, o) in out.iter_mut().enumerate().take(ni) {
+        let (p, n) = (
+            psi.internal[mesh.owner[f] as usize],
+            psi.internal[mesh.neighbour[f] as usize],
+        );
+        let dc = match scheme {
+            SnGradScheme::Orthogonal => geo.delta_coeffs[f],
+            _ => geo.non_orth_delta_coeffs[f],
+        };
+        let orth = dc * (n - p);
+        let corr = g.as_ref().map_or(0.0, |g| {
+            let w = geo.weights[f];
+            let gf = w * g[mesh.owner[f] as usize] + (1.0 - w) * g[mesh.neighbour[f] as usize];
+            geo.non_orth_correction[f].dot(&gf)
+        });
+        *o = orth + limit_correction(scheme, orth, corr);
     }
     for (pi, p) in mesh.patches.iter().enumerate() {
         if psi.bcs[pi].is_empty() {
             continue;
         }
-        for f in p.range() {
-            g[mesh.owner[f] as usize] += geo.face_areas[f] * pf[f];
+        let ctx = PatchCtx {
+            mesh,
+            geo,
+            patch: pi,
+        };
+        let gic = psi.bcs[pi].gradient_internal_coeffs(&ctx);
+        let gbc = psi.bcs[pi].gradient_boundary_coeffs(&ctx, &psi.boundary[pi]);
+        for (j, f) in p.range().enumerate() {
+            out[f] = gic[j] * psi.internal[mesh.owner[f] as usize] + gbc[j];
         }
     }
-    for (gc, v) in g.iter_mut().zip(&geo.cell_volumes) {
-        *gc /= *v;
+    out
+}
+
+/// The non-orthogonal correction `corr` of a face after the snGrad scheme's limiting
+/// (|corr| ≤ ψ/(1−ψ) |orth| for `limited ψ`, as OpenFOAM's limitedSnGrad).
+#[inline]
+pub fn limit_correction(scheme: SnGradScheme, orth: f64, corr: f64) -> f64 {
+    match scheme {
+        SnGradScheme::Corrected => corr,
+        SnGradScheme::Limited(psi) => {
+            if psi >= 1.0 {
+                corr
+            } else {
+                let lim = psi / (1.0 - psi) * orth.abs();
+                corr.clamp(-lim, lim)
+            }
+        }
+        _ => 0.0,
     }
-    g
 }
 
 /// Divergence of a face flux (per unit volume).

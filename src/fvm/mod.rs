@@ -1,16 +1,27 @@
-//! Implicit operators: each returns an [`FvMatrix`].
+//! Implicit operators: each returns an [`FvMatrix`] (OpenFOAM's sign convention: the matrix
+//! represents the operator, `A ψ − s`).
 //!
-//! * `ddt` (Euler): ∫_V ∂φ/∂t ≈ V (φ − φ⁰)/Δt → d = V/Δt, s = V φ⁰/Δt;
-//! * `div(φ_f, ψ)` (Gauss, face interpolation weight w): Σ_f F_f ψ_f with
-//!   ψ_f = w ψ_P + (1−w) ψ_N → l_f = −w F_f, u_f = (1−w) F_f, d = −Σ(l, u);
-//!   boundary ic = F_b vic, bc = −F_b vbc;
-//! * `laplacian(Γ_f, ψ)` (Gauss, corrected): Σ_f Γ_f |S_f| (Δ⊥_f (ψ_N − ψ_P) + k_f·(∇ψ)_f)
-//!   → u_f = l_f = Γ_f |S_f| Δ⊥_f, d = −Σ, the k_f term explicit in the source;
-//!   boundary ic = Γ_b |S_b| gic, bc = −Γ_b |S_b| gbc.
+//! * `ddt` Euler: ∫_V ∂ψ/∂t ≈ V (ψ − ψ⁰)/Δt → d = V/Δt, s = V ψ⁰/Δt;
+//! * `ddt` backward: V (c ψ − c₀ ψ⁰ + c₀₀ ψ⁰⁰)/Δt with c = 1 + Δt/(Δt + Δt⁰),
+//!   c₀₀ = Δt²/(Δt⁰ (Δt + Δt⁰)), c₀ = c + c₀₀ → d = c V/Δt, s = V (c₀ ψ⁰ − c₀₀ ψ⁰⁰)/Δt
+//!   (Euler when ψ⁰⁰ is not available, as OpenFOAM's first backward step);
+//! * `div(F, ψ)` (Gauss, owner weight λ_f of the convection scheme): Σ_f F_f ψ_f with
+//!   ψ_f = λ ψ_P + (1−λ) ψ_N + c_f → l_f = −λ F_f, u_f = (1−λ) F_f, d = −Σ(l, u);
+//!   boundary ic = F_b vic, bc = −F_b vbc; the explicit correction F_f c_f (linearUpwind)
+//!   goes to the source (s_P −= F c, s_N += F c);
+//! * `bounded`: additionally d_P −= Σ_f ±F_f (minus `Sp(div(F))`);
+//! * `laplacian(Γ_f, ψ)` (Gauss linear, snGrad scheme): Σ_f Γ_f |S_f| (Δ⊥_f (ψ_N − ψ_P) +
+//!   λ_f k_f·(∇ψ)_f) → u_f = l_f = Γ_f |S_f| Δ⊥_f, d = −Σ, the k_f term explicit in the
+//!   source; boundary ic = Γ_b |S_b| gic, bc = −Γ_b |S_b| gbc;
+//! * `sp(a, ψ)`: V a ψ → d += V a; `su(b)`: V b → s −= V b; `su_sp(a, ψ)`: implicit where
+//!   a > 0, explicit (a ψ⁰ in the source) where a < 0.
 
-use crate::discretisation::{ConvectionScheme, LaplacianScheme};
+use crate::discretisation::{
+    convection, ConvectionScheme, DdtScheme, DivScheme, GradScheme, LaplacianScheme,
+};
 use crate::fields::bc::PatchCtx;
 use crate::fields::{FieldValue, GeoField};
+use crate::fvc;
 use crate::matrix::{FvMatrix, LduAddressing};
 use crate::mesh::{Geometry, PolyMesh, Vec3};
 use std::sync::Arc;
@@ -23,7 +34,7 @@ pub fn ddt<T: FieldValue>(
     psi: &GeoField<T>,
     dt: f64,
 ) -> FvMatrix<T> {
-    let mut m = FvMatrix::new(addr.clone(), mesh);
+    let mut m: FvMatrix<T> = FvMatrix::new(addr.clone(), mesh);
     let rdt = 1.0 / dt;
     let old = psi.old_values();
     for c in 0..mesh.n_cells {
@@ -31,6 +42,139 @@ pub fn ddt<T: FieldValue>(
         m.source[c] = old[c].scale(rdt * geo.cell_volumes[c]);
     }
     m
+}
+
+/// Second-order backward time derivative from the old (`old`, step `dt`) and old-old
+/// (`old_old`, previous step `dt0`) levels; Euler when `old_old` is `None`.
+pub fn ddt_backward<T: FieldValue>(
+    addr: &Arc<LduAddressing>,
+    mesh: &PolyMesh,
+    geo: &Geometry,
+    old: &[T],
+    old_old: Option<&[T]>,
+    dt: f64,
+    dt0: f64,
+) -> FvMatrix<T> {
+    let mut m: FvMatrix<T> = FvMatrix::new(addr.clone(), mesh);
+    let rdt = 1.0 / dt;
+    let (c, c00) = match old_old {
+        Some(_) => (1.0 + dt / (dt + dt0), dt * dt / (dt0 * (dt + dt0))),
+        None => (1.0, 0.0),
+    };
+    let c0 = c + c00;
+    for i in 0..mesh.n_cells {
+        let v = geo.cell_volumes[i];
+        m.ldu.diag[i] = c * rdt * v;
+        let mut s = old[i].scale(c0);
+        if let Some(oo) = old_old {
+            s = s.add(&oo[i].scale(-c00));
+        }
+        m.source[i] = s.scale(rdt * v);
+    }
+    m
+}
+
+/// Time derivative by a ddtSchemes scheme: `old`/`old_old` the previous levels, `dt` this
+/// step and `dt0` the previous one (steadyState: a zero matrix).
+#[allow(clippy::too_many_arguments)]
+pub fn ddt_with<T: FieldValue>(
+    addr: &Arc<LduAddressing>,
+    mesh: &PolyMesh,
+    geo: &Geometry,
+    scheme: DdtScheme,
+    old: &[T],
+    old_old: Option<&[T]>,
+    dt: f64,
+    dt0: f64,
+) -> FvMatrix<T> {
+    match scheme {
+        DdtScheme::Euler => ddt_backward(addr, mesh, geo, old, None, dt, dt0),
+        DdtScheme::Backward => ddt_backward(addr, mesh, geo, old, old_old, dt, dt0),
+        DdtScheme::Steady => FvMatrix::new(addr.clone(), mesh),
+    }
+}
+
+/// The scalar that limits a field: the field itself, or |ψ|² for vectors and tensors.
+fn limiter_field<T: FieldValue>(psi: &GeoField<T>) -> (Vec<f64>, Vec<Vec<f64>>) {
+    let f = |v: &T| {
+        if T::N == 1 {
+            v.cmpt(0)
+        } else {
+            (0..T::N).map(|k| v.cmpt(k) * v.cmpt(k)).sum()
+        }
+    };
+    (
+        psi.internal.iter().map(f).collect(),
+        psi.boundary
+            .iter()
+            .zip(&psi.bcs)
+            .map(|(b, bc)| {
+                if bc.is_empty() {
+                    vec![]
+                } else {
+                    b.iter().map(f).collect()
+                }
+            })
+            .collect(),
+    )
+}
+
+/// Owner weights λ_f of the internal faces for `scheme` (TVD limiters evaluated on `psi`).
+pub fn convection_weights<T: FieldValue>(
+    mesh: &PolyMesh,
+    geo: &Geometry,
+    phi: &[f64],
+    psi: &GeoField<T>,
+    scheme: ConvectionScheme,
+) -> Vec<f64> {
+    let ni = mesh.n_internal_faces();
+    match scheme.limiter_grad() {
+        None => (0..ni)
+            .map(|f| scheme.weight(geo.weights[f], phi[f]))
+            .collect(),
+        Some(gs) => {
+            let (cells, bnd) = limiter_field(psi);
+            let g = fvc::grad::grad_cells(mesh, geo, &cells, &bnd, gs);
+            (0..ni)
+                .map(|f| {
+                    let o = mesh.owner[f] as usize;
+                    let n = mesh.neighbour[f] as usize;
+                    let d = geo.cell_centres[n] - geo.cell_centres[o];
+                    let r =
+                        convection::nvd_r(phi[f], cells[o], cells[n], d.dot(&g[o]), d.dot(&g[n]));
+                    scheme.limited_weight(geo.weights[f], phi[f], scheme.limiter(r))
+                })
+                .collect()
+        }
+    }
+}
+
+/// Explicit face-value corrections c_f of the internal faces (linearUpwind), if any.
+pub fn convection_correction<T: FieldValue>(
+    mesh: &PolyMesh,
+    geo: &Geometry,
+    phi: &[f64],
+    psi: &GeoField<T>,
+    scheme: ConvectionScheme,
+) -> Option<Vec<T>> {
+    let gs = scheme.correction_grad()?;
+    let g = fvc::grad::grad_components(mesh, geo, psi, gs);
+    let ni = mesh.n_internal_faces();
+    let mut out = vec![T::default(); ni];
+    let mut comps = vec![0.0; T::N];
+    for (f, o) in out.iter_mut().enumerate() {
+        let c = if phi[f] > 0.0 {
+            mesh.owner[f] as usize
+        } else {
+            mesh.neighbour[f] as usize
+        };
+        let dcf = geo.face_centres[f] - geo.cell_centres[c];
+        for (k, x) in comps.iter_mut().enumerate() {
+            *x = dcf.dot(&g[k][c]);
+        }
+        *o = T::from_components(&comps);
+    }
+    Some(out)
 }
 
 /// Convection of `psi` by the face flux `phi`.
@@ -42,13 +186,22 @@ pub fn div<T: FieldValue>(
     psi: &GeoField<T>,
     scheme: ConvectionScheme,
 ) -> FvMatrix<T> {
-    let mut m = FvMatrix::new(addr.clone(), mesh);
-    for f in 0..mesh.n_internal_faces() {
-        let w = scheme.weight(geo.weights[f], phi[f]);
+    let mut m: FvMatrix<T> = FvMatrix::new(addr.clone(), mesh);
+    let weights = convection_weights(mesh, geo, phi, psi, scheme);
+    for (f, &w) in weights.iter().enumerate() {
         m.ldu.lower[f] = -w * phi[f];
         m.ldu.upper[f] = m.ldu.lower[f] + phi[f];
         m.ldu.diag[mesh.owner[f] as usize] -= m.ldu.lower[f];
         m.ldu.diag[mesh.neighbour[f] as usize] -= m.ldu.upper[f];
+    }
+    if let Some(corr) = convection_correction(mesh, geo, phi, psi, scheme) {
+        for (f, c) in corr.iter().enumerate() {
+            let fc = c.scale(phi[f]);
+            let o = mesh.owner[f] as usize;
+            let n = mesh.neighbour[f] as usize;
+            m.source[o] = m.source[o].add(&fc.scale(-1.0));
+            m.source[n] = m.source[n].add(&fc);
+        }
     }
     for (pi, p) in mesh.patches.iter().enumerate() {
         let bc = &psi.bcs[pi];
@@ -64,6 +217,10 @@ pub fn div<T: FieldValue>(
         };
         let vic = bc.value_internal_coeffs(&ctx);
         let vbc = bc.value_boundary_coeffs(&ctx, &psi.boundary[pi]);
+        if bc.coupled() {
+            // coupled patches: bc multiplies the partner's value (see FvMatrix::coupled)
+            m.set_coupled(pi, geo.partner_cell[p.range()].to_vec());
+        }
         for (j, f) in p.range().enumerate() {
             m.internal_coeffs[pi][j] = vic[j].scale(phi[f]);
             m.boundary_coeffs[pi][j] = vbc[j].scale(-phi[f]);
@@ -72,8 +229,27 @@ pub fn div<T: FieldValue>(
     m
 }
 
+/// Convection by a full divSchemes entry: [`div`], minus `Sp(div(phi))` when `bounded`.
+pub fn div_bounded<T: FieldValue>(
+    addr: &Arc<LduAddressing>,
+    mesh: &PolyMesh,
+    geo: &Geometry,
+    phi: &[f64],
+    psi: &GeoField<T>,
+    scheme: &DivScheme,
+) -> FvMatrix<T> {
+    let mut m = div(addr, mesh, geo, phi, psi, scheme.scheme);
+    if scheme.bounded {
+        let dv = fvc::div_flux(mesh, geo, phi);
+        let neg: Vec<f64> = dv.iter().map(|x| -x).collect();
+        m.add_scaled(&sp(addr, mesh, geo, &neg), 1.0);
+    }
+    m
+}
+
 /// Diffusion with face diffusivity `gamma` (all faces). `grad_psi` (cell gradient, only for
-/// scalars with the corrected scheme) gives the explicit non-orthogonal correction.
+/// scalars with the corrected/limited schemes) gives the explicit non-orthogonal correction;
+/// without it the correction is left out (see [`laplacian_with`]).
 pub fn laplacian<T: FieldValue>(
     addr: &Arc<LduAddressing>,
     mesh: &PolyMesh,
@@ -82,6 +258,44 @@ pub fn laplacian<T: FieldValue>(
     psi: &GeoField<T>,
     scheme: LaplacianScheme,
     grad_psi: Option<&[Vec3]>,
+) -> FvMatrix<T> {
+    let grads: Option<Vec<&[Vec3]>> = if T::N == 1 {
+        grad_psi.map(|g| vec![g])
+    } else {
+        None
+    };
+    laplacian_impl(addr, mesh, geo, gamma, psi, scheme, grads.as_deref())
+}
+
+/// Diffusion with face diffusivity `gamma`, the non-orthogonal correction (corrected,
+/// limited) computed here with the `grad` scheme, for fields of any rank (component-wise).
+pub fn laplacian_with<T: FieldValue>(
+    addr: &Arc<LduAddressing>,
+    mesh: &PolyMesh,
+    geo: &Geometry,
+    gamma: &[f64],
+    psi: &GeoField<T>,
+    scheme: LaplacianScheme,
+    grad: GradScheme,
+) -> FvMatrix<T> {
+    let g = match scheme {
+        LaplacianScheme::Corrected | LaplacianScheme::Limited(_) => {
+            Some(fvc::grad::grad_components(mesh, geo, psi, grad))
+        }
+        _ => None,
+    };
+    let refs: Option<Vec<&[Vec3]>> = g.as_ref().map(|g| g.iter().map(|x| x.as_slice()).collect());
+    laplacian_impl(addr, mesh, geo, gamma, psi, scheme, refs.as_deref())
+}
+
+fn laplacian_impl<T: FieldValue>(
+    addr: &Arc<LduAddressing>,
+    mesh: &PolyMesh,
+    geo: &Geometry,
+    gamma: &[f64],
+    psi: &GeoField<T>,
+    scheme: LaplacianScheme,
+    grads: Option<&[&[Vec3]]>,
 ) -> FvMatrix<T> {
     let mut m: FvMatrix<T> = FvMatrix::new(addr.clone(), mesh);
     let ni = mesh.n_internal_faces();
@@ -97,36 +311,34 @@ pub fn laplacian<T: FieldValue>(
         m.ldu.diag[mesh.owner[f] as usize] -= c;
         m.ldu.diag[mesh.neighbour[f] as usize] -= c;
     }
-    if let (LaplacianScheme::Corrected | LaplacianScheme::Limited(_), Some(g)) = (scheme, grad_psi)
-    {
-        if T::N == 1 {
-            let mut corr = vec![0.0; mesh.n_faces()];
-            for f in 0..ni {
-                let w = geo.weights[f];
-                let gf = w * g[mesh.owner[f] as usize] + (1.0 - w) * g[mesh.neighbour[f] as usize];
-                let mut c = gamma[f] * mag_sf(f) * geo.non_orth_correction[f].dot(&gf);
-                if let LaplacianScheme::Limited(psi_l) = scheme {
-                    // limit the correction to psi/(1-psi) of the orthogonal part
-                    let orth = gamma[f]
-                        * mag_sf(f)
+    if let (LaplacianScheme::Corrected | LaplacianScheme::Limited(_), Some(g)) = (scheme, grads) {
+        let mut corr = vec![0.0; if T::N == 1 { mesh.n_faces() } else { 0 }];
+        for f in 0..ni {
+            let o = mesh.owner[f] as usize;
+            let n = mesh.neighbour[f] as usize;
+            let w = geo.weights[f];
+            let gm = gamma[f] * mag_sf(f);
+            let mut so = m.source[o];
+            let mut sn = m.source[n];
+            for (k, gk) in g.iter().enumerate().take(T::N) {
+                let gf = w * gk[o] + (1.0 - w) * gk[n];
+                let mut c = gm * geo.non_orth_correction[f].dot(&gf);
+                if let LaplacianScheme::Limited(_) = scheme {
+                    let orth = gm
                         * geo.non_orth_delta_coeffs[f]
-                        * (psi.internal[mesh.neighbour[f] as usize].cmpt(0)
-                            - psi.internal[mesh.owner[f] as usize].cmpt(0));
-                    let lim = if psi_l >= 1.0 {
-                        f64::INFINITY
-                    } else {
-                        psi_l / (1.0 - psi_l) * orth.abs()
-                    };
-                    c = c.clamp(-lim, lim);
+                        * (psi.internal[n].cmpt(k) - psi.internal[o].cmpt(k));
+                    c = fvc::limit_correction(scheme, orth, c);
                 }
-                corr[f] = c;
-                let o = mesh.owner[f] as usize;
-                let n = mesh.neighbour[f] as usize;
-                let so = m.source[o].cmpt(0) - c;
-                m.source[o].set_cmpt(0, so);
-                let sn = m.source[n].cmpt(0) + c;
-                m.source[n].set_cmpt(0, sn);
+                if T::N == 1 {
+                    corr[f] = c;
+                }
+                so.set_cmpt(k, so.cmpt(k) - c);
+                sn.set_cmpt(k, sn.cmpt(k) + c);
             }
+            m.source[o] = so;
+            m.source[n] = sn;
+        }
+        if T::N == 1 {
             m.face_flux_correction = Some(corr);
         }
     }
@@ -144,10 +356,62 @@ pub fn laplacian<T: FieldValue>(
         };
         let gic = bc.gradient_internal_coeffs(&ctx);
         let gbc = bc.gradient_boundary_coeffs(&ctx, &psi.boundary[pi]);
+        if bc.coupled() {
+            // coupled patches: bc multiplies the partner's value (see FvMatrix::coupled)
+            m.set_coupled(pi, geo.partner_cell[p.range()].to_vec());
+        }
         for (j, f) in p.range().enumerate() {
             let g = gamma[f] * mag_sf(f);
             m.internal_coeffs[pi][j] = gic[j].scale(g);
             m.boundary_coeffs[pi][j] = gbc[j].scale(-g);
+        }
+    }
+    m
+}
+
+/// Implicit source V a ψ (a per unit volume, per cell).
+pub fn sp<T: FieldValue>(
+    addr: &Arc<LduAddressing>,
+    mesh: &PolyMesh,
+    geo: &Geometry,
+    a: &[f64],
+) -> FvMatrix<T> {
+    let mut m: FvMatrix<T> = FvMatrix::new(addr.clone(), mesh);
+    for ((d, v), x) in m.ldu.diag.iter_mut().zip(&geo.cell_volumes).zip(a) {
+        *d += v * x;
+    }
+    m
+}
+
+/// Explicit source V b (b per unit volume): the operator's value is −s, so s −= V b.
+pub fn su<T: FieldValue>(
+    addr: &Arc<LduAddressing>,
+    mesh: &PolyMesh,
+    geo: &Geometry,
+    b: &[T],
+) -> FvMatrix<T> {
+    let mut m: FvMatrix<T> = FvMatrix::new(addr.clone(), mesh);
+    for ((s, v), x) in m.source.iter_mut().zip(&geo.cell_volumes).zip(b) {
+        *s = s.add(&x.scale(-v));
+    }
+    m
+}
+
+/// V a ψ, implicit where a > 0 and explicit (with the current `psi`) where a ≤ 0.
+pub fn su_sp<T: FieldValue>(
+    addr: &Arc<LduAddressing>,
+    mesh: &PolyMesh,
+    geo: &Geometry,
+    a: &[f64],
+    psi: &GeoField<T>,
+) -> FvMatrix<T> {
+    let mut m: FvMatrix<T> = FvMatrix::new(addr.clone(), mesh);
+    for c in 0..mesh.n_cells {
+        let v = geo.cell_volumes[c];
+        if a[c] > 0.0 {
+            m.ldu.diag[c] += v * a[c];
+        } else {
+            m.source[c] = m.source[c].add(&psi.internal[c].scale(-v * a[c]));
         }
     }
     m

@@ -124,6 +124,8 @@ pub(crate) struct Csr {
     pub vals: Vec<f64>,
     /// Row sums Σⱼ a_ij including interface coefficients (OpenFOAM's `sumA`).
     pub row_sum: Vec<f64>,
+    /// 1 / a_PP.
+    pub rdiag: Vec<f64>,
     /// True when the values are symmetric.
     pub symmetric: bool,
 }
@@ -137,6 +139,7 @@ impl Csr {
             diag: vec![0.0; n],
             vals: vec![0.0; nnz],
             row_sum: vec![0.0; n],
+            rdiag: vec![0.0; n],
             symmetric: true,
         }
     }
@@ -159,11 +162,12 @@ impl Csr {
         par::copy(diag, &mut self.diag, parts);
         fill_vals(pat, &mut self.vals, lower, upper, parts);
         let (vals, d) = (&self.vals, &self.diag);
-        par::map_chunks1::<(), _>(&mut self.row_sum, parts, |s, rc| {
-            for (i, r) in rc.iter_mut().enumerate() {
+        par::map_chunks2::<(), _>(&mut self.row_sum, &mut self.rdiag, parts, |s, rc, dc| {
+            for i in 0..rc.len() {
                 let c = s + i;
                 let (a, b) = (pat.offsets[c] as usize, pat.offsets[c + 1] as usize);
-                *r = d[c] + vals[a..b].iter().sum::<f64>();
+                rc[i] = d[c] + vals[a..b].iter().sum::<f64>();
+                dc[i] = 1.0 / d[c];
             }
         });
         if !interfaces.is_empty() {
@@ -202,6 +206,22 @@ fn fill_vals(
     });
 }
 
+/// Σ_k v_k x_{j_k} over one row, with two accumulators (a shorter dependency chain).
+#[inline(always)]
+pub(crate) fn row_dot(cols: &[u32], vals: &[f64], x: &[f64]) -> f64 {
+    let (mut s0, mut s1) = (0.0, 0.0);
+    let mut it = cols.chunks_exact(2).zip(vals.chunks_exact(2));
+    for (c, v) in &mut it {
+        s0 += v[0] * x[c[0] as usize];
+        s1 += v[1] * x[c[1] as usize];
+    }
+    if cols.len() % 2 == 1 {
+        let k = cols.len() - 1;
+        s0 += vals[k] * x[cols[k] as usize];
+    }
+    s0 + s1
+}
+
 /// A matrix with its coupled interfaces: the operator the Krylov methods and smoothers see.
 #[derive(Clone, Copy)]
 pub(crate) struct Op<'a> {
@@ -222,52 +242,52 @@ impl<'a> Op<'a> {
         self.a.n()
     }
 
-    /// y = A x; returns Σ yᵢ wᵢ when `w` is given (fused, deterministic) and there are no
-    /// interfaces, else 0.
-    fn amul_impl(&self, x: &[f64], y: &mut [f64], w: Option<&[f64]>, parts: &mut Partials) -> f64 {
+    /// y = A x, returning Σᵢ g(i, yᵢ) accumulated in the same pass (deterministic).
+    pub fn amul_with<P, G>(&self, x: &[f64], y: &mut [f64], parts: &mut Partials, g: G) -> P
+    where
+        P: par::Acc,
+        Partials: par::HasBuf<P>,
+        G: Fn(usize, f64) -> P + Sync + Send,
+    {
         let a = self.a;
         let pat = &*a.pat;
-        let fused = w.is_some() && self.interfaces.is_empty();
-        let w = w.unwrap_or(&[]);
-        let s = par::map_chunks1::<f64, _>(y, parts, |s, yc| {
-            let mut acc = 0.0;
+        let rows = |s: usize, yc: &mut [f64], fused: bool| -> P {
+            let mut acc = P::default();
             for (i, yv) in yc.iter_mut().enumerate() {
                 let c = s + i;
                 let (lo, hi) = (pat.offsets[c] as usize, pat.offsets[c + 1] as usize);
-                let mut t = a.diag[c] * x[c];
-                for k in lo..hi {
-                    t += a.vals[k] * x[pat.cols[k] as usize];
-                }
+                let t = a.diag[c] * x[c] + row_dot(&pat.cols[lo..hi], &a.vals[lo..hi], x);
                 *yv = t;
                 if fused {
-                    acc += t * w[c];
+                    acc = acc.add(g(c, t));
                 }
             }
             acc
-        });
-        for i in self.interfaces {
-            i.add_product(x, y);
-        }
-        if fused {
-            s
+        };
+        if self.interfaces.is_empty() {
+            par::map_chunks1::<P, _>(y, parts, |s, yc| rows(s, yc, true))
         } else {
-            0.0
+            par::map_chunks1::<(), _>(y, parts, |s, yc| {
+                rows(s, yc, false);
+            });
+            for i in self.interfaces {
+                i.add_product(x, y);
+            }
+            let y: &[f64] = y;
+            par::map_ranges::<P, _>(y.len(), parts, |s, e| {
+                (s..e).fold(P::default(), |acc, c| acc.add(g(c, y[c])))
+            })
         }
     }
 
     /// y = A x.
     pub fn amul(&self, x: &[f64], y: &mut [f64], parts: &mut Partials) {
-        self.amul_impl(x, y, None, parts);
+        self.amul_with::<(), _>(x, y, parts, |_, _| ());
     }
 
     /// y = A x and Σ yᵢ wᵢ.
     pub fn amul_dot(&self, x: &[f64], y: &mut [f64], w: &[f64], parts: &mut Partials) -> f64 {
-        if self.interfaces.is_empty() {
-            self.amul_impl(x, y, Some(w), parts)
-        } else {
-            self.amul_impl(x, y, None, parts);
-            par::dot(y, w, parts)
-        }
+        self.amul_with::<f64, _>(x, y, parts, |c, yc| yc * w[c])
     }
 
     /// y = Aᵀ x (interfaces are taken as symmetric, as OpenFOAM's `Tmul` does).
@@ -300,10 +320,8 @@ impl<'a> Op<'a> {
                 for (i, rv) in rc.iter_mut().enumerate() {
                     let c = s + i;
                     let (lo, hi) = (pat.offsets[c] as usize, pat.offsets[c + 1] as usize);
-                    let mut t = b[c] - a.diag[c] * x[c];
-                    for k in lo..hi {
-                        t -= a.vals[k] * x[pat.cols[k] as usize];
-                    }
+                    let t =
+                        b[c] - a.diag[c] * x[c] - row_dot(&pat.cols[lo..hi], &a.vals[lo..hi], x);
                     *rv = t;
                     acc += t.abs();
                 }

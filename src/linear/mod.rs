@@ -3,14 +3,14 @@
 //!
 //! | `solver`       | matrices    | keywords |
 //! |----------------|-------------|----------|
-//! | `PCG`          | symmetric   | `preconditioner` DIC, FDIC, DILU, diagonal, none |
-//! | `PBiCGStab`    | both        | `preconditioner` DILU, DIC (symmetric), diagonal, none |
+//! | `PCG`          | symmetric   | `preconditioner` DIC, FDIC, diagonal, none |
+//! | `PBiCGStab`    | both        | `preconditioner` DIC (symmetric), DILU (asymmetric), diagonal, none |
 //! | `PBiCG`        | asymmetric  | `preconditioner` DILU, diagonal, none |
-//! | `smoothSolver` | both        | `smoother` GaussSeidel, symGaussSeidel, DIC, DILU, DICGaussSeidel, …; `nSweeps` |
-//! | `GAMG`         | both        | `smoother`, `nPreSweeps`, `nPostSweeps`, `nFinestSweeps`, `nCellsInCoarsestLevel`, `mergeLevels`, `agglomerator`, `cacheAgglomeration`, `scaleCorrection`, `directSolveCoarsest`, … |
-//! | `diagonal`     | both        | — |
+//! | `smoothSolver` | both        | `smoother` GaussSeidel, symGaussSeidel, nonBlockingGaussSeidel, DIC/FDIC/DICGaussSeidel (symmetric), DILU/DILUGaussSeidel (asymmetric); `nSweeps` |
+//! | `GAMG`         | both        | `smoother` (as above), `nPreSweeps`, `nPostSweeps`, `nFinestSweeps`, `nCellsInCoarsestLevel`, `mergeLevels`, `agglomerator` (faceAreaPair, algebraicPair), `cacheAgglomeration`, `scaleCorrection`, `directSolveCoarsest`, … |
 //!
-//! plus `tolerance`, `relTol`, `maxIter`, `minIter` for all ([`Convergence`]).
+//! plus `tolerance`, `relTol`, `maxIter`, `minIter` for all ([`Convergence`]). A diagonal
+//! matrix is solved directly ([`DiagonalSolver`]) whatever the entry names, as in OpenFOAM.
 //!
 //! **Residual.** As in OpenFOAM, convergence is judged on the normalised residual
 //!

@@ -1,9 +1,11 @@
 //! Run-time selection from an fvSolution `solvers` entry (OpenFOAM's `lduMatrix::solver::New`).
 //!
-//! As in OpenFOAM the valid names depend on the matrix: `PCG` and the `DIC` preconditioner or
-//! smoother exist for symmetric matrices only, `PBiCG` for asymmetric ones. An unknown or
-//! unsuitable name is an error that names fvSolution's entry (file:line) and lists the valid
-//! names.
+//! As in OpenFOAM the valid names depend on the matrix: `PCG` and the DIC preconditioner and
+//! smoothers exist for symmetric matrices only, `PBiCG` and the DILU ones for asymmetric
+//! matrices, and a diagonal matrix (no non-zero off-diagonal coefficient) is always solved by
+//! the `diagonal` solver, whatever the entry says. An unknown or unsuitable name is an error
+//! that names fvSolution's entry (file:line) and lists the valid names (OpenFOAM's lists, less
+//! the GAMG preconditioner, which granfoam does not provide).
 
 use super::gamg::{Agglomerator, Gamg, GamgParams};
 use super::pbicg::{PBiCG, PBiCGParams};
@@ -26,7 +28,8 @@ pub enum LinearError {
     /// A solver, preconditioner, smoother or agglomerator name that does not exist for this
     /// matrix type.
     #[error(
-        "{location}: unknown {matrix} matrix {what} '{name}' for field '{field}' (valid: {valid})"
+        "{location}: unknown {matrix} matrix {what} '{name}' for field '{field}' (valid: {})",
+        .valid.join(", ")
     )]
     UnknownName {
         /// `file:line` of the entry.
@@ -39,8 +42,8 @@ pub enum LinearError {
         field: String,
         /// `symmetric` or `asymmetric`.
         matrix: &'static str,
-        /// The valid names, comma-separated.
-        valid: String,
+        /// The valid names.
+        valid: &'static [&'static str],
     },
     /// A keyword with an unusable value.
     #[error("{location}: {message}")]
@@ -58,9 +61,9 @@ pub enum LinearError {
 /// Valid solver names for a symmetric (`true`) or asymmetric matrix.
 pub fn solver_names(symmetric: bool) -> &'static [&'static str] {
     if symmetric {
-        &["PCG", "PBiCGStab", "smoothSolver", "GAMG", "diagonal"]
+        &["GAMG", "PBiCGStab", "PCG", "smoothSolver"]
     } else {
-        &["PBiCG", "PBiCGStab", "smoothSolver", "GAMG", "diagonal"]
+        &["GAMG", "PBiCG", "PBiCGStab", "smoothSolver"]
     }
 }
 
@@ -79,14 +82,20 @@ struct Ctx<'a> {
 }
 
 impl Ctx<'_> {
-    fn unknown(&self, key: &str, what: &'static str, name: &str, valid: &[&str]) -> LinearError {
+    fn unknown(
+        &self,
+        key: &str,
+        what: &'static str,
+        name: &str,
+        valid: &'static [&'static str],
+    ) -> LinearError {
         LinearError::UnknownName {
             location: self.d.location(key),
             what,
             name: name.into(),
             field: self.field.into(),
             matrix: matrix_kind(self.symmetric),
-            valid: valid.join(", "),
+            valid,
         }
     }
 
@@ -111,6 +120,17 @@ impl Ctx<'_> {
             Some(sub) => sub.req_word("preconditioner")?,
             None => self.d.req_word("preconditioner")?,
         };
+        if name == "GAMG" {
+            return Err(LinearError::BadEntry {
+                location: self.d.location("preconditioner"),
+                message: format!(
+                    "the GAMG preconditioner is not provided by granfoam for field '{}' \
+                     (valid: {}; or use solver GAMG)",
+                    self.field,
+                    PreconditionerKind::valid_names(self.symmetric).join(", ")
+                ),
+            });
+        }
         PreconditionerKind::from_name(&name, self.symmetric).ok_or_else(|| {
             self.unknown(
                 "preconditioner",
@@ -164,6 +184,9 @@ pub fn select_with(
         min_iter: controls.min_iter,
     };
     let name = controls.solver.as_str();
+    if m.upper.iter().chain(&m.lower).all(|&v| v == 0.0) {
+        return Ok(Box::new(DiagonalSolver::new(field)));
+    }
     if !solver_names(symmetric).contains(&name) {
         return Err(cx.unknown("solver", "solver", name, solver_names(symmetric)));
     }
@@ -243,6 +266,6 @@ pub fn select_with(
             };
             Box::new(Gamg::new(field, p))
         }
-        _ => Box::new(DiagonalSolver::new(field)),
+        _ => unreachable!("checked against solver_names"),
     })
 }

@@ -64,52 +64,41 @@ fn norm_factor_is_openfoams_on_a_hand_example() {
 
 fn all_solvers(symmetric: bool) -> Vec<(&'static str, String)> {
     let tol = "tolerance 1e-10; relTol 0; maxIter 5000;";
-    let mut v = vec![
-        (
-            "GAMG-GS",
-            format!("x {{ solver GAMG; smoother GaussSeidel; {tol} }}"),
-        ),
+    let both = [
+        ("GAMG-GS", "solver GAMG; smoother GaussSeidel;"),
         (
             "GAMG-symGS",
-            format!("x {{ solver GAMG; smoother symGaussSeidel; nPreSweeps 1; {tol} }}"),
-        ),
-        (
-            "PBiCGStab-DILU",
-            format!("x {{ solver PBiCGStab; preconditioner DILU; {tol} }}"),
+            "solver GAMG; smoother symGaussSeidel; nPreSweeps 1;",
         ),
         (
             "smooth-symGS",
-            format!("x {{ solver smoothSolver; smoother symGaussSeidel; nSweeps 2; {tol} }}"),
+            "solver smoothSolver; smoother symGaussSeidel; nSweeps 2;",
         ),
+        ("smooth-GS", "solver smoothSolver; smoother GaussSeidel;"),
+    ];
+    let sym = [
+        ("PCG-DIC", "solver PCG; preconditioner DIC;"),
+        ("GAMG-DICGS", "solver GAMG; smoother DICGaussSeidel;"),
         (
-            "smooth-GS",
-            format!("x {{ solver smoothSolver; smoother GaussSeidel; {tol} }}"),
+            "PBiCGStab-DIC",
+            "solver PBiCGStab; preconditioner { preconditioner DIC; }",
+        ),
+        ("smooth-DIC", "solver smoothSolver; smoother DIC;"),
+    ];
+    let asym = [
+        ("PBiCG-DILU", "solver PBiCG; preconditioner DILU;"),
+        ("PBiCGStab-DILU", "solver PBiCGStab; preconditioner DILU;"),
+        ("GAMG-DILU", "solver GAMG; smoother DILU;"),
+        (
+            "smooth-DILUGS",
+            "solver smoothSolver; smoother DILUGaussSeidel;",
         ),
     ];
-    if symmetric {
-        v.push((
-            "PCG-DIC",
-            format!("x {{ solver PCG; preconditioner DIC; {tol} }}"),
-        ));
-        v.push((
-            "GAMG-DIC",
-            format!("x {{ solver GAMG; smoother DICGaussSeidel; {tol} }}"),
-        ));
-        v.push((
-            "PBiCGStab-DIC",
-            format!("x {{ solver PBiCGStab; preconditioner {{ preconditioner DIC; }} {tol} }}"),
-        ));
-    } else {
-        v.push((
-            "PBiCG-DILU",
-            format!("x {{ solver PBiCG; preconditioner DILU; {tol} }}"),
-        ));
-        v.push((
-            "GAMG-DILU",
-            format!("x {{ solver GAMG; smoother DILU; {tol} }}"),
-        ));
-    }
-    v
+    let extra = if symmetric { sym } else { asym };
+    both.iter()
+        .chain(extra.iter())
+        .map(|(l, e)| (*l, format!("x {{ {e} {tol} }}")))
+        .collect()
 }
 
 #[test]
@@ -180,7 +169,7 @@ fn non_convergence_is_a_value() {
     for entry in [
         "x { solver GAMG; smoother GaussSeidel; tolerance 1e-14; relTol 0; maxIter 2; }",
         "x { solver PCG; preconditioner DIC; tolerance 1e-14; relTol 0; maxIter 2; }",
-        "x { solver PBiCGStab; preconditioner DILU; tolerance 1e-14; relTol 0; maxIter 2; }",
+        "x { solver PBiCGStab; preconditioner DIC; tolerance 1e-14; relTol 0; maxIter 2; }",
         "x { solver smoothSolver; smoother GaussSeidel; tolerance 1e-14; relTol 0; maxIter 2; }",
     ] {
         let c = fv_solution(entry).solver("x").unwrap();
@@ -210,14 +199,16 @@ fn non_convergence_is_a_value() {
 fn bad_names_are_errors_listing_the_valid_ones() {
     let (sym, _) = poisson_box(3, 3, 3);
     let (asym, _) = convection_diffusion(3, 3, 3, 5.0);
-    let cases: [(&LduMatrix, &str, &str); 7] = [
-        (&sym, "x { solver PCGG; preconditioner DIC; }", "unknown symmetric matrix solver 'PCGG' for field 'x' (valid: PCG, PBiCGStab, smoothSolver, GAMG, diagonal)"),
-        (&asym, "x { solver PCG; preconditioner DIC; }", "unknown asymmetric matrix solver 'PCG' for field 'x' (valid: PBiCG, PBiCGStab, smoothSolver, GAMG, diagonal)"),
-        (&sym, "x { solver PCG; preconditioner DICC; }", "unknown symmetric matrix preconditioner 'DICC' for field 'x' (valid: DIC, FDIC, DILU, diagonal, none)"),
+    let cases: [(&LduMatrix, &str, &str); 9] = [
+        (&sym, "x { solver PCGG; preconditioner DIC; }", "unknown symmetric matrix solver 'PCGG' for field 'x' (valid: GAMG, PBiCGStab, PCG, smoothSolver)"),
+        (&asym, "x { solver PCG; preconditioner DIC; }", "unknown asymmetric matrix solver 'PCG' for field 'x' (valid: GAMG, PBiCG, PBiCGStab, smoothSolver)"),
+        (&sym, "x { solver diagonal; }", "unknown symmetric matrix solver 'diagonal' for field 'x' (valid: GAMG, PBiCGStab, PCG, smoothSolver)"),
+        (&sym, "x { solver PCG; preconditioner DICC; }", "unknown symmetric matrix preconditioner 'DICC' for field 'x' (valid: DIC, FDIC, diagonal, none)"),
         (&asym, "x { solver PBiCGStab; preconditioner DIC; }", "unknown asymmetric matrix preconditioner 'DIC' for field 'x' (valid: DILU, diagonal, none)"),
-        (&sym, "x { solver smoothSolver; smoother Jacobi; }", "unknown symmetric matrix smoother 'Jacobi' for field 'x' (valid: GaussSeidel, symGaussSeidel, DIC, FDIC, DILU, DICGaussSeidel, DILUGaussSeidel, nonBlockingGaussSeidel)"),
+        (&sym, "x { solver smoothSolver; smoother Jacobi; }", "unknown symmetric matrix smoother 'Jacobi' for field 'x' (valid: GaussSeidel, symGaussSeidel, DIC, FDIC, DICGaussSeidel, nonBlockingGaussSeidel)"),
         (&asym, "x { solver GAMG; smoother DICGaussSeidel; }", "unknown asymmetric matrix smoother 'DICGaussSeidel' for field 'x' (valid: GaussSeidel, symGaussSeidel, DILU, DILUGaussSeidel, nonBlockingGaussSeidel)"),
         (&sym, "x { solver GAMG; smoother GaussSeidel; agglomerator faceAreaPairs; }", "unknown symmetric matrix agglomerator 'faceAreaPairs' for field 'x' (valid: faceAreaPair, algebraicPair)"),
+        (&sym, "x { solver PCG; preconditioner GAMG; }", "the GAMG preconditioner is not provided by granfoam for field 'x' (valid: DIC, FDIC, diagonal, none; or use solver GAMG)"),
     ];
     for (m, entry, msg) in cases {
         let c = fv_solution(entry).solver("x").unwrap();
@@ -229,12 +220,18 @@ fn bad_names_are_errors_listing_the_valid_ones() {
     let c = fv_solution("x { solver PCG; }").solver("x").unwrap();
     let e = select(&c, "x", &sym).err().unwrap().to_string();
     assert!(e.contains("preconditioner"), "{e}");
-    // diagonal
-    let c = fv_solution("x { solver diagonal; }").solver("x").unwrap();
+    // a diagonal matrix gets the diagonal solver, whatever the entry
+    let mut diag = sym.clone();
+    diag.upper.fill(0.0);
+    diag.lower.fill(0.0);
+    let c = fv_solution("x { solver PCG; preconditioner DIC; }")
+        .solver("x")
+        .unwrap();
     let mut x = vec![0.0; sym.n()];
     let b = vec![1.0; sym.n()];
-    let perf = select(&c, "x", &sym).unwrap().solve(&sym, &mut x, &b);
+    let perf = select(&c, "x", &diag).unwrap().solve(&diag, &mut x, &b);
     assert!(perf.converged && perf.n_iterations == 0);
+    assert_eq!(x[0], 1.0 / diag.diag[0]);
     assert_eq!(
         perf.to_string(),
         "diagonal:  Solving for x, Initial residual = 0, Final residual = 0, No Iterations 0"

@@ -25,6 +25,25 @@ pub struct FvMatrix<T: FieldValue> {
     pub boundary_coeffs: Vec<Vec<T>>,
     /// Face-flux correction of a non-orthogonal laplacian (added to `flux`).
     pub face_flux_correction: Option<Vec<f64>>,
+    /// Per patch: for coupled patches the partner cell of each face (empty otherwise).
+    /// Their `boundary_coeffs` then multiply the partner's value: the equation of P holds
+    /// −bc·φ_N (OpenFOAM's interface convention).
+    pub coupled: Vec<Vec<u32>>,
+}
+
+/// Interface terms of coupled patches: result[P] += c · x[N].
+struct Coupling {
+    cells: Vec<u32>,
+    partners: Vec<u32>,
+    coeffs: Vec<f64>,
+}
+
+impl super::LduInterface for Coupling {
+    fn add_product(&self, x: &[f64], result: &mut [f64]) {
+        for ((&c, &n), &a) in self.cells.iter().zip(&self.partners).zip(&self.coeffs) {
+            result[c as usize] += a * x[n as usize];
+        }
+    }
 }
 
 impl<T: FieldValue> FvMatrix<T> {
@@ -45,7 +64,13 @@ impl<T: FieldValue> FvMatrix<T> {
                 .map(|p| vec![T::default(); p.size])
                 .collect(),
             face_flux_correction: None,
+            coupled: vec![vec![]; mesh.patches.len()],
         }
+    }
+
+    /// Mark patch `pi` as coupled with the partner cells of its faces.
+    pub fn set_coupled(&mut self, pi: usize, partners: Vec<u32>) {
+        self.coupled[pi] = partners;
     }
 
     /// self += s·other.
@@ -70,6 +95,11 @@ impl<T: FieldValue> FvMatrix<T> {
         for (pa, pb) in self.boundary_coeffs.iter_mut().zip(&other.boundary_coeffs) {
             for (a, b) in pa.iter_mut().zip(pb) {
                 *a = a.add(&b.scale(s));
+            }
+        }
+        for (a, b) in self.coupled.iter_mut().zip(&other.coupled) {
+            if a.is_empty() && !b.is_empty() {
+                *a = b.clone();
             }
         }
         match (&mut self.face_flux_correction, &other.face_flux_correction) {
@@ -125,20 +155,23 @@ impl<T: FieldValue> FvMatrix<T> {
         for (pi, p) in mesh.patches.iter().enumerate() {
             for (j, f) in p.range().enumerate() {
                 let c = mesh.owner[f] as usize;
-                if let (Some(ic), Some(bc)) = (
+                let (Some(ic), Some(bc)) = (
                     self.internal_coeffs[pi].get(j),
                     self.boundary_coeffs[pi].get(j),
-                ) {
-                    let av = ic.cmpt_av();
-                    let mut v = h[c];
-                    for k in 0..T::N {
-                        v.set_cmpt(
-                            k,
-                            v.cmpt(k) + bc.cmpt(k) + (av - ic.cmpt(k)) * psi[c].cmpt(k),
-                        );
-                    }
-                    h[c] = v;
+                ) else {
+                    continue;
+                };
+                let av = ic.cmpt_av();
+                let partner = self.coupled[pi].get(j).map(|&n| psi[n as usize]);
+                let mut v = h[c];
+                for k in 0..T::N {
+                    let b = match &partner {
+                        Some(pn) => bc.cmpt(k) * pn.cmpt(k),
+                        None => bc.cmpt(k),
+                    };
+                    v.set_cmpt(k, v.cmpt(k) + b + (av - ic.cmpt(k)) * psi[c].cmpt(k));
                 }
+                h[c] = v;
             }
         }
         for (hc, v) in h.iter_mut().zip(&geo.cell_volumes) {
@@ -147,10 +180,16 @@ impl<T: FieldValue> FvMatrix<T> {
         h
     }
 
-    /// Component `k` as a scalar system: (matrix with ic_k on the diagonal, rhs with bc_k).
+    /// Component `k` as a scalar system: (matrix with ic_k on the diagonal and the coupled
+    /// patches as interfaces, rhs with the non-coupled bc_k).
     pub fn component_system(&self, k: usize, mesh: &PolyMesh) -> (LduMatrix, Vec<f64>) {
         let mut m = self.ldu.clone();
         let mut b: Vec<f64> = self.source.iter().map(|s| s.cmpt(k)).collect();
+        let mut coupling = Coupling {
+            cells: vec![],
+            partners: vec![],
+            coeffs: vec![],
+        };
         for (pi, p) in mesh.patches.iter().enumerate() {
             for (j, f) in p.range().enumerate() {
                 let c = mesh.owner[f] as usize;
@@ -158,9 +197,19 @@ impl<T: FieldValue> FvMatrix<T> {
                     m.diag[c] += ic.cmpt(k);
                 }
                 if let Some(bc) = self.boundary_coeffs[pi].get(j) {
-                    b[c] += bc.cmpt(k);
+                    match self.coupled[pi].get(j) {
+                        Some(&n) => {
+                            coupling.cells.push(c as u32);
+                            coupling.partners.push(n);
+                            coupling.coeffs.push(-bc.cmpt(k));
+                        }
+                        None => b[c] += bc.cmpt(k),
+                    }
                 }
             }
+        }
+        if !coupling.cells.is_empty() {
+            m.interfaces.push(Arc::new(coupling));
         }
         (m, b)
     }
@@ -189,7 +238,10 @@ impl FvMatrix<f64> {
                     self.internal_coeffs[pi].get(j),
                     self.boundary_coeffs[pi].get(j),
                 ) {
-                    phi[f] = ic * psi.internal[mesh.owner[f] as usize] - bc;
+                    let nb = self.coupled[pi]
+                        .get(j)
+                        .map_or(1.0, |&n| psi.internal[n as usize]);
+                    phi[f] = ic * psi.internal[mesh.owner[f] as usize] - bc * nb;
                 }
             }
         }

@@ -145,6 +145,10 @@ pub struct Geometry {
     pub non_orth_delta_coeffs: Vec<f64>,
     /// Non-orthogonal correction vectors n − d·nonOrthDeltaCoeff (zero on the boundary).
     pub non_orth_correction: Vec<Vec3>,
+    /// For faces of coupled (`cyclic`) patches: the cell on the other side (`u32::MAX` for
+    /// every other face). Weights, delta coefficients and correction vectors of those faces
+    /// are the coupled ones (as if the face were internal, neighbour translated across).
+    pub partner_cell: Vec<u32>,
 }
 
 impl Geometry {
@@ -229,7 +233,55 @@ impl Geometry {
         g.delta_coeffs = per_face.iter().map(|x| x.1).collect();
         g.non_orth_delta_coeffs = per_face.iter().map(|x| x.2).collect();
         g.non_orth_correction = per_face.iter().map(|x| x.3).collect();
+        g.partner_cell = vec![u32::MAX; nf];
+        g.couple_cyclics(mesh);
         g
+    }
+
+    /// Coupled geometry of `cyclic` patch pairs (translational: face i of a patch matches
+    /// face i of its `neighbourPatch`): d = (C_f − C_P) + (C_N − C_f'), w = |S·(C_f' − C_N)| /
+    /// (|S·(C_f − C_P)| + |S·(C_f' − C_N)|).
+    fn couple_cyclics(&mut self, mesh: &PolyMesh) {
+        for p in &mesh.patches {
+            if p.patch_type != "cyclic" {
+                continue;
+            }
+            let Some(nb) = p
+                .extra
+                .word("neighbourPatch")
+                .and_then(|n| mesh.patch_index(&n))
+            else {
+                continue;
+            };
+            let q = &mesh.patches[nb];
+            if q.size != p.size {
+                continue;
+            }
+            for j in 0..p.size {
+                let f = p.start + j;
+                let g = q.start + j;
+                let s = self.face_areas[f];
+                let cp = self.cell_centres[mesh.owner[f] as usize];
+                let cn = self.cell_centres[mesh.owner[g] as usize];
+                let d_own = self.face_centres[f] - cp;
+                let d_nei = cn - self.face_centres[g];
+                let d = d_own + d_nei;
+                let a = dot(&s, &d_own).abs();
+                let b = dot(&s, &d_nei).abs();
+                let ms = mag(&s);
+                let n = if ms > ROOTVSMALL {
+                    s / ms
+                } else {
+                    Vec3::zeros()
+                };
+                self.weights[f] = if a + b > VSMALL { b / (a + b) } else { 0.5 };
+                self.delta_coeffs[f] = 1.0 / mag(&d).max(VSMALL);
+                let nodc = 1.0 / dot(&n, &d).max(0.05 * mag(&d)).max(VSMALL);
+                self.non_orth_delta_coeffs[f] = nodc;
+                self.non_orth_correction[f] = n - d * nodc;
+                self.partner_cell[f] = mesh.owner[g];
+            }
+        }
     }
 
     /// Face area magnitudes.

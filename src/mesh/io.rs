@@ -182,6 +182,10 @@ impl Src {
     fn read(path: &Path) -> Result<Src, MeshError> {
         let p = resolve(path);
         let bytes = read_bytes(&p)?;
+        Src::parse(p, bytes)
+    }
+    /// Parse the `bytes` read from `p` (a resolved path).
+    fn parse(p: PathBuf, bytes: Vec<u8>) -> Result<Src, MeshError> {
         let file = crate::io::foam::file::parse_bytes(&bytes, &p, &ParseOptions::default())?;
         Ok(Src {
             path: p,
@@ -352,8 +356,7 @@ fn read_points(path: &Path) -> Result<Vec<Vec3>, MeshError> {
     }
 }
 
-fn read_faces(path: &Path) -> Result<(Vec<usize>, Vec<Label>, Src), MeshError> {
-    let mut src = Src::read(path)?;
+fn read_faces(mut src: Src) -> Result<(Vec<usize>, Vec<Label>, Src), MeshError> {
     let lists = src.lists();
     let compact = src.file.header.class == "faceCompactList"
         || (lists.len() == 2 && matches!(lists[0], List::Labels(_)));
@@ -645,25 +648,18 @@ pub fn read_poly_mesh_dir(dir: &Path) -> Result<PolyMesh, MeshError> {
             });
         }
     }
-    // The four big files are read and parsed concurrently; their errors are then reported in
-    // the order of a sequential read (points, faces, owner, neighbour).
-    let has_neighbour = exists(&dir.join("neighbour"));
-    let ((points, faces), (owner_src, neighbour_src)) = rayon::join(
-        || {
-            rayon::join(
-                || read_points(&dir.join("points")),
-                || read_faces(&dir.join("faces")),
-            )
-        },
-        || {
-            rayon::join(
-                || read_label_src(&dir.join("owner")),
-                || has_neighbour.then(|| read_label_src(&dir.join("neighbour"))),
-            )
-        },
+    // Each big file is read and parsed in parallel inside (see io::foam::fast); points and
+    // faces one after the other, so that the faces' text is freed before owner and neighbour
+    // are read, which keeps the peak memory that of the largest file. Errors come in the
+    // order of a sequential read (points, faces, owner, neighbour).
+    // The faces' bytes are read (decompressed) while the points are parsed.
+    let faces_path = resolve(&dir.join("faces"));
+    let (points, faces_bytes) = rayon::join(
+        || read_points(&dir.join("points")),
+        || read_bytes(&faces_path),
     );
     let points = points?;
-    let (face_offsets, face_points, fsrc) = faces?;
+    let (face_offsets, face_points, fsrc) = read_faces(Src::parse(faces_path, faces_bytes?)?)?;
     let n_faces = face_offsets.len() - 1;
     let np = points.len();
     // the first bad face, found in parallel; the loop below reports it
@@ -690,6 +686,12 @@ pub fn read_poly_mesh_dir(dir: &Path) -> Result<PolyMesh, MeshError> {
         }
     }
     drop(fsrc);
+    // owner and neighbour concurrently; their errors are reported in that order
+    let has_neighbour = exists(&dir.join("neighbour"));
+    let (owner_src, neighbour_src) = rayon::join(
+        || read_label_src(&dir.join("owner")),
+        || has_neighbour.then(|| read_label_src(&dir.join("neighbour"))),
+    );
     let (mut osrc, owner) = owner_src?;
     let owner = match owner {
         Some(o) => o,

@@ -1,5 +1,7 @@
 //! Solvers, one file per algorithm stage, and the time loop.
 
+pub mod fv_options;
+pub mod laminar;
 pub mod linsolve;
 pub mod log;
 pub mod piso;

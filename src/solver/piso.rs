@@ -59,6 +59,21 @@ pub struct PisoSetup {
     pub p_ref: Option<(usize, f64)>,
     /// Solved components of U.
     pub directions: [bool; 3],
+    /// pimpleFoam (laminar stress with the explicit ∇·(ν dev2(∇Uᵀ)) term, UFinal solvers)
+    /// rather than icoFoam.
+    pub pimple: bool,
+    /// PIMPLE outer correctors (1 for PISO).
+    pub n_outer: usize,
+    /// Equation relaxation of U (and on the final outer iteration).
+    pub relax_u: Option<f64>,
+    /// Equation relaxation of U on the final iteration.
+    pub relax_u_final: Option<f64>,
+    /// Field relaxation of p.
+    pub relax_p: Option<f64>,
+    /// Field relaxation of p on the final iteration.
+    pub relax_p_final: Option<f64>,
+    /// Momentum sources (fvOptions).
+    pub fv_options: Vec<super::fv_options::SemiImplicitSource>,
 }
 
 fn read_nu(case: &Path) -> Result<f64, FoamError> {
@@ -88,6 +103,20 @@ impl PisoSetup {
         let alg = solution.algorithm(algorithm);
         let nu = read_nu(case)?;
         let dirs = solution_directions(&mesh, &geo);
+        let pimple = algorithm == "PIMPLE";
+        if pimple {
+            super::laminar::check_laminar(case)?;
+        }
+        let rf = solution
+            .dict
+            .sub_dict("relaxationFactors")
+            .cloned()
+            .unwrap_or_default();
+        let factor = |section: &str, name: &str| -> Option<f64> {
+            let d = rf.sub_dict(section)?;
+            d.scalar(name)
+        };
+        let fv_options = super::fv_options::read(case)?;
         let p_ref = Some((
             alg.opt_label("pRefCell")?.unwrap_or(0).max(0) as usize,
             alg.opt_scalar("pRefValue")?.unwrap_or(0.0),
@@ -107,6 +136,22 @@ impl PisoSetup {
             solution,
             p_ref,
             directions: [dirs[0] == 1, dirs[1] == 1, dirs[2] == 1],
+            pimple,
+            n_outer: if pimple {
+                alg.opt_label("nOuterCorrectors")?.unwrap_or(1).max(1) as usize
+            } else {
+                1
+            },
+            // icoFoam relaxes nothing; pimpleFoam falls back from <name>Final to <name>
+            relax_u: factor("equations", "U").filter(|_| pimple),
+            relax_u_final: factor("equations", "UFinal")
+                .or(factor("equations", "U"))
+                .filter(|_| pimple),
+            relax_p: factor("fields", "p").filter(|_| pimple),
+            relax_p_final: factor("fields", "pFinal")
+                .or(factor("fields", "p"))
+                .filter(|_| pimple),
+            fv_options,
         })
     }
 }
@@ -165,12 +210,21 @@ pub fn courant(mesh: &PolyMesh, geo: &Geometry, phi: &[f64], dt: f64) -> (f64, f
     (mean, max)
 }
 
-/// One PISO time step from `t - dt` to `t`.
-pub fn step(s: &PisoSetup, st: &mut PisoState, dt: f64, log: &mut RunLog) -> Result<(), FoamError> {
+/// One time step from `t - dt` to `t`: `nOuterCorrectors` PIMPLE iterations (1 for PISO),
+/// each a momentum assembly (+ predictor) and `nCorrectors` pressure corrections.
+pub fn step(
+    s: &PisoSetup,
+    st: &mut PisoState,
+    t: f64,
+    dt: f64,
+    log: &mut RunLog,
+) -> Result<(), FoamError> {
     let mesh = &s.mesh;
     let geo = &s.geo;
     st.u.store_old();
     st.phi_old = st.phi.clone();
+    crate::fields::bc::hooks::set_time(&mut st.u, t);
+    crate::fields::bc::hooks::set_time(&mut st.p, t);
     let (co_mean, co_max) = courant(mesh, geo, &st.phi, dt);
     log.line(&format!(
         "Courant Number mean: {} max: {}",
@@ -181,124 +235,263 @@ pub fn step(s: &PisoSetup, st: &mut PisoState, dt: f64, log: &mut RunLog) -> Res
     if ddt_scheme(&s.schemes, "ddt(U)")? != DdtScheme::Euler {
         return Err(FoamError::content(
             s.schemes.dict.location("ddtSchemes"),
-            "the PISO solver needs ddt(U) Euler",
+            "the incompressible solver needs ddt(U) Euler",
         ));
     }
     let conv = convection_scheme(&s.schemes, "div(phi,U)")?;
-    let lap_u = laplacian_scheme(&s.schemes, "laplacian(nu,U)")?;
+    let lap_u = laplacian_scheme(
+        &s.schemes,
+        if s.pimple {
+            "laplacian(nuEff,U)"
+        } else {
+            "laplacian(nu,U)"
+        },
+    )?;
     let lap_p = laplacian_scheme(&s.schemes, "laplacian((1|A(U)),p)")?;
-
     let nu_f = vec![s.nu; mesh.n_faces()];
-    let mut ueqn: FvMatrix<Vec3> = fvm::ddt(&s.addr, mesh, geo, &st.u, dt);
-    ueqn.add_scaled(&fvm::div(&s.addr, mesh, geo, &st.phi, &st.u, conv), 1.0);
-    ueqn.add_scaled(
-        &fvm::laplacian(&s.addr, mesh, geo, &nu_f, &st.u, lap_u, None),
-        -1.0,
-    );
-
-    if s.momentum_predictor {
-        let gp = fvc::grad(mesh, geo, &st.p);
-        let mut m = FvMatrix::new(s.addr.clone(), mesh);
-        m.add_scaled(&ueqn, 1.0);
-        let minus_gp: Vec<Vec3> = gp.iter().map(|g| -g).collect();
-        m.add_volume_source(&minus_gp, geo);
-        solve_vector(s, &m, &mut st.u, "U", false, log)?;
-    }
-
     let p_fixed = st.p.bcs.iter().any(|b| b.fixes_value());
-    for corr in 0..s.n_correctors {
-        let a = ueqn.a(mesh, geo);
-        let rau: Vec<f64> = a.iter().map(|x| 1.0 / x).collect();
-        let h = ueqn.h(&st.u.internal, mesh, geo);
-        let hbya: Vec<Vec3> = h.iter().zip(&rau).map(|(h, r)| h * *r).collect();
-        // constrainHbyA: patches that fix U keep U's values
-        let mut hb: Vec<Vec<Vec3>> = Vec::with_capacity(mesh.patches.len());
-        for (pi, p) in mesh.patches.iter().enumerate() {
-            if st.u.bcs[pi].is_empty() {
-                hb.push(vec![]);
-            } else if st.u.bcs[pi].fixes_value() {
-                hb.push(st.u.boundary[pi].clone());
-            } else {
-                hb.push(p.range().map(|f| hbya[mesh.owner[f] as usize]).collect());
-            }
+
+    for outer in 0..s.n_outer {
+        let final_outer = outer + 1 == s.n_outer;
+        if s.n_outer > 1 {
+            log.line(&format!("PIMPLE: iteration {}", outer + 1));
         }
-        let mut phi_hbya = fvc::flux_of(mesh, geo, &hbya, &hb);
-        // ddtCorr
-        let rau_f = fvc::interpolate(mesh, geo, &rau);
-        let u0 = st.u.old_values();
-        let phi_u0 = fvc::flux_of(mesh, geo, u0, &st.u.boundary);
-        for f in 0..mesh.n_faces() {
-            let corr_flux = st.phi_old[f] - phi_u0[f];
-            let mut coeff = 1.0 - (corr_flux.abs() / (st.phi_old[f].abs() + 1e-15)).min(1.0);
-            if f >= mesh.n_internal_faces() {
-                let pi = mesh.which_patch(f).unwrap_or(0);
-                if st.u.bcs[pi].fixes_value() || st.u.bcs[pi].is_empty() {
-                    coeff = 0.0;
-                }
-            }
-            phi_hbya[f] += rau_f[f] * coeff * corr_flux / dt;
-        }
-        for nonorth in 0..=s.n_non_orth {
-            let final_inner = corr == s.n_correctors - 1 && nonorth == s.n_non_orth;
-            let gp = fvc::grad(mesh, geo, &st.p);
-            let mut peqn = fvm::laplacian(&s.addr, mesh, geo, &rau_f, &st.p, lap_p, Some(&gp));
-            let div = fvc::div_flux(mesh, geo, &phi_hbya);
-            // laplacian == div  ->  source += V div
-            peqn.add_volume_source(&div, geo);
-            if !p_fixed {
-                if let Some((cell, v)) = s.p_ref {
-                    if cell < mesh.n_cells {
-                        peqn.set_reference(cell, v);
-                    }
-                }
-            }
-            let (m, b) = peqn.component_system(0, mesh);
-            let name = if final_inner { "pFinal" } else { "p" };
-            let controls = s
-                .solution
-                .solver(name)
-                .or_else(|_| s.solution.solver("p"))?;
-            let perf = solve_scalar(&m, &mut st.p.internal, &b, &controls, "p")?;
-            log.line(&perf.to_string());
-            st.p.correct_bcs(mesh, geo);
-            if nonorth == s.n_non_orth {
-                let pflux = peqn.flux(&st.p, mesh);
-                for f in 0..mesh.n_faces() {
-                    st.phi[f] = phi_hbya[f] - pflux[f];
-                }
-            }
-        }
-        // continuity errors
-        let cont = fvc::div_flux(mesh, geo, &st.phi);
-        let vt: f64 = geo.cell_volumes.iter().sum();
-        let local = dt
-            * cont
-                .iter()
-                .zip(&geo.cell_volumes)
-                .map(|(c, v)| c.abs() * v)
-                .sum::<f64>()
-            / vt;
-        let global = dt
-            * cont
-                .iter()
-                .zip(&geo.cell_volumes)
-                .map(|(c, v)| c * v)
-                .sum::<f64>()
-            / vt;
-        st.cumulative_cont_err += global;
-        log.line(&format!(
-            "time step continuity errors : sum local = {}, global = {}, cumulative = {}",
-            g6(local),
-            g6(global),
-            g6(st.cumulative_cont_err)
-        ));
-        let gp = fvc::grad(mesh, geo, &st.p);
-        for c in 0..mesh.n_cells {
-            st.u.internal[c] = hbya[c] - gp[c] * rau[c];
-        }
+        let p_prev = st.p.internal.clone();
+        crate::fields::bc::hooks::set_flux(&mut st.u, mesh, &st.phi);
+        crate::fields::bc::hooks::set_flux(&mut st.p, mesh, &st.phi);
         st.u.correct_bcs(mesh, geo);
+        let mut ueqn: FvMatrix<Vec3> = fvm::ddt(&s.addr, mesh, geo, &st.u, dt);
+        ueqn.add_scaled(&fvm::div(&s.addr, mesh, geo, &st.phi, &st.u, conv), 1.0);
+        ueqn.add_scaled(
+            &fvm::laplacian(&s.addr, mesh, geo, &nu_f, &st.u, lap_u, None),
+            -1.0,
+        );
+        if s.pimple {
+            // linearViscousStress: − ∇·(ν dev2(∇Uᵀ)) explicit
+            let d = crate::fvc::tensor::div_nu_dev2_grad_u_t(mesh, geo, &st.u, s.nu);
+            ueqn.add_volume_source(&d, geo);
+        }
+        for src in &s.fv_options {
+            src.add_to(&mut ueqn, geo, t);
+        }
+        let relax = if final_outer {
+            s.relax_u_final
+        } else {
+            s.relax_u
+        };
+        if let Some(a) = relax {
+            relax_matrix(&mut ueqn, &st.u, mesh, a);
+        }
+        if s.momentum_predictor {
+            let gp = fvc::grad(mesh, geo, &st.p);
+            let mut m = FvMatrix::new(s.addr.clone(), mesh);
+            m.add_scaled(&ueqn, 1.0);
+            let minus_gp: Vec<Vec3> = gp.iter().map(|g| -g).collect();
+            m.add_volume_source(&minus_gp, geo);
+            solve_vector(s, &m, &mut st.u, "U", s.pimple && final_outer, log)?;
+        }
+        let relax_p = if final_outer {
+            s.relax_p_final
+        } else {
+            s.relax_p
+        };
+        for corr in 0..s.n_correctors {
+            pressure_corrector(
+                s,
+                st,
+                &ueqn,
+                dt,
+                corr,
+                final_outer,
+                p_fixed,
+                lap_p,
+                (&p_prev, relax_p),
+                log,
+            )?;
+        }
     }
     Ok(())
+}
+
+#[allow(clippy::too_many_arguments)]
+fn pressure_corrector(
+    s: &PisoSetup,
+    st: &mut PisoState,
+    ueqn: &FvMatrix<Vec3>,
+    dt: f64,
+    corr: usize,
+    final_outer: bool,
+    p_fixed: bool,
+    lap_p: crate::discretisation::LaplacianScheme,
+    (p_prev, relax_p): (&[f64], Option<f64>),
+    log: &mut RunLog,
+) -> Result<(), FoamError> {
+    let mesh = &s.mesh;
+    let geo = &s.geo;
+    let a = ueqn.a(mesh, geo);
+    let rau: Vec<f64> = a.iter().map(|x| 1.0 / x).collect();
+    let h = ueqn.h(&st.u.internal, mesh, geo);
+    let hbya: Vec<Vec3> = h.iter().zip(&rau).map(|(h, r)| h * *r).collect();
+    // constrainHbyA: patches whose value may not be assigned keep U's values
+    let mut hb: Vec<Vec<Vec3>> = Vec::with_capacity(mesh.patches.len());
+    for (pi, p) in mesh.patches.iter().enumerate() {
+        let b = &st.u.bcs[pi];
+        if b.is_empty() {
+            hb.push(vec![]);
+        } else if b.coupled() {
+            hb.push(
+                p.range()
+                    .map(|f| {
+                        let w = geo.weights[f];
+                        hbya[mesh.owner[f] as usize] * w
+                            + hbya[geo.partner_cell[f] as usize] * (1.0 - w)
+                    })
+                    .collect(),
+            );
+        } else if !b.assignable() {
+            hb.push(st.u.boundary[pi].clone());
+        } else {
+            hb.push(p.range().map(|f| hbya[mesh.owner[f] as usize]).collect());
+        }
+    }
+    let mut phi_hbya = fvc::flux_of(mesh, geo, &hbya, &hb);
+    // ddtCorr
+    let mut rau_f = fvc::interpolate(mesh, geo, &rau);
+    for f in mesh.n_internal_faces()..mesh.n_faces() {
+        if geo.partner_cell[f] != u32::MAX {
+            let w = geo.weights[f];
+            rau_f[f] =
+                w * rau[mesh.owner[f] as usize] + (1.0 - w) * rau[geo.partner_cell[f] as usize];
+        }
+    }
+    let u0 = st.u.old_values();
+    let phi_u0 = fvc::flux_of(mesh, geo, u0, &st.u.boundary);
+    for f in 0..mesh.n_faces() {
+        let corr_flux = st.phi_old[f] - phi_u0[f];
+        let mut coeff = 1.0 - (corr_flux.abs() / (st.phi_old[f].abs() + 1e-15)).min(1.0);
+        if f >= mesh.n_internal_faces() {
+            let pi = mesh.which_patch(f).unwrap_or(0);
+            if st.u.bcs[pi].fixes_value() || st.u.bcs[pi].is_empty() {
+                coeff = 0.0;
+            }
+        }
+        phi_hbya[f] += rau_f[f] * coeff * corr_flux / dt;
+    }
+    // constrainPressure: fixedFluxPressure gradients consistent with phiHbyA
+    crate::fields::bc::hooks::constrain_pressure(&mut st.p, mesh, geo, &phi_hbya, &st.u, &rau_f);
+    for nonorth in 0..=s.n_non_orth {
+        let final_inner = final_outer && corr + 1 == s.n_correctors && nonorth == s.n_non_orth;
+        let gp = fvc::grad(mesh, geo, &st.p);
+        let mut peqn = fvm::laplacian(&s.addr, mesh, geo, &rau_f, &st.p, lap_p, Some(&gp));
+        let div = fvc::div_flux(mesh, geo, &phi_hbya);
+        peqn.add_volume_source(&div, geo);
+        if !p_fixed {
+            if let Some((cell, v)) = s.p_ref {
+                if cell < mesh.n_cells {
+                    peqn.set_reference(cell, v);
+                }
+            }
+        }
+        let (m, b) = peqn.component_system(0, mesh);
+        let name = if final_inner { "pFinal" } else { "p" };
+        let controls = s
+            .solution
+            .solver(name)
+            .or_else(|_| s.solution.solver("p"))?;
+        let perf = solve_scalar(&m, &mut st.p.internal, &b, &controls, "p")?;
+        log.line(&perf.to_string());
+        st.p.correct_bcs(mesh, geo);
+        if nonorth == s.n_non_orth {
+            let pflux = peqn.flux(&st.p, mesh);
+            for f in 0..mesh.n_faces() {
+                st.phi[f] = phi_hbya[f] - pflux[f];
+            }
+        }
+    }
+    // continuity errors
+    let cont = fvc::div_flux(mesh, geo, &st.phi);
+    let vt: f64 = geo.cell_volumes.iter().sum();
+    let local = dt
+        * cont
+            .iter()
+            .zip(&geo.cell_volumes)
+            .map(|(c, v)| c.abs() * v)
+            .sum::<f64>()
+        / vt;
+    let global = dt
+        * cont
+            .iter()
+            .zip(&geo.cell_volumes)
+            .map(|(c, v)| c * v)
+            .sum::<f64>()
+        / vt;
+    st.cumulative_cont_err += global;
+    log.line(&format!(
+        "time step continuity errors : sum local = {}, global = {}, cumulative = {}",
+        g6(local),
+        g6(global),
+        g6(st.cumulative_cont_err)
+    ));
+    if let Some(a) = relax_p {
+        // p.relax(): φ = φ_prev + α (φ − φ_prev), φ_prev from the start of the outer iteration
+        for (x, x0) in st.p.internal.iter_mut().zip(p_prev) {
+            *x = x0 + a * (*x - x0);
+        }
+        st.p.correct_bcs(mesh, geo);
+    }
+    let gp = fvc::grad(mesh, geo, &st.p);
+    for c in 0..mesh.n_cells {
+        st.u.internal[c] = hbya[c] - gp[c] * rau[c];
+    }
+    st.u.correct_bcs(mesh, geo);
+    Ok(())
+}
+
+/// OpenFOAM's fvMatrix::relax(α): make the diagonal at least the sum of the off-diagonal
+/// magnitudes (boundary: the largest internal coefficient component), divide it by α and
+/// move the difference to the source, S += (D − D₀) φ.
+pub fn relax_matrix(m: &mut FvMatrix<Vec3>, psi: &GeoField<Vec3>, mesh: &PolyMesh, alpha: f64) {
+    if alpha <= 0.0 {
+        return;
+    }
+    let d0 = m.ldu.diag.clone();
+    let mut d = m.ldu.diag.clone();
+    let mut sum_off = m.ldu.sum_mag_off_diag();
+    for (pi, p) in mesh.patches.iter().enumerate() {
+        for (j, f) in p.range().enumerate() {
+            let c = mesh.owner[f] as usize;
+            let Some(ic) = m.internal_coeffs[pi].get(j) else {
+                continue;
+            };
+            if m.coupled[pi].is_empty() {
+                d[c] += ic.x.abs().max(ic.y.abs()).max(ic.z.abs());
+            } else {
+                d[c] += ic.x;
+                sum_off[c] += m.boundary_coeffs[pi][j].x.abs();
+            }
+        }
+    }
+    for c in 0..d.len() {
+        d[c] = d[c].abs().max(sum_off[c]);
+        d[c] /= alpha;
+    }
+    for (pi, p) in mesh.patches.iter().enumerate() {
+        for (j, f) in p.range().enumerate() {
+            let c = mesh.owner[f] as usize;
+            let Some(ic) = m.internal_coeffs[pi].get(j) else {
+                continue;
+            };
+            if m.coupled[pi].is_empty() {
+                d[c] -= ic.x.min(ic.y).min(ic.z);
+            } else {
+                d[c] -= ic.x;
+            }
+        }
+    }
+    for c in 0..d.len() {
+        m.source[c] += psi.internal[c] * (d[c] - d0[c]);
+    }
+    m.ldu.diag = d;
 }
 
 fn solve_vector(

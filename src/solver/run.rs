@@ -99,7 +99,7 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
         if cd.adjust_time_step {
             log.line(&format!("deltaT = {}", piso::g6(dt)));
         }
-        piso::step(&setup, &mut st, dt, &mut log)?;
+        piso::step(&setup, &mut st, t, dt, &mut log)?;
         let eps = 1e-9 * dt.max(cd.delta_t);
         let write = match cd.write_control {
             WriteControl::TimeStep => {

@@ -8,9 +8,26 @@
 //! usage. `select` builds a condition from a field file's patch entry and lists the valid
 //! types for an unknown one.
 
+pub mod basic_symmetry;
 pub mod calculated;
+pub mod cyclic;
 pub mod empty;
+pub mod fixed_flux_pressure;
+pub mod fixed_gradient;
 pub mod fixed_value;
+pub mod function1;
+pub mod hooks;
+pub mod inlet_outlet;
+pub mod keywords;
+pub mod moving_wall_velocity;
+pub mod pressure_inlet_outlet_velocity;
+pub mod rotating_wall_velocity;
+pub mod selection;
+pub mod slip;
+pub mod symmetry;
+pub mod symmetry_plane;
+pub mod transform;
+pub mod uniform_fixed_value;
 pub mod zero_gradient;
 
 use crate::fields::{FieldValue, PatchField};
@@ -68,10 +85,42 @@ pub trait BoundaryCondition<T: FieldValue>: Send + Sync {
     fn is_empty(&self) -> bool {
         false
     }
+    /// True for coupled patches (`cyclic`): the face couples the cell to the cell on the
+    /// other side (`Geometry::partner_cell`); `vbc`/`gbc` are then coefficients of the
+    /// partner's value, not constants, and the matrix carries them as interface terms.
+    fn coupled(&self) -> bool {
+        false
+    }
     /// Whether the face values should be written as `value` and which extra keywords to
     /// write (the original entry is kept; this adds/overrides).
     fn write_value(&self) -> bool {
         true
+    }
+    /// False when assigning a new value to the patch (e.g. `HbyA` in `constrainHbyA`) must
+    /// not change it: the solver then takes this condition's own face values (OpenFOAM's
+    /// `assignable()`). Defaults to `!fixes_value()`; `slip`/`symmetry` are not assignable,
+    /// `inletOutlet` and `pressureInletOutletVelocity` fix values but are assignable.
+    fn assignable(&self) -> bool {
+        !self.fixes_value()
+    }
+    /// Give the condition the current face flux of its patch (`phi` on the patch faces,
+    /// positive out of the domain). Flux-switched conditions (`inletOutlet`,
+    /// `pressureInletOutletVelocity`) need it: solvers call it on every field's conditions
+    /// whenever the flux changes, before assembling and before `correct_bcs` (see
+    /// [`hooks::set_flux`]). Default: ignored.
+    fn set_flux(&mut self, _flux: &[f64]) {}
+    /// Give the condition the current time (`uniformFixedValue`, `rotatingWallVelocity`
+    /// with a time-dependent `omega`). Solvers call it at the start of each time step, then
+    /// `correct_bcs` (see [`hooks::set_time`]). Default: ignored.
+    fn set_time(&mut self, _t: f64) {}
+    /// Set the face-normal gradient (`fixedFluxPressure`, `fixedGradient`): solvers set
+    /// snGrad = (φ_HbyA − φ)/(|S| rAU_f) before the pressure equation (see
+    /// [`fixed_flux_pressure::constrain_gradient`]). Default: ignored.
+    fn set_gradient(&mut self, _gradient: &[T]) {}
+    /// Keywords to write besides `value` (they replace the entries read): e.g. the current
+    /// `gradient` of `fixedFluxPressure`. Default: none.
+    fn write_entries(&self) -> Vec<(String, Vec<crate::io::foam::Item>)> {
+        vec![]
     }
 }
 
@@ -81,8 +130,19 @@ pub const VALID_TYPES: &[&str] = &[
     "zeroGradient",
     "calculated",
     "empty",
+    "cyclic",
     "noSlip",
     "movingWallVelocity",
+    "extrapolatedCalculated",
+    "fixedGradient",
+    "fixedFluxPressure",
+    "slip",
+    "symmetry",
+    "symmetryPlane",
+    "inletOutlet",
+    "pressureInletOutletVelocity",
+    "rotatingWallVelocity",
+    "uniformFixedValue",
 ];
 
 /// `n` copies of the all-ones value.
@@ -101,12 +161,16 @@ pub fn select<T: FieldValue>(
     field: &str,
     file: &str,
 ) -> Result<Selected<T>, FoamError> {
+    if let Some(r) = selection::select(pf, ctx, field, file) {
+        return r;
+    }
     let n = ctx.size();
     let value = pf.value.clone();
+    let entry = keywords::EntryCtx { pf, field, file, n };
     let need_value = |v: Option<Vec<T>>| -> Result<Vec<T>, FoamError> {
         v.ok_or_else(|| {
             FoamError::content(
-                file.to_string(),
+                entry.location("value"),
                 format!(
                     "field {field}, patch '{}': type {} needs a 'value' entry",
                     pf.patch, pf.bc_type
@@ -119,10 +183,7 @@ pub fn select<T: FieldValue>(
             Box::new(fixed_value::FixedValue::new("fixedValue")),
             need_value(value)?,
         ),
-        "movingWallVelocity" => (
-            Box::new(fixed_value::FixedValue::new("movingWallVelocity")),
-            need_value(value)?,
-        ),
+        "movingWallVelocity" => (Box::new(moving_wall_velocity::new()), need_value(value)?),
         "noSlip" => (
             Box::new(fixed_value::FixedValue::new("noSlip")),
             vec![T::default(); n],
@@ -136,9 +197,13 @@ pub fn select<T: FieldValue>(
             value.unwrap_or_else(|| vec![T::default(); n]),
         ),
         "empty" => (Box::new(empty::Empty), vec![]),
+        "cyclic" => (
+            Box::new(cyclic::Cyclic),
+            value.unwrap_or_else(|| vec![T::default(); n]),
+        ),
         other => {
             return Err(FoamError::content(
-                file.to_string(),
+                entry.location("type"),
                 format!(
                 "field {field}, patch '{}': unknown boundary condition type '{other}' (valid: {})",
                 pf.patch,

@@ -758,7 +758,8 @@ mod tests {
     #[test]
     fn big_lists_with_surprises() {
         let n = 300_000;
-        let cases: Vec<(&str, Box<dyn Fn(usize) -> Option<String> + Sync>, bool)> = vec![
+        type Odd<'a> = Box<dyn Fn(usize) -> Option<String> + Sync + 'a>;
+        let cases: Vec<(&str, Odd, bool)> = vec![
             // line breaks inside elements near every cut: the split must be refused or fixed
             (
                 "breaks",

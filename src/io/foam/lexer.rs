@@ -151,6 +151,52 @@ pub fn number(i: &[u8]) -> Option<(&[u8], Tok<'static>)> {
 /// plain integer.
 #[inline]
 pub fn fast_label(i: &[u8]) -> Option<(i64, usize)> {
+    // up to 18 digits cannot overflow: plain arithmetic (two `lea` a digit, no overflow
+    // checks); longer numbers take the checked loop
+    let mut n = 0;
+    let neg = match i.first() {
+        Some(b'-') => {
+            n = 1;
+            true
+        }
+        Some(b'+') => {
+            n = 1;
+            false
+        }
+        _ => false,
+    };
+    let start = n;
+    let mut v: u64 = 0;
+    while n < i.len() {
+        let d = i[n].wrapping_sub(b'0');
+        if d > 9 {
+            break;
+        }
+        v = v.wrapping_mul(10).wrapping_add(d as u64);
+        n += 1;
+    }
+    let digits = n - start;
+    if digits == 0 {
+        return None;
+    }
+    if digits > 18 {
+        return fast_label_checked(i);
+    }
+    if n < i.len() && !is_number_end(i[n]) {
+        return None;
+    }
+    let v = v as i64;
+    Some((if neg { -v } else { v }, n))
+}
+
+/// What may follow a number in the hot list loops.
+#[inline(always)]
+fn is_number_end(c: u8) -> bool {
+    c.is_ascii_whitespace() || c == b')' || c == b'(' || c == b';' || c == b'}'
+}
+
+#[cold]
+fn fast_label_checked(i: &[u8]) -> Option<(i64, usize)> {
     let mut n = 0;
     let neg = match i.first() {
         Some(b'-') => {
@@ -184,6 +230,17 @@ pub fn fast_label(i: &[u8]) -> Option<(i64, usize)> {
 /// Fast floating-point number for the hot list loops (also accepts `nan`, `inf`).
 #[inline]
 pub fn fast_scalar(i: &[u8]) -> Option<(f64, usize)> {
+    // the common case in one pass: a plain decimal followed by the end of the token
+    if let Some((v, n)) = decimal_prefix(i) {
+        if n == i.len() || is_number_end(i[n]) {
+            return Some((v, n));
+        }
+    }
+    fast_scalar_token(i)
+}
+
+/// `fast_scalar` the long way: find the end of the token, then parse it.
+fn fast_scalar_token(i: &[u8]) -> Option<(f64, usize)> {
     let mut n = 0;
     while n < i.len() {
         let c = i[n];
@@ -220,6 +277,18 @@ const POW10: [f64; 23] = [
 /// bit). `None` for anything else (the caller then uses `str::parse`).
 #[inline]
 pub fn fast_decimal(t: &[u8]) -> Option<f64> {
+    match decimal_prefix(t)? {
+        (v, n) if n == t.len() => Some(v),
+        _ => None,
+    }
+}
+
+/// The fast path of [`fast_decimal`] on the longest prefix of `t` in its grammar: the value
+/// and the prefix length, or `None` when that prefix is not a number or is outside the fast
+/// path. (An exponent is read to at most 4 digits; a longer one leaves a digit after the
+/// prefix, which then is not a whole token.)
+#[inline(always)]
+fn decimal_prefix(t: &[u8]) -> Option<(f64, usize)> {
     let mut i = 0;
     let neg = match t.first() {
         Some(b'-') => {
@@ -280,7 +349,7 @@ pub fn fast_decimal(t: &[u8]) -> Option<f64> {
             e = -e;
         }
     }
-    if i != t.len() || m > (1u64 << 53) {
+    if m > (1u64 << 53) {
         return None;
     }
     let e = e - frac as i32;
@@ -290,7 +359,7 @@ pub fn fast_decimal(t: &[u8]) -> Option<f64> {
     } else {
         v / *POW10.get((-e) as usize)?
     };
-    Some(if neg { -v } else { v })
+    Some((if neg { -v } else { v }, i))
 }
 
 /// Parse a quoted string (input starts at the opening quote).
@@ -510,9 +579,8 @@ mod tests {
         ];
         for c in cases {
             let std = c.parse::<f64>().ok();
-            match fast_decimal(c.as_bytes()) {
-                Some(v) => assert_eq!(Some(v.to_bits()), std.map(f64::to_bits), "{c}"),
-                None => {}
+            if let Some(v) = fast_decimal(c.as_bytes()) {
+                assert_eq!(Some(v.to_bits()), std.map(f64::to_bits), "{c}");
             }
             let fs = fast_scalar(c.as_bytes()).map(|(v, _)| v.to_bits());
             let want = if c.starts_with(|x: char| x.is_ascii_digit() || "-+.niNI".contains(x)) {
@@ -521,6 +589,42 @@ mod tests {
                 None
             };
             assert_eq!(fs, want, "{c}");
+        }
+        // the one-pass paths agree with the token-at-a-time ones they shortcut (these are the
+        // earlier implementations, kept as the fallbacks)
+        let suffixes = [
+            "", " 1", ")", "(", ";", "}", "\n", "\t", "x", "e", "e5", ".", "5", "_", "\u{c}",
+        ];
+        let labels = [
+            "0",
+            "-0",
+            "+0",
+            "7",
+            "-12",
+            "123456789012345678",
+            "1234567890123456789",
+            "9223372036854775807",
+            "9223372036854775808",
+            "-9223372036854775808",
+            "99999999999999999999",
+            "+",
+            "-",
+            "",
+            "x1",
+            "1x",
+            "00012",
+        ];
+        for c in cases.iter().chain(labels.iter()) {
+            for suf in suffixes {
+                let t = format!("{c}{suf}");
+                let b = t.as_bytes();
+                assert_eq!(
+                    fast_scalar(b).map(|(v, n)| (v.to_bits(), n)),
+                    fast_scalar_token(b).map(|(v, n)| (v.to_bits(), n)),
+                    "scalar {t:?}"
+                );
+                assert_eq!(fast_label(b), fast_label_checked(b), "label {t:?}");
+            }
         }
         // a sweep of short decimals, all of which take the fast path
         let mut x: u64 = 0x9E3779B97F4A7C15;
@@ -544,6 +648,12 @@ mod tests {
             let fast = fast_scalar(s.as_bytes()).unwrap().0;
             assert_eq!(fast.to_bits(), std.to_bits(), "{s}");
             hits += fast_decimal(s.as_bytes()).is_some() as usize;
+            let closed = format!("{s})");
+            assert_eq!(
+                fast_scalar(closed.as_bytes()),
+                Some((fast, s.len())),
+                "{closed}"
+            );
         }
         assert!(hits > 150_000, "fast path taken {hits} times");
     }

@@ -164,44 +164,59 @@ pub(crate) fn coarse_level(
 ) -> AggLevel {
     let nf = lower.len();
     let mut face_restrict = vec![0i64; nf];
-    // coarse faces per coarse owner, in order of creation: (neighbour, provisional id)
-    let mut per_owner: Vec<Vec<(u32, u32)>> = vec![Vec::new(); n_coarse];
-    let mut n_cf = 0u32;
+    // fine faces between clusters, grouped by coarse owner (stable: fine face order kept)
+    let mut own_of = vec![u32::MAX; nf];
+    let mut count = vec![0u32; n_coarse + 1];
     for f in 0..nf {
         let ru = restrict[upper[f] as usize];
         let rl = restrict[lower[f] as usize];
         if ru == rl {
             face_restrict[f] = -(ru as i64 + 1);
-            continue;
-        }
-        let (own, nei) = if ru > rl { (rl, ru) } else { (ru, rl) };
-        let list = &mut per_owner[own as usize];
-        match list.iter().find(|(nb, _)| *nb == nei) {
-            Some(&(_, id)) => face_restrict[f] = id as i64,
-            None => {
-                list.push((nei, n_cf));
-                face_restrict[f] = n_cf as i64;
-                n_cf += 1;
-            }
+        } else {
+            let own = ru.min(rl);
+            own_of[f] = own;
+            count[own as usize + 1] += 1;
         }
     }
-    // renumber in upper-triangular order
-    let mut renum = vec![0u32; n_cf as usize];
-    let mut clower = Vec::with_capacity(n_cf as usize);
-    let mut cupper = Vec::with_capacity(n_cf as usize);
-    for (own, list) in per_owner.iter().enumerate() {
-        for &(nei, id) in list {
-            renum[id as usize] = clower.len() as u32;
-            clower.push(own as u32);
-            cupper.push(nei);
+    for i in 0..n_coarse {
+        count[i + 1] += count[i];
+    }
+    let mut fill: Vec<u32> = count[..n_coarse].to_vec();
+    let mut by_owner = vec![0u32; count[n_coarse] as usize];
+    for (f, &own) in own_of.iter().enumerate() {
+        if own != u32::MAX {
+            by_owner[fill[own as usize] as usize] = f as u32;
+            fill[own as usize] += 1;
+        }
+    }
+    // per owner, one coarse face per distinct neighbour in order of first appearance
+    // (`seen[nei]` holds the coarse face of the owner being processed)
+    let mut seen = vec![u32::MAX; n_coarse];
+    let mut clower = Vec::new();
+    let mut cupper = Vec::new();
+    for own in 0..n_coarse {
+        let fs = &by_owner[count[own] as usize..count[own + 1] as usize];
+        let first = clower.len() as u32;
+        for &f in fs {
+            let f = f as usize;
+            let nei = restrict[upper[f] as usize].max(restrict[lower[f] as usize]);
+            let id = seen[nei as usize];
+            let id = if id != u32::MAX && id >= first {
+                id
+            } else {
+                let id = clower.len() as u32;
+                seen[nei as usize] = id;
+                clower.push(own as u32);
+                cupper.push(nei);
+                id
+            };
+            face_restrict[f] = id as i64;
         }
     }
     let mut face_flip = vec![false; nf];
     for f in 0..nf {
         if face_restrict[f] >= 0 {
-            let cf = renum[face_restrict[f] as usize];
-            face_restrict[f] = cf as i64;
-            face_flip[f] = clower[cf as usize] == restrict[upper[f] as usize];
+            face_flip[f] = clower[face_restrict[f] as usize] == restrict[upper[f] as usize];
         }
     }
     with_tables(restrict, n_coarse, face_restrict, face_flip, clower, cupper)
@@ -335,7 +350,7 @@ pub(crate) fn agglomerate(
         let step = coarse_level(&cur_lower, &cur_upper, map, nc);
         let w = restrict_faces(&step, &cur_w);
         let (next_lower, next_upper) = (step.lower.clone(), step.upper.clone());
-        if n_pair % merge != 0 {
+        if !n_pair.is_multiple_of(merge) {
             let prev = levels.pop().unwrap();
             levels.push(combine(&prev, &step));
         } else {

@@ -196,11 +196,6 @@ impl Gamg {
         }
     }
 
-    #[cfg(test)]
-    pub(crate) fn set_block(&mut self, block: usize) {
-        self.block = block;
-    }
-
     fn build_hierarchy(&mut self, m: &LduMatrix) {
         let nf = m.addr.n_faces();
         let weights: Vec<f64> = match (&self.params.face_weights, self.params.agglomerator) {
@@ -334,16 +329,9 @@ fn prolong(al: &AggLevel, coarse: &[f64], fine: &mut [f64], parts: &mut Partials
 
 /// OpenFOAM's `GAMGSolver::scale`: e ← s e + (r − s A e)/diag(A), s = (r·e)/(Ae·e).
 fn scale(op: &Op, e: &mut [f64], ae: &mut [f64], r: &[f64], parts: &mut Partials) {
-    op.amul(e, ae, parts);
-    let (ev, aev): (&[f64], &[f64]) = (e, ae);
-    let [num, den] = par::map_ranges::<[f64; 2], _>(e.len(), parts, |a, b| {
-        let mut acc = [0.0, 0.0];
-        for i in a..b {
-            acc[0] += r[i] * ev[i];
-            acc[1] += aev[i] * ev[i];
-        }
-        acc
-    });
+    let ev: &[f64] = e;
+    let [num, den] =
+        op.amul_with::<[f64; 2], _>(ev, ae, parts, |c, aec| [r[c] * ev[c], aec * ev[c]]);
     let vsmall = 1e-300;
     let sf = num
         / if den >= 0.0 {
@@ -351,12 +339,12 @@ fn scale(op: &Op, e: &mut [f64], ae: &mut [f64], r: &[f64], parts: &mut Partials
         } else {
             den - vsmall
         };
-    let d = &op.a.diag;
+    let d = &op.a.rdiag;
     let aev: &[f64] = ae;
     par::map_chunks1::<(), _>(e, parts, |s, ec| {
         for (i, v) in ec.iter_mut().enumerate() {
             let c = s + i;
-            *v = sf * *v + (r[c] - sf * aev[c]) / d[c];
+            *v = sf * *v + (r[c] - sf * aev[c]) * d[c];
         }
     });
 }
@@ -443,6 +431,74 @@ impl Gamg {
             }
         });
         self.smoothers[0].smooth(fine, x, b, p.n_finest_sweeps, parts);
+    }
+}
+
+impl Gamg {
+    /// Kernel timings for benchmarks (minimum over `reps` runs, seconds): the finest-level
+    /// product, two finest Gauss-Seidel sweeps, the smoothing of all coarse levels, and one
+    /// whole V-cycle. Solves `m` once first (to build the hierarchy).
+    #[doc(hidden)]
+    pub fn profile(&mut self, m: &LduMatrix, b: &[f64], reps: usize) -> Vec<(&'static str, f64)> {
+        use std::time::Instant;
+        let mut x = vec![0.0; m.n()];
+        self.solve(m, &mut x, b);
+        let best = |f: &mut dyn FnMut()| {
+            let mut t = f64::INFINITY;
+            for _ in 0..reps.max(1) {
+                let s = Instant::now();
+                f();
+                t = t.min(s.elapsed().as_secs_f64());
+            }
+            t
+        };
+        let fine = self.loaded.csr.take().unwrap();
+        let op = Op {
+            a: &fine,
+            interfaces: &m.interfaces,
+        };
+        let mut y = vec![0.0; m.n()];
+        let mut out = Vec::new();
+        let parts = &mut self.parts;
+        out.push(("amul (finest)", best(&mut || op.amul(&x, &mut y, parts))));
+        let sm = &mut self.smoothers[0];
+        let parts = &mut self.parts;
+        out.push((
+            "2 smoothing sweeps (finest)",
+            best(&mut || sm.smooth(&op, &mut x, b, 2, parts)),
+        ));
+        let (levels, smoothers, ws, parts) = (
+            &self.levels,
+            &mut self.smoothers,
+            &mut self.ws,
+            &mut self.parts,
+        );
+        let p = &self.params;
+        out.push((
+            "post-smoothing of all coarse levels",
+            best(&mut || {
+                for (ci, l) in levels.iter().enumerate() {
+                    let sweeps = (p.n_post_sweeps + p.post_sweeps_level_multiplier * ci)
+                        .min(p.max_post_sweeps);
+                    smoothers[ci + 1].smooth(
+                        &Op::new(&l.csr),
+                        &mut ws.corr[ci],
+                        &ws.src[ci],
+                        sweeps,
+                        parts,
+                    );
+                }
+            }),
+        ));
+        let mut t = f64::INFINITY;
+        for _ in 0..reps.max(1) {
+            let s = Instant::now();
+            self.vcycle(&op, &mut x, b);
+            t = t.min(s.elapsed().as_secs_f64());
+        }
+        out.push(("V-cycle", t));
+        self.loaded.csr = Some(fine);
+        out
     }
 }
 
@@ -581,7 +637,8 @@ mod tests {
             &g.face_areas,
             mesh.n_internal_faces(),
         ));
-        let variants: Vec<Box<dyn Fn(&mut GamgParams)>> = vec![
+        type Variant<'a> = Box<dyn Fn(&mut GamgParams) + 'a>;
+        let variants: Vec<Variant> = vec![
             Box::new(|p| p.face_weights = Some(w.clone())),
             Box::new(|p| p.n_pre_sweeps = 2),
             Box::new(|p| p.merge_levels = 2),

@@ -7,9 +7,10 @@
 //! - `diagonal`: M = diag(A) (Jacobi).
 //! - `DIC` / `DILU`: diagonal incomplete Cholesky / LU, see [`dilu`].
 //!
-//! As in OpenFOAM, `DIC` is for symmetric matrices only; `DILU` accepts both (it equals DIC on
-//! a symmetric matrix). `FDIC` is accepted as DIC (same mathematics, OpenFOAM's faster
-//! implementation).
+//! As in OpenFOAM, `DIC` (and `FDIC`, the same mathematics in OpenFOAM's faster
+//! implementation) is selectable for symmetric matrices only and `DILU` for asymmetric ones;
+//! on a symmetric matrix the two are the same factorisation. OpenFOAM's `GAMG` preconditioner
+//! is not provided.
 
 pub(crate) mod diagonal;
 pub(crate) mod dilu;
@@ -44,7 +45,7 @@ impl PreconditionerKind {
     /// Valid names for a symmetric (`true`) or asymmetric matrix.
     pub fn valid_names(symmetric: bool) -> &'static [&'static str] {
         if symmetric {
-            &["DIC", "FDIC", "DILU", "diagonal", "none"]
+            &["DIC", "FDIC", "diagonal", "none"]
         } else {
             &["DILU", "diagonal", "none"]
         }
@@ -54,7 +55,7 @@ impl PreconditionerKind {
     pub fn from_name(name: &str, symmetric: bool) -> Option<Self> {
         match name {
             "DIC" | "FDIC" if symmetric => Some(PreconditionerKind::Dic),
-            "DILU" => Some(PreconditionerKind::Dilu),
+            "DILU" if !symmetric => Some(PreconditionerKind::Dilu),
             "diagonal" => Some(PreconditionerKind::Diagonal),
             "none" => Some(PreconditionerKind::None),
             _ => None,

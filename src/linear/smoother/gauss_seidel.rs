@@ -88,44 +88,85 @@ impl GaussSeidel {
 }
 
 /// Forward sweep: `new` ← GS(old) per block.
+///
+/// The recurrence runs through x_{P−1} (the previous row, usually a neighbour): the terms
+/// with start-of-sweep values are summed first, the newest neighbour comes last from a
+/// register, and the division is a multiplication by the stored 1/a_PP, which keeps the
+/// loop-carried dependency short.
 pub(crate) fn sweep_forward(a: &Csr, b: &[f64], old: &[f64], new: &mut [f64], block: usize) {
     let pat = &*a.pat;
-    let (off, lo_end, cols, vals, diag) = (&pat.offsets, &pat.lo_end, &pat.cols, &a.vals, &a.diag);
+    let (off, lo_end, cols, vals, rd) = (&pat.offsets, &pat.lo_end, &pat.cols, &a.vals, &a.rdiag);
     par::for_blocks(new, block, |s, nb| {
+        let mut prev = 0.0;
         for c in s..s + nb.len() {
-            let mut t = b[c];
             let (k0, k1, k2) = (off[c] as usize, lo_end[c] as usize, off[c + 1] as usize);
-            for k in k0..k1 {
-                let j = cols[k] as usize;
-                let xj = if j >= s { nb[j - s] } else { old[j] };
-                t -= vals[k] * xj;
+            // start-of-sweep values (upper part), a separate accumulator for a short chain
+            let mut tu = 0.0;
+            for (&j, &v) in cols[k1..k2].iter().zip(&vals[k1..k2]) {
+                tu += v * old[j as usize];
             }
-            for k in k1..k2 {
-                t -= vals[k] * old[cols[k] as usize];
+            let mut t = b[c];
+            if k1 > k0 {
+                let (lc, lv) = (&cols[k0..k1 - 1], &vals[k0..k1 - 1]);
+                for (&j, &v) in lc.iter().zip(lv) {
+                    let j = j as usize;
+                    t -= v * if j >= s { nb[j - s] } else { old[j] };
+                }
+                let j = cols[k1 - 1] as usize;
+                let xj = if j + 1 == c && j >= s {
+                    prev
+                } else if j >= s {
+                    nb[j - s]
+                } else {
+                    old[j]
+                };
+                t -= tu;
+                t -= vals[k1 - 1] * xj;
+            } else {
+                t -= tu;
             }
-            nb[c - s] = t / diag[c];
+            prev = t * rd[c];
+            nb[c - s] = prev;
         }
     });
 }
 
-/// Backward sweep: `new` ← GS(old) per block, cells descending.
+/// Backward sweep: `new` ← GS(old) per block, cells descending (the mirror image of
+/// [`sweep_forward`]).
 pub(crate) fn sweep_backward(a: &Csr, b: &[f64], old: &[f64], new: &mut [f64], block: usize) {
     let pat = &*a.pat;
-    let (off, lo_end, cols, vals, diag) = (&pat.offsets, &pat.lo_end, &pat.cols, &a.vals, &a.diag);
+    let (off, lo_end, cols, vals, rd) = (&pat.offsets, &pat.lo_end, &pat.cols, &a.vals, &a.rdiag);
     par::for_blocks(new, block, |s, nb| {
         let e = s + nb.len();
+        let mut prev = 0.0;
         for c in (s..e).rev() {
-            let mut t = b[c];
             let (k0, k1, k2) = (off[c] as usize, lo_end[c] as usize, off[c + 1] as usize);
-            for k in k0..k1 {
-                t -= vals[k] * old[cols[k] as usize];
+            let mut tl = 0.0;
+            for (&j, &v) in cols[k0..k1].iter().zip(&vals[k0..k1]) {
+                tl += v * old[j as usize];
             }
-            for k in k1..k2 {
-                let j = cols[k] as usize;
-                let xj = if j < e { nb[j - s] } else { old[j] };
-                t -= vals[k] * xj;
+            let mut t = b[c];
+            if k2 > k1 {
+                let (uc, uv) = (&cols[k1 + 1..k2], &vals[k1 + 1..k2]);
+                for (&j, &v) in uc.iter().zip(uv) {
+                    let j = j as usize;
+                    t -= v * if j < e { nb[j - s] } else { old[j] };
+                }
+                let j = cols[k1] as usize;
+                let xj = if j == c + 1 && j < e {
+                    prev
+                } else if j < e {
+                    nb[j - s]
+                } else {
+                    old[j]
+                };
+                t -= tl;
+                t -= vals[k1] * xj;
+            } else {
+                t -= tl;
             }
-            nb[c - s] = t / diag[c];
+            prev = t * rd[c];
+            nb[c - s] = prev;
         }
     });
 }

@@ -6,11 +6,13 @@
 //! - `GaussSeidel`: M = D + L (forward sweep), see [`gauss_seidel`].
 //! - `symGaussSeidel`: a forward then a backward sweep per sweep.
 //! - `DIC` / `DILU`: M the diagonal incomplete factorisation of
-//!   [`super::preconditioner::dilu`] (`DIC` symmetric matrices only).
+//!   [`super::preconditioner::dilu`].
 //! - `DICGaussSeidel` / `DILUGaussSeidel`: the DIC/DILU sweeps, then as many Gauss-Seidel
 //!   sweeps.
 //!
-//! `nonBlockingGaussSeidel` is accepted as `GaussSeidel` and `FDIC` as `DIC`.
+//! As in OpenFOAM, the DIC smoothers are selectable for symmetric matrices only and the DILU
+//! ones for asymmetric matrices; `nonBlockingGaussSeidel` is accepted as `GaussSeidel` and
+//! `FDIC` as `DIC`.
 
 pub(crate) mod gauss_seidel;
 pub(crate) mod ilu;
@@ -56,9 +58,7 @@ impl SmootherKind {
                 "symGaussSeidel",
                 "DIC",
                 "FDIC",
-                "DILU",
                 "DICGaussSeidel",
-                "DILUGaussSeidel",
                 "nonBlockingGaussSeidel",
             ]
         } else {
@@ -78,9 +78,9 @@ impl SmootherKind {
             "GaussSeidel" | "nonBlockingGaussSeidel" => SmootherKind::GaussSeidel,
             "symGaussSeidel" => SmootherKind::SymGaussSeidel,
             "DIC" | "FDIC" if symmetric => SmootherKind::Dic,
-            "DILU" => SmootherKind::Dilu,
+            "DILU" if !symmetric => SmootherKind::Dilu,
             "DICGaussSeidel" if symmetric => SmootherKind::DicGaussSeidel,
-            "DILUGaussSeidel" => SmootherKind::DiluGaussSeidel,
+            "DILUGaussSeidel" if !symmetric => SmootherKind::DiluGaussSeidel,
             _ => return None,
         })
     }

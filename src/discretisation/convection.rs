@@ -1,0 +1,143 @@
+//! divSchemes `[bounded] Gauss <interpolation>`: the face value ψ_f of the convective flux
+//! F_f ψ_f, as an owner weight λ_f (ψ_f = λ_f ψ_P + (1 − λ_f) ψ_N, implicit) plus an explicit
+//! correction c_f (ψ_f += c_f, deferred):
+//!
+//! * `linear`:        λ_f = w_f (the linear weight), c_f = 0;
+//! * `upwind`:        λ_f = pos0(F_f), c_f = 0;
+//! * `linearUpwind grad(ψ)`: λ_f = pos0(F_f), c_f = (C_f − C_C)·(∇ψ)_C with C the upwind cell and
+//!   ∇ψ from the named gradSchemes entry (OpenFOAM's deferred correction);
+//! * TVD `limitedLinear k`, `vanLeer`: λ_f = β_f w_f + (1 − β_f) pos0(F_f), with the limiter
+//!   β(r) of the NVD/TVD ratio r = 2 (d·(∇ψ)_C)/(ψ_N − ψ_P) − 1 (d = C_N − C_P, C upwind;
+//!   |d·∇ψ_C| ≥ 1000 |ψ_N − ψ_P| gives r = 2000 sign·sign − 1):
+//!   limitedLinear β = max(min(2r/k, 1), 0); vanLeer β = (r + |r|)/(1 + |r|).
+//!   Vector fields are limited with one β from |ψ|² (OpenFOAM's `magSqr` limitFunc);
+//! * `bounded`: the operator minus ψ_P Σ_f F_f (OpenFOAM's `fvm::Sp(fvc::div(phi))`), i.e.
+//!   ∇·(Fψ) − (∇·F) ψ, for steady transport with a not-yet-conservative flux.
+
+use super::grad::GradScheme;
+
+/// Face interpolation of a convected field (the part after `Gauss`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ConvectionScheme {
+    /// Central (linear) interpolation.
+    Linear,
+    /// Upwind.
+    Upwind,
+    /// Upwind plus the explicit second-order correction with the given gradient.
+    LinearUpwind(GradScheme),
+    /// TVD limitedLinear with coefficient k in [0, 1]; the limiter's gradient.
+    LimitedLinear {
+        /// The coefficient (0: most linear, 1: most bounded).
+        k: f64,
+        /// Gradient used in the ratio r.
+        grad: GradScheme,
+    },
+    /// TVD van Leer; the limiter's gradient.
+    VanLeer {
+        /// Gradient used in the ratio r.
+        grad: GradScheme,
+    },
+}
+
+/// A full divSchemes convection entry: the interpolation and the `bounded` prefix.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DivScheme {
+    /// Interpolation.
+    pub scheme: ConvectionScheme,
+    /// `bounded Gauss …`: subtract (∇·F) ψ implicitly.
+    pub bounded: bool,
+}
+
+/// NVD/TVD ratio r of a face (OpenFOAM's `NVDTVD::r`): `phi` the face flux, `psi_p`/`psi_n`
+/// the owner/neighbour values, `gc_p`/`gc_n` = d·∇ψ of owner/neighbour.
+#[inline]
+pub fn nvd_r(phi: f64, psi_p: f64, psi_n: f64, gc_p: f64, gc_n: f64) -> f64 {
+    let gradf = psi_n - psi_p;
+    let gradcf = if phi > 0.0 { gc_p } else { gc_n };
+    if gradcf.abs() >= 1000.0 * gradf.abs() {
+        2.0 * 1000.0 * sign(gradcf) * sign(gradf) - 1.0
+    } else {
+        2.0 * (gradcf / gradf) - 1.0
+    }
+}
+
+#[inline]
+fn sign(x: f64) -> f64 {
+    if x >= 0.0 {
+        1.0
+    } else {
+        -1.0
+    }
+}
+
+#[inline]
+fn pos0(phi: f64) -> f64 {
+    if phi >= 0.0 {
+        1.0
+    } else {
+        0.0
+    }
+}
+
+impl ConvectionScheme {
+    /// Owner-side weight for a face with linear weight `w` and flux `phi` (for the TVD schemes
+    /// this is the upwind weight: use [`ConvectionScheme::limited_weight`] with the limiter).
+    #[inline]
+    pub fn weight(&self, w: f64, phi: f64) -> f64 {
+        match self {
+            ConvectionScheme::Linear => w,
+            _ => pos0(phi),
+        }
+    }
+
+    /// Owner-side weight β w + (1 − β) pos0(F) for limiter value `beta`.
+    #[inline]
+    pub fn limited_weight(&self, w: f64, phi: f64, beta: f64) -> f64 {
+        beta * w + (1.0 - beta) * pos0(phi)
+    }
+
+    /// Limiter β(r) (1 for linear, 0 for upwind and linearUpwind).
+    #[inline]
+    pub fn limiter(&self, r: f64) -> f64 {
+        match *self {
+            ConvectionScheme::Linear => 1.0,
+            ConvectionScheme::Upwind | ConvectionScheme::LinearUpwind(_) => 0.0,
+            ConvectionScheme::LimitedLinear { k, .. } => {
+                let two_by_k = 2.0 / k.max(f64::EPSILON);
+                (two_by_k * r).min(1.0).max(0.0)
+            }
+            ConvectionScheme::VanLeer { .. } => (r + r.abs()) / (1.0 + r.abs()),
+        }
+    }
+
+    /// True for the TVD schemes (weights depend on the field through β).
+    pub fn is_limited(&self) -> bool {
+        matches!(
+            self,
+            ConvectionScheme::LimitedLinear { .. } | ConvectionScheme::VanLeer { .. }
+        )
+    }
+
+    /// The gradient of the explicit correction (linearUpwind), if any.
+    pub fn correction_grad(&self) -> Option<GradScheme> {
+        match *self {
+            ConvectionScheme::LinearUpwind(g) => Some(g),
+            _ => None,
+        }
+    }
+
+    /// The gradient of the limiter (TVD schemes), if any.
+    pub fn limiter_grad(&self) -> Option<GradScheme> {
+        match *self {
+            ConvectionScheme::LimitedLinear { grad, .. } | ConvectionScheme::VanLeer { grad } => {
+                Some(grad)
+            }
+            _ => None,
+        }
+    }
+}
+
+/// Valid interpolation names after `Gauss`, for error messages.
+pub const VALID_CONVECTION: &str =
+    "Gauss linear, Gauss upwind, Gauss linearUpwind <gradScheme>, Gauss limitedLinear <k>, \
+     Gauss vanLeer, bounded Gauss <…>";
