@@ -104,7 +104,7 @@ impl ConvectionScheme {
             ConvectionScheme::Upwind | ConvectionScheme::LinearUpwind(_) => 0.0,
             ConvectionScheme::LimitedLinear { k, .. } => {
                 let two_by_k = 2.0 / k.max(f64::EPSILON);
-                (two_by_k * r).min(1.0).max(0.0)
+                (two_by_k * r).clamp(0.0, 1.0)
             }
             ConvectionScheme::VanLeer { .. } => (r + r.abs()) / (1.0 + r.abs()),
         }

@@ -237,3 +237,47 @@ fn bad_names_are_errors_listing_the_valid_ones() {
         "diagonal:  Solving for x, Initial residual = 0, Final residual = 0, No Iterations 0"
     );
 }
+
+/// A cyclic-like coupling between the first and last cell of each x-row:
+/// result[P] += c · x[N].
+struct Pairs {
+    pairs: Vec<(usize, usize, f64)>,
+}
+
+impl crate::matrix::LduInterface for Pairs {
+    fn add_product(&self, x: &[f64], result: &mut [f64]) {
+        for &(p, n, c) in &self.pairs {
+            result[p] += c * x[n];
+        }
+    }
+}
+
+#[test]
+fn interfaces_take_part_in_every_solver() {
+    let (nx, ny, nz) = (10, 8, 7);
+    let (mut m, _) = poisson_box(nx, ny, nz);
+    let mut pairs = vec![];
+    for r in 0..ny * nz {
+        let (a, b) = (r * nx, r * nx + nx - 1);
+        // same sign as the off-diagonal coefficients, balanced on the diagonal
+        pairs.push((a, b, 0.5));
+        pairs.push((b, a, 0.5));
+        m.diag[a] -= 0.5;
+        m.diag[b] -= 0.5;
+    }
+    m.interfaces.push(Arc::new(Pairs { pairs }));
+    let xr = reference_field(m.n());
+    let b = rhs_of(&m, &xr);
+    for (label, entry) in all_solvers(true) {
+        let c = fv_solution(&entry).solver("x").unwrap();
+        let mut s = select(&c, "x", &m).unwrap();
+        let mut x = vec![0.0; m.n()];
+        let perf = s.solve(&m, &mut x, &b);
+        assert!(perf.converged, "{label}: {perf}");
+        assert!(
+            rel_err(&x, &xr) < 1e-6,
+            "{label}: error {}",
+            rel_err(&x, &xr)
+        );
+    }
+}

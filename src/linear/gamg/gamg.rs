@@ -28,6 +28,7 @@ use super::coarsest::Coarsest;
 use crate::linear::blocks;
 use crate::linear::csr::{Csr, CsrPattern, Loaded, Op};
 use crate::linear::par::{self, Partials};
+use crate::linear::pcg::VSMALL;
 use crate::linear::performance::{Convergence, Outcome, SolverPerformance};
 use crate::linear::smoother::{Smoother, SmootherKind};
 use crate::linear::LinearSolver;
@@ -327,18 +328,21 @@ fn prolong(al: &AggLevel, coarse: &[f64], fine: &mut [f64], parts: &mut Partials
     });
 }
 
+/// OpenFOAM's `stabilise(den, VSMALL)`: den moved away from zero.
+fn stabilise(den: f64) -> f64 {
+    if den >= 0.0 {
+        den + VSMALL
+    } else {
+        den - VSMALL
+    }
+}
+
 /// OpenFOAM's `GAMGSolver::scale`: e ← s e + (r − s A e)/diag(A), s = (r·e)/(Ae·e).
 fn scale(op: &Op, e: &mut [f64], ae: &mut [f64], r: &[f64], parts: &mut Partials) {
     let ev: &[f64] = e;
     let [num, den] =
         op.amul_with::<[f64; 2], _>(ev, ae, parts, |c, aec| [r[c] * ev[c], aec * ev[c]]);
-    let vsmall = 1e-300;
-    let sf = num
-        / if den >= 0.0 {
-            den + vsmall
-        } else {
-            den - vsmall
-        };
+    let sf = num / stabilise(den);
     let d = &op.a.rdiag;
     let aev: &[f64] = ae;
     par::map_chunks1::<(), _>(e, parts, |s, ec| {
@@ -414,22 +418,30 @@ impl Gamg {
                 (p.n_post_sweeps + p.post_sweeps_level_multiplier * ci).min(p.max_post_sweeps);
             self.smoothers[ci + 1].smooth(&op, corr, src, sweeps, parts);
         }
-        prolong(&agg.levels[0], &ws.corr[0], &mut ws.finest_corr, parts);
+        let (l0, c0) = (&agg.levels[0], &ws.corr[0]);
         if p.scale_correction {
-            scale(
-                fine,
-                &mut ws.finest_corr,
-                &mut ws.apsi,
-                &ws.finest_res,
-                parts,
-            );
+            // e = P e₁; x += s e + (r − s A e)/diag(A), fused (the scaled e is not stored)
+            prolong(l0, c0, &mut ws.finest_corr, parts);
+            let e: &[f64] = &ws.finest_corr;
+            let r: &[f64] = &ws.finest_res;
+            let [num, den] = fine.amul_with::<[f64; 2], _>(e, &mut ws.apsi, parts, |c, aec| {
+                [r[c] * e[c], aec * e[c]]
+            });
+            let sf = num / stabilise(den);
+            let (ae, rd): (&[f64], &[f64]) = (&ws.apsi, &fine.a.rdiag);
+            par::map_chunks1::<(), _>(x, parts, |s, xc| {
+                for (i, v) in xc.iter_mut().enumerate() {
+                    let c = s + i;
+                    *v += sf * e[c] + (r[c] - sf * ae[c]) * rd[c];
+                }
+            });
+        } else {
+            par::map_chunks1::<(), _>(x, parts, |s, xc| {
+                for (i, v) in xc.iter_mut().enumerate() {
+                    *v += c0[l0.restrict[s + i] as usize];
+                }
+            });
         }
-        let fc: &[f64] = &ws.finest_corr;
-        par::map_chunks1::<(), _>(x, parts, |s, xc| {
-            for (i, v) in xc.iter_mut().enumerate() {
-                *v += fc[s + i];
-            }
-        });
         self.smoothers[0].smooth(fine, x, b, p.n_finest_sweeps, parts);
     }
 }
