@@ -19,6 +19,8 @@ pub struct GeoField<T: FieldValue> {
     pub bcs: Vec<Box<dyn BoundaryCondition<T>>>,
     /// Old-time cell values (set by [`GeoField::store_old`]).
     pub old: Option<Vec<T>>,
+    /// Old-old-time cell values (second-order time schemes).
+    pub old_old: Option<Vec<T>>,
     /// The field as read (dimensions, patch entries), for writing.
     pub source: VolField<T>,
 }
@@ -49,6 +51,7 @@ impl<T: FieldValue> GeoField<T> {
             boundary,
             bcs,
             old: None,
+            old_old: None,
             source: vf,
         };
         f.correct_bcs(mesh, geo);
@@ -69,6 +72,7 @@ impl<T: FieldValue> GeoField<T> {
 
     /// Keep the current values as the old-time level.
     pub fn store_old(&mut self) {
+        self.old_old = self.old.take();
         self.old = Some(self.internal.clone());
     }
 

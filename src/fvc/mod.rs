@@ -155,7 +155,15 @@ pub fn flux_of(
             continue;
         }
         for (j, f) in p.range().enumerate() {
-            phi[f] = boundary[pi][j].dot(&geo.face_areas[f]);
+            let n = geo.partner_cell[f];
+            phi[f] = if n != u32::MAX {
+                // coupled face: interpolate the cell field across the coupling
+                let w = geo.weights[f];
+                (w * cells[mesh.owner[f] as usize] + (1.0 - w) * cells[n as usize])
+                    .dot(&geo.face_areas[f])
+            } else {
+                boundary[pi][j].dot(&geo.face_areas[f])
+            };
         }
     }
     phi

@@ -32,8 +32,6 @@ pub(crate) struct CsrPattern {
     pub lo_end: Vec<u32>,
     /// Column of each entry.
     pub cols: Vec<u32>,
-    /// Index of the transposed entry (row and column swapped).
-    pub mirror: Vec<u32>,
     /// LDU face of each entry, with [`OWN`] set for upper coefficients.
     pub src: Vec<u32>,
 }
@@ -70,6 +68,11 @@ impl CsrPattern {
         let mut row: Vec<(u32, u32)> = Vec::new();
         for r in 0..n {
             let (a, b) = (offsets[r] as usize, offsets[r + 1] as usize);
+            if cols[a..b].windows(2).all(|w| w[0] < w[1]) {
+                // upper-triangular face order gives sorted rows
+                lo_end[r] = (a + cols[a..b].partition_point(|&c| (c as usize) < r)) as u32;
+                continue;
+            }
             row.clear();
             row.extend(cols[a..b].iter().copied().zip(src[a..b].iter().copied()));
             row.sort_unstable();
@@ -83,21 +86,11 @@ impl CsrPattern {
             }
             lo_end[r] = le as u32;
         }
-        // the transposed entry shares the face, with the other side
-        let mut at_face = vec![[0u32; 2]; nf];
-        for (k, &s) in src.iter().enumerate() {
-            at_face[(s & !OWN) as usize][(s & OWN != 0) as usize] = k as u32;
-        }
-        let mirror = src
-            .iter()
-            .map(|&s| at_face[(s & !OWN) as usize][(s & OWN == 0) as usize])
-            .collect();
         CsrPattern {
             n,
             offsets,
             lo_end,
             cols,
-            mirror,
             src,
         }
     }
@@ -126,6 +119,9 @@ pub(crate) struct Csr {
     pub row_sum: Vec<f64>,
     /// 1 / a_PP.
     pub rdiag: Vec<f64>,
+    /// Transposed values (entry (P, j) holds a_jP), kept for asymmetric matrices only
+    /// (empty when symmetric: then a_jP = a_Pj).
+    pub vals_t: Vec<f64>,
     /// True when the values are symmetric.
     pub symmetric: bool,
 }
@@ -140,6 +136,7 @@ impl Csr {
             vals: vec![0.0; nnz],
             row_sum: vec![0.0; n],
             rdiag: vec![0.0; n],
+            vals_t: Vec::new(),
             symmetric: true,
         }
     }
@@ -181,6 +178,23 @@ impl Csr {
             }
         }
         self.symmetric = lower == upper;
+        if self.symmetric {
+            self.vals_t = Vec::new();
+        } else {
+            self.vals_t.resize(pat.nnz(), 0.0);
+            // the transposed entry comes from the same face, other side
+            fill_vals(pat, &mut self.vals_t, upper, lower, parts);
+        }
+    }
+
+    /// a_jP for entry k = (P, j).
+    #[inline]
+    pub fn val_t(&self, k: usize) -> f64 {
+        if self.symmetric {
+            self.vals[k]
+        } else {
+            self.vals_t[k]
+        }
     }
 
     /// Load `m` (values only; the pattern must be `m`'s).
@@ -300,7 +314,7 @@ impl<'a> Op<'a> {
                 let (lo, hi) = (pat.offsets[c] as usize, pat.offsets[c + 1] as usize);
                 let mut t = a.diag[c] * x[c];
                 for k in lo..hi {
-                    t += a.vals[pat.mirror[k] as usize] * x[pat.cols[k] as usize];
+                    t += a.val_t(k) * x[pat.cols[k] as usize];
                 }
                 *yv = t;
             }

@@ -33,6 +33,10 @@ pub struct PisoState {
     pub phi_old: Vec<f64>,
     /// Cumulative continuity error.
     pub cumulative_cont_err: f64,
+    /// Old-old-time flux (backward ddt).
+    pub phi_old_old: Option<Vec<f64>>,
+    /// Previous time step (backward ddt).
+    pub dt_old: Option<f64>,
 }
 
 /// The constant inputs.
@@ -185,6 +189,8 @@ impl PisoState {
             p,
             phi,
             cumulative_cont_err: 0.0,
+            phi_old_old: None,
+            dt_old: None,
         })
     }
 }
@@ -222,7 +228,10 @@ pub fn step(
     let mesh = &s.mesh;
     let geo = &s.geo;
     st.u.store_old();
-    st.phi_old = st.phi.clone();
+    st.phi_old_old = Some(std::mem::replace(&mut st.phi_old, st.phi.clone()));
+    if st.u.old_old.is_none() {
+        st.phi_old_old = None;
+    }
     crate::fields::bc::hooks::set_time(&mut st.u, t);
     crate::fields::bc::hooks::set_time(&mut st.p, t);
     let (co_mean, co_max) = courant(mesh, geo, &st.phi, dt);
@@ -232,12 +241,22 @@ pub fn step(
         g6(co_max)
     ));
 
-    if ddt_scheme(&s.schemes, "ddt(U)")? != DdtScheme::Euler {
+    let ddt = ddt_scheme(&s.schemes, "ddt(U)")?;
+    if ddt == DdtScheme::Steady {
         return Err(FoamError::content(
             s.schemes.dict.location("ddtSchemes"),
-            "the incompressible solver needs ddt(U) Euler",
+            "the incompressible solver needs a transient ddt(U) scheme (valid: Euler, backward)",
         ));
     }
+    // backward: second order once an old-old level exists (Euler on the first step)
+    let bdf = match (ddt, st.dt_old, &st.u.old_old) {
+        (DdtScheme::Backward, Some(dt0), Some(_)) => Some(dt0),
+        _ => None,
+    };
+    let (c_t, c_t00) = match bdf {
+        Some(dt0) => (1.0 + dt / (dt + dt0), dt * dt / (dt0 * (dt + dt0))),
+        None => (1.0, 0.0),
+    };
     let conv = convection_scheme(&s.schemes, "div(phi,U)")?;
     let lap_u = laplacian_scheme(
         &s.schemes,
@@ -260,7 +279,18 @@ pub fn step(
         crate::fields::bc::hooks::set_flux(&mut st.u, mesh, &st.phi);
         crate::fields::bc::hooks::set_flux(&mut st.p, mesh, &st.phi);
         st.u.correct_bcs(mesh, geo);
-        let mut ueqn: FvMatrix<Vec3> = fvm::ddt(&s.addr, mesh, geo, &st.u, dt);
+        let mut ueqn: FvMatrix<Vec3> = match bdf {
+            Some(dt0) => fvm::ddt_backward(
+                &s.addr,
+                mesh,
+                geo,
+                st.u.old_values(),
+                st.u.old_old.as_deref(),
+                dt,
+                dt0,
+            ),
+            None => fvm::ddt(&s.addr, mesh, geo, &st.u, dt),
+        };
         ueqn.add_scaled(&fvm::div(&s.addr, mesh, geo, &st.phi, &st.u, conv), 1.0);
         ueqn.add_scaled(
             &fvm::laplacian(&s.addr, mesh, geo, &nu_f, &st.u, lap_u, None),
@@ -301,6 +331,7 @@ pub fn step(
                 st,
                 &ueqn,
                 dt,
+                (c_t, c_t00),
                 corr,
                 final_outer,
                 p_fixed,
@@ -319,6 +350,7 @@ fn pressure_corrector(
     st: &mut PisoState,
     ueqn: &FvMatrix<Vec3>,
     dt: f64,
+    (c_t, c_t00): (f64, f64),
     corr: usize,
     final_outer: bool,
     p_fixed: bool,
@@ -364,8 +396,33 @@ fn pressure_corrector(
                 w * rau[mesh.owner[f] as usize] + (1.0 - w) * rau[geo.partner_cell[f] as usize];
         }
     }
+    // ddtCorr: c (φ*⁰ − S·U*⁰_f)/Δt with the time scheme's combination of old levels
+    // (Euler: φ⁰, U⁰; backward: c₀ φ⁰ − c₀₀ φ⁰⁰, c₀ U⁰ − c₀₀ U⁰⁰), c from φ⁰ − S·U⁰_f
     let u0 = st.u.old_values();
     let phi_u0 = fvc::flux_of(mesh, geo, u0, &st.u.boundary);
+    let c_t0 = c_t + c_t00;
+    let (phi_comb, phi_u_comb) = match (&st.u.old_old, &st.phi_old_old) {
+        (Some(u00), Some(phi00)) if c_t00 != 0.0 => {
+            let uc: Vec<Vec3> = u0
+                .iter()
+                .zip(u00)
+                .map(|(a, b)| a * c_t0 - b * c_t00)
+                .collect();
+            let bc: Vec<Vec<Vec3>> =
+                st.u.boundary
+                    .iter()
+                    .map(|b| b.iter().map(|v| v * (c_t0 - c_t00)).collect())
+                    .collect();
+            let pc: Vec<f64> = st
+                .phi_old
+                .iter()
+                .zip(phi00)
+                .map(|(a, b)| c_t0 * a - c_t00 * b)
+                .collect();
+            (pc, fvc::flux_of(mesh, geo, &uc, &bc))
+        }
+        _ => (st.phi_old.clone(), phi_u0.clone()),
+    };
     for f in 0..mesh.n_faces() {
         let corr_flux = st.phi_old[f] - phi_u0[f];
         let mut coeff = 1.0 - (corr_flux.abs() / (st.phi_old[f].abs() + 1e-15)).min(1.0);
@@ -375,7 +432,7 @@ fn pressure_corrector(
                 coeff = 0.0;
             }
         }
-        phi_hbya[f] += rau_f[f] * coeff * corr_flux / dt;
+        phi_hbya[f] += rau_f[f] * coeff * (phi_comb[f] - phi_u_comb[f]) / dt;
     }
     // constrainPressure: fixedFluxPressure gradients consistent with phiHbyA
     crate::fields::bc::hooks::constrain_pressure(&mut st.p, mesh, geo, &phi_hbya, &st.u, &rau_f);

@@ -100,6 +100,7 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
             log.line(&format!("deltaT = {}", piso::g6(dt)));
         }
         piso::step(&setup, &mut st, t, dt, &mut log)?;
+        st.dt_old = Some(dt);
         let eps = 1e-9 * dt.max(cd.delta_t);
         let write = match cd.write_control {
             WriteControl::TimeStep => {

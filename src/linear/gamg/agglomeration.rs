@@ -28,6 +28,8 @@
 //! summed in fine order as OpenFOAM does. For deterministic parallel evaluation each coarse
 //! cell keeps its member cells and internal faces, and each coarse face its fine faces.
 
+use std::borrow::Cow;
+
 /// Flip flag in [`AggLevel::cface_fine`].
 pub(crate) const FLIP: u32 = 1 << 31;
 
@@ -337,8 +339,12 @@ pub(crate) fn agglomerate(
     let merge = merge_levels.max(1);
     let mut levels: Vec<AggLevel> = Vec::new();
     // addressing of the current finest-unagglomerated level
-    let (mut cur_n, mut cur_lower, mut cur_upper, mut cur_w) =
-        (n, lower.to_vec(), upper.to_vec(), weights.to_vec());
+    let (mut cur_n, mut cur_lower, mut cur_upper, mut cur_w): (
+        usize,
+        Cow<[u32]>,
+        Cow<[u32]>,
+        Cow<[f64]>,
+    ) = (n, lower.into(), upper.into(), weights.into());
     let mut forward = true;
     let mut n_pair = 0usize;
     while levels.len() < MAX_LEVELS - 1 {
@@ -358,9 +364,9 @@ pub(crate) fn agglomerate(
         }
         n_pair += 1;
         cur_n = nc;
-        cur_lower = next_lower;
-        cur_upper = next_upper;
-        cur_w = w;
+        cur_lower = next_lower.into();
+        cur_upper = next_upper.into();
+        cur_w = w.into();
     }
     Agglomeration { levels }
 }

@@ -52,7 +52,7 @@ impl DiagonalIlu {
                 for k in pat.offsets[r] as usize..pat.lo_end[r] as usize {
                     let j = pat.cols[k] as usize;
                     if j >= s {
-                        d -= a.vals[k] * a.vals[pat.mirror[k] as usize] * rd[j - s];
+                        d -= a.vals[k] * a.val_t(k) * rd[j - s];
                     }
                 }
                 rd[i] = 1.0 / d;
@@ -66,7 +66,7 @@ impl DiagonalIlu {
         let rd = &self.rd;
         let coef = |k: usize| {
             if transpose {
-                a.vals[pat.mirror[k] as usize]
+                a.val_t(k)
             } else {
                 a.vals[k]
             }
