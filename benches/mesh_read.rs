@@ -36,6 +36,8 @@ struct Args {
     breakdown: bool,
     /// Only time reading (skip geometry, check and checkMesh); for profiling.
     read_only: bool,
+    /// `--profile ascii|binary|gzip`: only read that copy `reps` times (for perf).
+    profile: Option<String>,
 }
 
 fn parse_args() -> Args {
@@ -46,6 +48,7 @@ fn parse_args() -> Args {
         openfoam: true,
         breakdown: false,
         read_only: false,
+        profile: None,
     };
     let v: Vec<String> = std::env::args().skip(1).collect();
     let mut i = 0;
@@ -76,6 +79,10 @@ fn parse_args() -> Args {
             "--no-openfoam" => a.openfoam = false,
             "--breakdown" => a.breakdown = true,
             "--read-only" => a.read_only = true,
+            "--profile" => {
+                a.profile = v.get(i + 1).cloned();
+                i += 1;
+            }
             // `cargo bench` passes `--bench`; ignore what we do not know.
             _ => {}
         }
@@ -153,7 +160,11 @@ fn write_case_system(case: &Path, n: usize, format: &str, compression: &str) {
              outlet\n    {{\n        type patch;\n        faces ((4 5 6 7) (2 6 5 1) (3 7 6 2));\n    }}\n);\n\
          mergePatchPairs ();\n"
     );
-    std::fs::write(sys.join("blockMeshDict"), foam_dict("blockMeshDict", &block)).unwrap();
+    std::fs::write(
+        sys.join("blockMeshDict"),
+        foam_dict("blockMeshDict", &block),
+    )
+    .unwrap();
     std::fs::write(
         sys.join("fvSchemes"),
         foam_dict(
@@ -219,7 +230,10 @@ fn granfoam_box(n: usize) -> PolyMesh {
             }
         }
     }
-    let patches = vec![PatchSpec::new("walls", "wall"), PatchSpec::new("outlet", "patch")];
+    let patches = vec![
+        PatchSpec::new("walls", "wall"),
+        PatchSpec::new("outlet", "patch"),
+    ];
     build(
         pts,
         &cells,
@@ -258,12 +272,18 @@ fn prepare(root: &Path, n: usize, openfoam: bool) -> (PathBuf, PathBuf, PathBuf,
     std::fs::create_dir_all(&dir).unwrap();
     let t = Instant::now();
     if openfoam {
-        eprintln!("generating {n}^3 hex box with blockMesh in {} ...", ascii.display());
+        eprintln!(
+            "generating {n}^3 hex box with blockMesh in {} ...",
+            ascii.display()
+        );
         write_case_system(&ascii, n, "ascii", "off");
         let mut c = of_cmd("blockMesh");
         c.arg("-case").arg(&ascii);
         run_quiet(c, "blockMesh", &dir.join("log.blockMesh"));
-        eprintln!("converting to binary with foamFormatConvert in {} ...", binary.display());
+        eprintln!(
+            "converting to binary with foamFormatConvert in {} ...",
+            binary.display()
+        );
         for (case, fmt, comp) in [(&binary, "binary", "off")] {
             write_case_system(case, n, fmt, comp);
             std::fs::create_dir_all(pm(case)).unwrap();
@@ -275,10 +295,17 @@ fn prepare(root: &Path, n: usize, openfoam: bool) -> (PathBuf, PathBuf, PathBuf,
             }
             let mut c = of_cmd("foamFormatConvert");
             c.arg("-constant").arg("-case").arg(case);
-            run_quiet(c, "foamFormatConvert", &dir.join(format!("log.foamFormatConvert.{fmt}-{comp}")));
+            run_quiet(
+                c,
+                "foamFormatConvert",
+                &dir.join(format!("log.foamFormatConvert.{fmt}-{comp}")),
+            );
         }
     } else {
-        eprintln!("generating {n}^3 hex box with granfoam's builder in {} ...", dir.display());
+        eprintln!(
+            "generating {n}^3 hex box with granfoam's builder in {} ...",
+            dir.display()
+        );
         let mesh = granfoam_box(n);
         for (case, fmt) in [(&ascii, Format::Ascii), (&binary, Format::Binary)] {
             std::fs::create_dir_all(pm(case)).unwrap();
@@ -297,7 +324,10 @@ fn prepare(root: &Path, n: usize, openfoam: bool) -> (PathBuf, PathBuf, PathBuf,
             let data = std::fs::read(e.path()).unwrap();
             let name = format!("{}.gz", e.file_name().to_string_lossy());
             let f = std::fs::File::create(pm(&ascii_gz).join(name)).unwrap();
-            let mut z = flate2::write::GzEncoder::new(std::io::BufWriter::new(f), flate2::Compression::default());
+            let mut z = flate2::write::GzEncoder::new(
+                std::io::BufWriter::new(f),
+                flate2::Compression::default(),
+            );
             z.write_all(&data).unwrap();
             z.finish().unwrap().flush().unwrap();
         }
@@ -309,7 +339,12 @@ fn prepare(root: &Path, n: usize, openfoam: bool) -> (PathBuf, PathBuf, PathBuf,
 
 fn dir_size(d: &Path) -> u64 {
     std::fs::read_dir(d)
-        .map(|r| r.filter_map(|e| e.ok()?.metadata().ok()).filter(|m| m.is_file()).map(|m| m.len()).sum())
+        .map(|r| {
+            r.filter_map(|e| e.ok()?.metadata().ok())
+                .filter(|m| m.is_file())
+                .map(|m| m.len())
+                .sum()
+        })
         .unwrap_or(0)
 }
 
@@ -392,7 +427,11 @@ fn checkmesh_once(case: &Path, log: &Path) -> (f64, Option<f64>) {
     let rss_file = log.with_extension("rss");
     let mut c = if time_bin.exists() {
         let mut c = Command::new(time_bin);
-        c.arg("-f").arg("%M").arg("-o").arg(&rss_file).arg("checkMesh");
+        c.arg("-f")
+            .arg("%M")
+            .arg("-o")
+            .arg(&rss_file)
+            .arg("checkMesh");
         if std::env::var_os("WM_PROJECT_DIR").is_none() {
             c.env("WM_PROJECT_DIR", "/usr/share/openfoam");
         }
@@ -443,7 +482,10 @@ fn mesh_diff(a: &PolyMesh, b: &PolyMesh) -> Vec<&'static str> {
     if a.patches != b.patches {
         d.push("patches");
     }
-    if a.cell_zones != b.cell_zones || a.face_zones != b.face_zones || a.point_zones != b.point_zones {
+    if a.cell_zones != b.cell_zones
+        || a.face_zones != b.face_zones
+        || a.point_zones != b.point_zones
+    {
         d.push("zones");
     }
     d
@@ -464,7 +506,9 @@ fn stat_json(s: &Stat) -> serde_json::Value {
 
 fn main() {
     let args = parse_args();
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target").join("bench-mesh");
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("target")
+        .join("bench-mesh");
     std::fs::create_dir_all(&root).unwrap();
     let have_of = args.openfoam && openfoam_available();
     let (ascii, binary, ascii_gz, gen) = prepare(&root, args.n, have_of);
@@ -488,17 +532,44 @@ fn main() {
 
     // ASCII first, with nothing else in memory; the binary read's own memory is the
     // "+N" (peak minus the RSS held before, the ASCII mesh included).
-    let (s_ascii, mesh_a) = timed(args.reps, || read_poly_mesh_dir(&apm).expect("read ASCII mesh"));
-    let (s_bin, mesh_b) = timed(args.reps, || read_poly_mesh_dir(&bpm).expect("read binary mesh"));
+    if let Some(which) = &args.profile {
+        let dir = match which.as_str() {
+            "binary" => &bpm,
+            "gzip" => &gpm,
+            _ => &apm,
+        };
+        let (st, _) = timed(args.reps, || read_poly_mesh_dir(dir).expect("read mesh"));
+        println!(
+            "profile {which}: median {} min {} peak {}",
+            fmt_s(st.median),
+            fmt_s(st.min),
+            fmt_peak(&st)
+        );
+        return;
+    }
+    let (s_ascii, mesh_a) = timed(args.reps, || {
+        read_poly_mesh_dir(&apm).expect("read ASCII mesh")
+    });
+    let (s_bin, mesh_b) = timed(args.reps, || {
+        read_poly_mesh_dir(&bpm).expect("read binary mesh")
+    });
     let mut same = mesh_a == mesh_b;
     if !same {
-        eprintln!("ASCII and binary meshes differ in {:?}", mesh_diff(&mesh_a, &mesh_b));
+        eprintln!(
+            "ASCII and binary meshes differ in {:?}",
+            mesh_diff(&mesh_a, &mesh_b)
+        );
     }
     drop(mesh_b);
-    let (s_gz, mesh_g) = timed(args.reps, || read_poly_mesh_dir(&gpm).expect("read gzip ASCII mesh"));
+    let (s_gz, mesh_g) = timed(args.reps, || {
+        read_poly_mesh_dir(&gpm).expect("read gzip ASCII mesh")
+    });
     if mesh_a != mesh_g {
         same = false;
-        eprintln!("ASCII and gzip meshes differ in {:?}", mesh_diff(&mesh_a, &mesh_g));
+        eprintln!(
+            "ASCII and gzip meshes differ in {:?}",
+            mesh_diff(&mesh_a, &mesh_g)
+        );
         for (p, q) in mesh_a.patches.iter().zip(&mesh_g.patches) {
             if p != q {
                 eprintln!("  patch {:?}\n  vs    {:?}", p, q);
@@ -538,7 +609,9 @@ fn main() {
     drop(mesh);
 
     // OpenFOAM checkMesh on the same meshes
-    let mut of: Option<((f64, Option<f64>), (f64, Option<f64>))> = None;
+    /// (median wall time, peak RSS) of checkMesh
+    type Run = (f64, Option<f64>);
+    let mut of: Option<(Run, Run)> = None;
     if have_of && args.of_reps > 0 && !args.read_only {
         let mut res = vec![];
         for case in [&ascii, &binary] {
@@ -559,12 +632,34 @@ fn main() {
 
     let (t_ascii, t_bin) = (s_ascii.median, s_bin.median);
     println!();
-    println!("  {:<34} {:>10} {:>10} {:>10} {:>18}", "phase", "median", "min", "CPU", "peak RSS (+own)");
-    println!("  {:<34} {:>10} {:>10} {:>10} {:>18}", "-".repeat(34), "-".repeat(10), "-".repeat(10), "-".repeat(10), "-".repeat(18));
+    println!(
+        "  {:<34} {:>10} {:>10} {:>10} {:>18}",
+        "phase", "median", "min", "CPU", "peak RSS (+own)"
+    );
+    println!(
+        "  {:<34} {:>10} {:>10} {:>10} {:>18}",
+        "-".repeat(34),
+        "-".repeat(10),
+        "-".repeat(10),
+        "-".repeat(10),
+        "-".repeat(18)
+    );
     for (name, s) in &stats {
-        println!("  {:<34} {:>10} {:>10} {:>10} {:>18}", name, fmt_s(s.median), fmt_s(s.min), fmt_s(s.cpu), fmt_peak(s));
+        println!(
+            "  {:<34} {:>10} {:>10} {:>10} {:>18}",
+            name,
+            fmt_s(s.median),
+            fmt_s(s.min),
+            fmt_s(s.cpu),
+            fmt_peak(s)
+        );
     }
-    let totals = geo_check.as_ref().map(|(sg, sc, _, _)| (t_ascii + sg.median + sc.median, t_bin + sg.median + sc.median));
+    let totals = geo_check.as_ref().map(|(sg, sc, _, _)| {
+        (
+            t_ascii + sg.median + sc.median,
+            t_bin + sg.median + sc.median,
+        )
+    });
     if let Some((ta, tb)) = totals {
         println!("  {:<34} {:>10}", "read+geometry+check ASCII", fmt_s(ta));
         println!("  {:<34} {:>10}", "read+geometry+check binary", fmt_s(tb));
@@ -574,11 +669,31 @@ fn main() {
     }
     match (&of, totals) {
         (Some(((ta, ma), (tb, mb))), Some((tot_a, tot_b))) => {
-            println!("  {:<34} {:>10} {:>10} {:>18}", "checkMesh ASCII (process wall)", fmt_s(*ta), "", fmt_mb(*ma));
-            println!("  {:<34} {:>10} {:>10} {:>18}", "checkMesh binary (process wall)", fmt_s(*tb), "", fmt_mb(*mb));
+            println!(
+                "  {:<34} {:>10} {:>10} {:>18}",
+                "checkMesh ASCII (process wall)",
+                fmt_s(*ta),
+                "",
+                fmt_mb(*ma)
+            );
+            println!(
+                "  {:<34} {:>10} {:>10} {:>18}",
+                "checkMesh binary (process wall)",
+                fmt_s(*tb),
+                "",
+                fmt_mb(*mb)
+            );
             println!();
-            println!("  ratio granfoam/checkMesh, ASCII : read {:.3}, read+geometry+check {:.3}", t_ascii / ta, tot_a / ta);
-            println!("  ratio granfoam/checkMesh, binary: read {:.3}, read+geometry+check {:.3}", t_bin / tb, tot_b / tb);
+            println!(
+                "  ratio granfoam/checkMesh, ASCII : read {:.3}, read+geometry+check {:.3}",
+                t_ascii / ta,
+                tot_a / ta
+            );
+            println!(
+                "  ratio granfoam/checkMesh, binary: read {:.3}, read+geometry+check {:.3}",
+                t_bin / tb,
+                tot_b / tb
+            );
         }
         _ => {
             println!();
@@ -600,11 +715,20 @@ fn main() {
         "  ASCII, binary and gzip meshes read identical: {}; {} cells{}; RSS at start {}",
         if same { "yes" } else { "NO" },
         n_cells,
-        geo_check.as_ref().map_or(String::new(), |g| format!(", total volume {:.17e}", g.2)),
+        geo_check
+            .as_ref()
+            .map_or(String::new(), |g| format!(", total volume {:.17e}", g.2)),
         fmt_mb(rss0)
     );
     for (name, s) in &stats {
-        println!("  {name} times: {}", s.times.iter().map(|t| format!("{t:.3}")).collect::<Vec<_>>().join(" "));
+        println!(
+            "  {name} times: {}",
+            s.times
+                .iter()
+                .map(|t| format!("{t:.3}"))
+                .collect::<Vec<_>>()
+                .join(" ")
+        );
     }
     let ofj = of.map(|((ta, ma), (tb, mb))| {
         let mut j = json!({

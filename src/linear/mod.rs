@@ -22,9 +22,9 @@
 //! a panic or an error.
 //!
 //! **Parallelism.** Products, vector updates and reductions are rayon-parallel with fixed
-//! chunking ([`par`]): results are bit-identical for any number of threads. Gauss-Seidel and
+//! chunking (`linear/par.rs`): results are bit-identical for any number of threads. Gauss-Seidel and
 //! the DIC/DILU recurrences run on fixed blocks of cells in parallel, coupled between blocks as
-//! between processors of a decomposed OpenFOAM run ([`blocks`]); on matrices of one block
+//! between processors of a decomposed OpenFOAM run (`linear/blocks.rs`); on matrices of one block
 //! they are OpenFOAM's sequential algorithms.
 //!
 //! ```

@@ -1,11 +1,55 @@
-//! Solve one scalar system with the solver fvSolution names for the field.
+//! Solve one scalar system with the solver fvSolution names for the field. Solver objects
+//! (workspace, GAMG agglomeration) are kept per field and control set and reused every
+//! time step.
 
 use crate::case::SolverControls;
 use crate::io::foam::FoamError;
-use crate::linear::{self, SolverPerformance};
+use crate::linear::{self, LinearSolver, SolverPerformance};
 use crate::matrix::LduMatrix;
+use std::collections::HashMap;
+use std::sync::Mutex;
 
-/// Select and run the linear solver; a selection error names fvSolution's entry.
+/// Linear solvers of a run, by field and fvSolution entry.
+#[derive(Default)]
+pub struct SolverCache {
+    solvers: Mutex<HashMap<String, Box<dyn LinearSolver>>>,
+}
+
+impl SolverCache {
+    /// Solve `m x = b` for `field` with `controls` (entry `entry` of fvSolution's solvers).
+    pub fn solve(
+        &self,
+        m: &LduMatrix,
+        x: &mut [f64],
+        b: &[f64],
+        controls: &SolverControls,
+        field: &str,
+        entry: &str,
+    ) -> Result<SolverPerformance, FoamError> {
+        let key = format!("{field}/{entry}/{}", m.n());
+        let mut map = self.solvers.lock().unwrap_or_else(|e| e.into_inner());
+        if !map.contains_key(&key) {
+            let s = linear::select(controls, field, m).map_err(|e| {
+                FoamError::content(
+                    controls.dict.location("solver"),
+                    strip_location(&e.to_string()),
+                )
+            })?;
+            map.insert(key.clone(), s);
+        }
+        Ok(map.get_mut(&key).expect("inserted").solve(m, x, b))
+    }
+}
+
+/// The linear layer's messages already start with `file:line: `; keep them once.
+fn strip_location(msg: &str) -> String {
+    match msg.split_once(": ") {
+        Some((loc, rest)) if loc.contains(':') && !loc.contains(' ') => rest.to_string(),
+        _ => msg.to_string(),
+    }
+}
+
+/// Select and run a solver once (no reuse).
 pub fn solve_scalar(
     m: &LduMatrix,
     x: &mut [f64],
@@ -13,7 +57,5 @@ pub fn solve_scalar(
     controls: &SolverControls,
     field: &str,
 ) -> Result<SolverPerformance, FoamError> {
-    let mut s = linear::select(controls, field, m)
-        .map_err(|e| FoamError::content(controls.dict.location("solver"), e.to_string()))?;
-    Ok(s.solve(m, x, b))
+    SolverCache::default().solve(m, x, b, controls, field, field)
 }

@@ -9,7 +9,6 @@
 //! checkerboarding). ddtCorr = c (φ⁰ − S·U⁰_f)/Δt with c = 1 − min(|φ⁰ − S·U⁰_f|/|φ⁰|, 1)
 //! (0 on patches that fix U).
 
-use super::linsolve::solve_scalar;
 use super::log::RunLog;
 use crate::case::{ControlDict, FvSchemes, FvSolution};
 use crate::discretisation::{convection_scheme, ddt_scheme, laplacian_scheme, DdtScheme};
@@ -78,6 +77,8 @@ pub struct PisoSetup {
     pub relax_p_final: Option<f64>,
     /// Momentum sources (fvOptions).
     pub fv_options: Vec<super::fv_options::SemiImplicitSource>,
+    /// Linear solvers, reused across steps.
+    pub solvers: super::linsolve::SolverCache,
 }
 
 fn read_nu(case: &Path) -> Result<f64, FoamError> {
@@ -156,6 +157,7 @@ impl PisoSetup {
                 .or(factor("fields", "p"))
                 .filter(|_| pimple),
             fv_options,
+            solvers: Default::default(),
         })
     }
 }
@@ -455,7 +457,9 @@ fn pressure_corrector(
             .solution
             .solver(name)
             .or_else(|_| s.solution.solver("p"))?;
-        let perf = solve_scalar(&m, &mut st.p.internal, &b, &controls, "p")?;
+        let perf = s
+            .solvers
+            .solve(&m, &mut st.p.internal, &b, &controls, "p", name)?;
         log.line(&perf.to_string());
         st.p.correct_bcs(mesh, geo);
         if nonorth == s.n_non_orth {
@@ -573,7 +577,10 @@ fn solve_vector(
         let (mk, bk) = m.component_system(k, &s.mesh);
         let mut x: Vec<f64> = u.internal.iter().map(|v| v[k]).collect();
         let cname = format!("{name}{}", ["x", "y", "z"][k]);
-        let perf = solve_scalar(&mk, &mut x, &bk, &controls, &cname)?;
+        let entry = if final_iter { "UFinal" } else { "U" };
+        let perf = s
+            .solvers
+            .solve(&mk, &mut x, &bk, &controls, &cname, entry)?;
         log.line(&perf.to_string());
         for (v, xi) in u.internal.iter_mut().zip(&x) {
             v[k] = *xi;

@@ -339,12 +339,10 @@ pub(crate) fn agglomerate(
     let merge = merge_levels.max(1);
     let mut levels: Vec<AggLevel> = Vec::new();
     // addressing of the current finest-unagglomerated level
-    let (mut cur_n, mut cur_lower, mut cur_upper, mut cur_w): (
-        usize,
-        Cow<[u32]>,
-        Cow<[u32]>,
-        Cow<[f64]>,
-    ) = (n, lower.into(), upper.into(), weights.into());
+    let mut cur_n = n;
+    let mut cur_lower: Cow<[u32]> = lower.into();
+    let mut cur_upper: Cow<[u32]> = upper.into();
+    let mut cur_w: Cow<[f64]> = weights.into();
     let mut forward = true;
     let mut n_pair = 0usize;
     while levels.len() < MAX_LEVELS - 1 {

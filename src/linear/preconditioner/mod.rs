@@ -5,7 +5,7 @@
 //!
 //! - `none`: M = I.
 //! - `diagonal`: M = diag(A) (Jacobi).
-//! - `DIC` / `DILU`: diagonal incomplete Cholesky / LU, see [`dilu`].
+//! - `DIC` / `DILU`: diagonal incomplete Cholesky / LU, see `preconditioner/dilu.rs`.
 //!
 //! As in OpenFOAM, `DIC` (and `FDIC`, the same mathematics in OpenFOAM's faster
 //! implementation) is selectable for symmetric matrices only and `DILU` for asymmetric ones;

@@ -3,10 +3,10 @@
 //! A smoother applies a fixed number of sweeps of a stationary iteration
 //! x ← x + M⁻¹ (b − A x):
 //!
-//! - `GaussSeidel`: M = D + L (forward sweep), see [`gauss_seidel`].
+//! - `GaussSeidel`: M = D + L (forward sweep), see `smoother/gauss_seidel.rs`.
 //! - `symGaussSeidel`: a forward then a backward sweep per sweep.
 //! - `DIC` / `DILU`: M the diagonal incomplete factorisation of
-//!   [`super::preconditioner::dilu`].
+//!   `preconditioner/dilu.rs`.
 //! - `DICGaussSeidel` / `DILUGaussSeidel`: the DIC/DILU sweeps, then as many Gauss-Seidel
 //!   sweeps.
 //!
