@@ -25,7 +25,10 @@ fn run_with(name: &str, file: &str, from: &str, to: &str) -> (i32, String) {
     let case = std::env::temp_dir().join(format!("gf-badctl-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&case);
     copy_dir(&repo().join("foam-cases/cavity"), &case);
-    copy_dir(&repo().join("tests/reference/golden/cavity/polyMesh"), &case.join("constant/polyMesh"));
+    copy_dir(
+        &repo().join("tests/reference/golden/cavity/polyMesh"),
+        &case.join("constant/polyMesh"),
+    );
     let p = case.join(file);
     let text = std::fs::read_to_string(&p).unwrap();
     assert!(text.contains(from), "{file} has no '{from}'");
@@ -45,7 +48,10 @@ fn expect(name: &str, file: &str, from: &str, to: &str, phrases: &[&str]) {
     let (code, err) = run_with(name, file, from, to);
     assert_ne!(code, 0, "{name}: expected failure");
     let fname = Path::new(file).file_name().unwrap().to_str().unwrap();
-    assert!(err.contains(&format!("{fname}:")), "{name}: message must name {fname} and a line: {err}");
+    assert!(
+        err.contains(&format!("{fname}:")),
+        "{name}: message must name {fname} and a line: {err}"
+    );
     for ph in phrases {
         assert!(err.contains(ph), "{name}: message lacks '{ph}': {err}");
     }
@@ -53,35 +59,77 @@ fn expect(name: &str, file: &str, from: &str, to: &str, phrases: &[&str]) {
 
 #[test]
 fn unknown_div_scheme() {
-    expect("div", "system/fvSchemes", "div(phi,U)      Gauss linear;", "div(phi,U)      Gauss cubicSpline;", &["cubicSpline", "valid:", "Gauss linear"]);
+    expect(
+        "div",
+        "system/fvSchemes",
+        "div(phi,U)      Gauss linear;",
+        "div(phi,U)      Gauss cubicSpline;",
+        &["cubicSpline", "valid:", "Gauss linear"],
+    );
 }
 
 #[test]
 fn unknown_laplacian_scheme() {
-    expect("lap", "system/fvSchemes", "Gauss linear orthogonal", "Gauss linear skewed", &["skewed", "valid:"]);
+    expect(
+        "lap",
+        "system/fvSchemes",
+        "Gauss linear orthogonal",
+        "Gauss linear skewed",
+        &["skewed", "valid:"],
+    );
 }
 
 #[test]
 fn missing_solver_for_field() {
-    expect("nosolver", "system/fvSolution", "    U\n", "    V\n", &["no solver for field 'U'", "entries:"]);
+    expect(
+        "nosolver",
+        "system/fvSolution",
+        "    U\n",
+        "    V\n",
+        &["no solver for field 'U'", "entries:"],
+    );
 }
 
 #[test]
 fn negative_tolerance() {
-    expect("tol", "system/fvSolution", "tolerance       1e-06;", "tolerance       -1e-06;", &["tolerance", ">= 0"]);
+    expect(
+        "tol",
+        "system/fvSolution",
+        "tolerance       1e-06;",
+        "tolerance       -1e-06;",
+        &["tolerance", ">= 0"],
+    );
 }
 
 #[test]
 fn unknown_linear_solver() {
-    expect("solver", "system/fvSolution", "solver          PCG;", "solver          FooSolver;", &["FooSolver", "PCG", "GAMG"]);
+    expect(
+        "solver",
+        "system/fvSolution",
+        "solver          PCG;",
+        "solver          FooSolver;",
+        &["FooSolver", "PCG", "GAMG"],
+    );
 }
 
 #[test]
 fn unknown_application() {
-    expect("app", "system/controlDict", "application     icoFoam;", "application     fooFoam;", &["fooFoam", "icoFoam, pimpleFoam"]);
+    expect(
+        "app",
+        "system/controlDict",
+        "application     icoFoam;",
+        "application     fooFoam;",
+        &["fooFoam", "icoFoam, pimpleFoam"],
+    );
 }
 
 #[test]
 fn unknown_boundary_condition() {
-    expect("bc", "0/U", "type            noSlip;", "type            stickyWall;", &["stickyWall", "valid:", "fixedValue"]);
+    expect(
+        "bc",
+        "0/U",
+        "type            noSlip;",
+        "type            stickyWall;",
+        &["stickyWall", "valid:", "fixedValue"],
+    );
 }

@@ -831,7 +831,10 @@ fn round_trip_keeps_types_and_unknown_keywords() {
         // fixedFluxPressure writes its current gradient (as OpenFOAM does)
         let mut b = b.dict.clone();
         if a.bc_type == "fixedFluxPressure" && !a.dict.contains("gradient") {
-            assert!(b.remove("gradient"), "fixedFluxPressure writes its gradient");
+            assert!(
+                b.remove("gradient"),
+                "fixedFluxPressure writes its gradient"
+            );
         }
         assert_eq!(a.dict, b, "patch {}: keywords changed", a.patch);
     }

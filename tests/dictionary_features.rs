@@ -3,7 +3,8 @@
 use granfoam::io::foam::{parse_str, read_file, EntryValue, FoamError, Item};
 
 fn num(d: &granfoam::io::foam::Dict, k: &str) -> f64 {
-    d.scalar(k).unwrap_or_else(|| panic!("{k} missing or not a number: {:?}", d.get(k)))
+    d.scalar(k)
+        .unwrap_or_else(|| panic!("{k} missing or not a number: {:?}", d.get(k)))
 }
 
 #[test]
@@ -17,7 +18,10 @@ fn macros_and_scopes() {
     let d = &f.dict;
     assert_eq!(num(d.sub_dict("sub").unwrap(), "c"), 1.0);
     let deep = d.sub_dict("sub").unwrap().sub_dict("deep").unwrap();
-    assert_eq!((num(deep, "x"), num(deep, "y"), num(deep, "z")), (2.0, 2.0, 1.0));
+    assert_eq!(
+        (num(deep, "x"), num(deep, "y"), num(deep, "z")),
+        (2.0, 2.0, 1.0)
+    );
     assert_eq!((num(d, "d"), num(d, "e")), (2.0, 2.0));
     let pf = d.sub_dict("solvers").unwrap().sub_dict("pFinal").unwrap();
     assert_eq!(pf.word("solver").as_deref(), Some("PCG"));
@@ -42,7 +46,10 @@ fn patterns_remove_and_input_modes() {
     assert_eq!(num(d.sub_dict("p").unwrap(), "r"), 9.0);
     assert!(d.get_exact("x").is_none() && d.get_exact("y").is_some());
     let m = d.sub_dict("m").unwrap();
-    assert!(m.contains("a") && m.contains("b"), "merge mode merges dictionaries");
+    assert!(
+        m.contains("a") && m.contains("b"),
+        "merge mode merges dictionaries"
+    );
     let o = d.sub_dict("o").unwrap();
     assert!(!o.contains("a") && o.contains("b"), "overwrite replaces");
     assert_eq!((num(d, "q"), num(d, "w")), (1.0, 2.0));
@@ -52,7 +59,11 @@ fn patterns_remove_and_input_modes() {
 
 #[test]
 fn eval_expressions() {
-    let f = parse_str("L 2; r #eval{ -1.0*$L*cos(degToRad(60)) }; s #eval \"2*pi()\";", "t").unwrap();
+    let f = parse_str(
+        "L 2; r #eval{ -1.0*$L*cos(degToRad(60)) }; s #eval \"2*pi()\";",
+        "t",
+    )
+    .unwrap();
     assert!((num(&f.dict, "r") + 1.0).abs() < 1e-12);
     assert!((num(&f.dict, "s") - 2.0 * std::f64::consts::PI).abs() < 1e-12);
     let e = parse_str("a #eval{ $nope + 1 };", "t").unwrap_err();
@@ -61,9 +72,14 @@ fn eval_expressions() {
 
 #[test]
 fn code_directives_refused_with_line() {
-    for (src, d) in [("a 1;\nb #calc \"$a*2\";", "calc"), ("a 1;\n\nc #codeStream { code #{ #}; };", "codeStream")] {
+    for (src, d) in [
+        ("a 1;\nb #calc \"$a*2\";", "calc"),
+        ("a 1;\n\nc #codeStream { code #{ #}; };", "codeStream"),
+    ] {
         match parse_str(src, "dict") {
-            Err(FoamError::Refused { directive, line, .. }) => {
+            Err(FoamError::Refused {
+                directive, line, ..
+            }) => {
                 assert_eq!(directive, d);
                 assert!(line >= 2);
             }
@@ -71,7 +87,10 @@ fn code_directives_refused_with_line() {
         }
     }
     let e = parse_str("#frobnicate x;", "f").unwrap_err().to_string();
-    assert!(e.contains("unknown directive '#frobnicate'") && e.contains("#include"), "{e}");
+    assert!(
+        e.contains("unknown directive '#frobnicate'") && e.contains("#include"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -79,7 +98,11 @@ fn includes_relative_and_missing() {
     let dir = std::env::temp_dir().join(format!("gf-inc-{}", std::process::id()));
     std::fs::create_dir_all(dir.join("system/include")).unwrap();
     std::fs::write(dir.join("system/include/vals"), "speed 3;\nsub { k 4; }\n").unwrap();
-    std::fs::write(dir.join("system/main"), "#include \"include/vals\"\nv $speed; w $sub.k;\n#includeIfPresent \"nothere\"\n").unwrap();
+    std::fs::write(
+        dir.join("system/main"),
+        "#include \"include/vals\"\nv $speed; w $sub.k;\n#includeIfPresent \"nothere\"\n",
+    )
+    .unwrap();
     let f = read_file(&dir.join("system/main")).unwrap();
     assert_eq!((num(&f.dict, "v"), num(&f.dict, "w")), (3.0, 4.0));
     std::fs::write(dir.join("system/bad"), "a 1;\n#include \"missing\"\n").unwrap();
@@ -106,6 +129,12 @@ fn lists_and_values() {
         other => panic!("{other:?}"),
     }
     let arc = d.stream("arc").unwrap();
-    assert_eq!(arc.len(), 3, "a number before an unsized list stays a number: {arc:?}");
-    assert!(matches!(d.get("dims").unwrap().value, EntryValue::Stream(ref s) if matches!(s[0], Item::Sqr(_))));
+    assert_eq!(
+        arc.len(),
+        3,
+        "a number before an unsized list stays a number: {arc:?}"
+    );
+    assert!(
+        matches!(d.get("dims").unwrap().value, EntryValue::Stream(ref s) if matches!(s[0], Item::Sqr(_)))
+    );
 }

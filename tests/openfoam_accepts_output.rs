@@ -126,8 +126,16 @@ fn written_meshes_and_fields_are_read_by_openfoam() {
                     + 2;
                 text[i..].split('\'').next().unwrap().parse().unwrap()
             };
-            assert_eq!(attr("NumberOfCells"), mesh.n_cells, "foamToVTK cells, {case_name} {format:?}");
-            assert_eq!(attr("NumberOfPoints"), mesh.n_points(), "foamToVTK points, {case_name} {format:?}");
+            assert_eq!(
+                attr("NumberOfCells"),
+                mesh.n_cells,
+                "foamToVTK cells, {case_name} {format:?}"
+            );
+            assert_eq!(
+                attr("NumberOfPoints"),
+                mesh.n_points(),
+                "foamToVTK points, {case_name} {format:?}"
+            );
             if format == Format::Ascii {
                 // foamDictionary reads files generically and cannot read binary lists
                 let (ok, log) = foam(
@@ -191,9 +199,13 @@ fn convert_to_binary_and_back() {
     let case = tmp_case("convert");
     write_poly_mesh(&case, &mesh, Format::Ascii).unwrap();
     let mut t = VolField::<f64>::uniform("T", &mesh, 300.0, "fixedValue");
-    t.internal = (0..mesh.n_cells).map(|i| 300.0 + (i as f64).sqrt()).collect();
+    t.internal = (0..mesh.n_cells)
+        .map(|i| 300.0 + (i as f64).sqrt())
+        .collect();
     let mut u = VolField::<Vec3>::uniform("U", &mesh, Vec3::zeros(), "noSlip");
-    u.internal = (0..mesh.n_cells).map(|i| Vec3::new(i as f64, -0.1, 1.0 / (1.0 + i as f64))).collect();
+    u.internal = (0..mesh.n_cells)
+        .map(|i| Vec3::new(i as f64, -0.1, 1.0 / (1.0 + i as f64)))
+        .collect();
     for name in ["0", "0.5"] {
         let dir = case.join(name);
         std::fs::create_dir_all(&dir).unwrap();
@@ -202,20 +214,45 @@ fn convert_to_binary_and_back() {
     }
     let exe = env!("CARGO_BIN_EXE_granfoam");
     for fmt in ["binary", "ascii"] {
-        let out = Command::new(exe).args(["convert", "--format", fmt, "-case"]).arg(&case).output().unwrap();
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-        let is_bin = granfoam::io::foam::read_file(&case.join("0.5/U")).unwrap().header.format == Format::Binary;
-        assert_eq!(is_bin, fmt == "binary", "0.5/U format after convert --format {fmt}");
+        let out = Command::new(exe)
+            .args(["convert", "--format", fmt, "-case"])
+            .arg(&case)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let is_bin = granfoam::io::foam::read_file(&case.join("0.5/U"))
+            .unwrap()
+            .header
+            .format
+            == Format::Binary;
+        assert_eq!(
+            is_bin,
+            fmt == "binary",
+            "0.5/U format after convert --format {fmt}"
+        );
         let back = read_poly_mesh_dir(&case.join("constant/polyMesh")).unwrap();
         assert!(back == mesh, "mesh changed by convert --format {fmt}");
         for name in ["0", "0.5"] {
-            assert!(read_vol_field::<f64>(&case.join(name), "T", &mesh).unwrap() == t, "T after {fmt}");
-            assert!(read_vol_field::<Vec3>(&case.join(name), "U", &mesh).unwrap() == u, "U after {fmt}");
+            assert!(
+                read_vol_field::<f64>(&case.join(name), "T", &mesh).unwrap() == t,
+                "T after {fmt}"
+            );
+            assert!(
+                read_vol_field::<Vec3>(&case.join(name), "U", &mesh).unwrap() == u,
+                "U after {fmt}"
+            );
         }
         if have_openfoam() {
             assert_checkmesh_counts(&case, &mesh);
             let (ok, log) = foam("foamToVTK", &case, &["-latestTime"]);
-            assert!(ok && log.contains("volVector    : U"), "foamToVTK after convert {fmt}:\n{log}");
+            assert!(
+                ok && log.contains("volVector    : U"),
+                "foamToVTK after convert {fmt}:\n{log}"
+            );
         }
     }
     let _ = std::fs::remove_dir_all(&case);
