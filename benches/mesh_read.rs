@@ -2,20 +2,31 @@
 //!
 //! ```text
 //! cargo bench --bench mesh_read                     # 100x100x100 hex box (1M cells)
-//! cargo bench --bench mesh_read -- --cells 125000   # n x n x n box with n = cbrt(cells)
+//! cargo bench --bench mesh_read -- --cells 125000   # n x n x n box with n = round(cbrt(cells))
 //! cargo bench --bench mesh_read -- --reps 7 --of-reps 3 --no-openfoam --breakdown
+//! cargo bench --bench mesh_read -- --read-only      # only the three reads
+//! cargo bench --bench mesh_read -- --profile ascii  # only read one copy (ascii|binary|gzip), for perf
 //! ```
 //!
-//! The mesh is generated once into `target/bench-mesh/box<n>/{ascii,binary}` (reused when a
-//! stamp file says it has the right size): with OpenFOAM's `blockMesh` (graded, so that point
-//! coordinates carry their full 6 significant digits as in a real mesh) and a binary copy by
-//! `foamFormatConvert` (`writeFormat binary`); without OpenFOAM, with granfoam's own builder
-//! and writer (then the checkMesh comparison is unavailable).
+//! Options: `--cells N` / `--n n` mesh size; `--reps R` repetitions of each granfoam phase
+//! (default 5); `--of-reps R` checkMesh runs per copy (default 3, 0 to skip); `--no-openfoam`
+//! use granfoam's own mesh generator and skip checkMesh; `--breakdown` also time the parse of
+//! each polyMesh file; `--read-only`; `--profile ascii|binary|gzip`.
 //!
-//! Timed (median of the repetitions): `read_poly_mesh_dir` on the ASCII and the binary copy,
-//! `Geometry::new`, `mesh::check::check`, and the wall time of `checkMesh` processes on both
-//! copies. Peak resident memory (VmHWM, reset between phases through
-//! `/proc/self/clear_refs`) is reported per phase. The last line is one JSON object.
+//! The meshes are generated once into `target/bench-mesh/box<n>-<generator>/{ascii,binary,
+//! ascii-gz}` (reused when a stamp file says they have the right size): with OpenFOAM's
+//! `blockMesh` (graded, so that point coordinates carry all their digits as in a real mesh),
+//! a binary copy by `foamFormatConvert` (`writeFormat binary`) and a gzipped copy of the ASCII
+//! files; without OpenFOAM, with granfoam's own builder and writer (then the checkMesh
+//! comparison is unavailable). The three copies must read to identical meshes (exit status 1
+//! otherwise).
+//!
+//! Timed (median and minimum of the repetitions, and CPU time): `read_poly_mesh_dir` on the
+//! three copies, `Geometry::new`, `mesh::check::check`, and the wall time of `checkMesh`
+//! processes on the ASCII and binary copies (median; peak RSS from `/usr/bin/time`), with the
+//! ratios granfoam/checkMesh. Peak resident memory is VmHWM, reset before each run through
+//! `/proc/self/clear_refs`: the table shows the first run's peak and, in parentheses, the
+//! part above what the process already held. The last line is one JSON object.
 
 use granfoam::io::foam::{read_file, Format};
 use granfoam::mesh::builder::{build, CellShape, PatchSpec};
