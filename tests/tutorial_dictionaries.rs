@@ -58,7 +58,7 @@ fn openfoam_rejects(file: &Path) -> Option<bool> {
         return None;
     }
     let mut target = tmp.join(rel);
-    if target.extension().map_or(false, |e| e == "gz") {
+    if target.extension().is_some_and(|e| e == "gz") {
         let _ = std::process::Command::new("gunzip")
             .arg("-f")
             .arg(&target)
