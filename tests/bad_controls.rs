@@ -1,24 +1,11 @@
 //! Bad fvSchemes / fvSolution / controlDict / field entries give clear errors that name the
 //! file and line and list the valid names, with a non-zero exit of `granfoam run`.
 
-use std::path::{Path, PathBuf};
+mod common;
+use common::{copy_dir, repo};
+
+use std::path::Path;
 use std::process::Command;
-
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn copy_dir(src: &Path, dst: &Path) {
-    std::fs::create_dir_all(dst).unwrap();
-    for e in std::fs::read_dir(src).unwrap().flatten() {
-        let p = e.path();
-        if p.is_dir() {
-            copy_dir(&p, &dst.join(e.file_name()));
-        } else {
-            std::fs::copy(&p, dst.join(e.file_name())).unwrap();
-        }
-    }
-}
 
 /// Copy the cavity, apply `edit` (file, from, to), run, return (exit code, stderr).
 fn run_with(name: &str, file: &str, from: &str, to: &str) -> (i32, String) {

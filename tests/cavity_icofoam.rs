@@ -3,66 +3,14 @@
 //! tests/reference/golden/cavity-icoFoam (regenerate: tests/reference/icofoam-cavity.sh);
 //! where OpenFOAM is installed the comparison is also made against a live icoFoam run.
 
-use granfoam::fields::read_vol_field;
-use granfoam::mesh::{read_poly_mesh_dir, PolyMesh, Vec3};
-use std::path::{Path, PathBuf};
+mod common;
+use common::{copy_dir, repo};
+
+use granfoam::mesh::read_poly_mesh_dir;
+use std::path::Path;
 use std::process::Command;
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
-
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn copy_dir(src: &Path, dst: &Path) {
-    std::fs::create_dir_all(dst).unwrap();
-    for e in std::fs::read_dir(src).unwrap().flatten() {
-        let p = e.path();
-        if p.is_dir() {
-            copy_dir(&p, &dst.join(e.file_name()));
-        } else {
-            std::fs::copy(&p, dst.join(e.file_name())).unwrap();
-        }
-    }
-}
-
-fn compare(mesh: &PolyMesh, ours: &Path, theirs: &Path, what: &str) {
-    let u = read_vol_field::<Vec3>(ours, "U", mesh).unwrap();
-    let p = read_vol_field::<f64>(ours, "p", mesh).unwrap();
-    let ur = read_vol_field::<Vec3>(theirs, "U", mesh).unwrap();
-    let pr = read_vol_field::<f64>(theirs, "p", mesh).unwrap();
-    let umax = ur.internal.iter().map(|v| v.norm()).fold(0.0, f64::max);
-    let du = u
-        .internal
-        .iter()
-        .zip(&ur.internal)
-        .map(|(a, b)| (a - b).norm())
-        .fold(0.0, f64::max);
-    let (pmin, pmax) = pr
-        .internal
-        .iter()
-        .fold((f64::MAX, f64::MIN), |(a, b), &x| (a.min(x), b.max(x)));
-    let dp = p
-        .internal
-        .iter()
-        .zip(&pr.internal)
-        .map(|(a, b)| (a - b).abs())
-        .fold(0.0, f64::max);
-    eprintln!(
-        "cavity vs icoFoam ({what}): max|dU| / max|U| = {:.3e}, max|dp| / range(p) = {:.3e}",
-        du / umax,
-        dp / (pmax - pmin)
-    );
-    assert!(
-        du <= 1e-3 * umax,
-        "U differs from icoFoam ({what}): {du:e} > 1e-3 * {umax}"
-    );
-    assert!(
-        dp <= 1e-3 * (pmax - pmin),
-        "p differs from icoFoam ({what}): {dp:e} > 1e-3 * {}",
-        pmax - pmin
-    );
-}
 
 #[test]
 fn cavity_matches_icofoam() {
@@ -76,11 +24,13 @@ fn cavity_matches_icofoam() {
     let t = granfoam::solver::run::run(&case, true, Arc::new(AtomicBool::new(false))).unwrap();
     assert!((t - 0.5).abs() < 1e-9);
     let mesh = read_poly_mesh_dir(&case.join("constant/polyMesh")).unwrap();
-    compare(
+    common::compare_u_p(
         &mesh,
         &case.join("0.5"),
         &repo().join("tests/reference/golden/cavity-icoFoam/0.5"),
-        "golden",
+        "cavity vs icoFoam (golden)",
+        1e-3,
+        0.0,
     );
     if Path::new("/usr/bin/icoFoam").exists() {
         let out = case.join("live-icoFoam");
@@ -90,11 +40,13 @@ fn cavity_matches_icofoam() {
             .status()
             .unwrap();
         assert!(st.success());
-        compare(
+        common::compare_u_p(
             &mesh,
             &case.join("0.5"),
             &out.join("0.5"),
-            "live icoFoam run",
+            "cavity vs icoFoam (live icoFoam run)",
+            1e-3,
+            0.0,
         );
     } else {
         eprintln!("SKIP live comparison: icoFoam not installed");

@@ -2,27 +2,14 @@
 //! run (binary output: bit for bit), adjustTimeStep keeps the Courant number at maxCo, and
 //! OpenFOAM tools read what the run writes (phi included).
 
+mod common;
+use common::{copy_dir, repo};
+
 use granfoam::fields::read_vol_field;
 use granfoam::mesh::{read_poly_mesh_dir, Vec3};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
-
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn copy_dir(src: &Path, dst: &Path) {
-    std::fs::create_dir_all(dst).unwrap();
-    for e in std::fs::read_dir(src).unwrap().flatten() {
-        let p = e.path();
-        if p.is_dir() {
-            copy_dir(&p, &dst.join(e.file_name()));
-        } else {
-            std::fs::copy(&p, dst.join(e.file_name())).unwrap();
-        }
-    }
-}
 
 fn cavity(name: &str, edits: &[(&str, &str)]) -> PathBuf {
     let case = std::env::temp_dir().join(format!("gf-runctl-{}-{name}", std::process::id()));
