@@ -86,8 +86,35 @@ enum Kind {
     Poly,
 }
 
-/// Perturbed (n+1)³ lattice of the unit box.
+/// Smoothly distorted (n+1)³ lattice of the unit box (a smooth mesh family: the same
+/// mapping at every resolution), x' = x + A sin(πx) cos(2πy) cos(2πz) and cyclic
+/// permutations: boundary points stay on their faces and mesh lines meet the boundary at
+/// right angles, while the interior is non-orthogonal and skewed.
+fn lattice_smooth(n: usize, a: f64) -> Vec<Vec3> {
+    use std::f64::consts::PI;
+    let h = 1.0 / n as f64;
+    let mut pts = Vec::with_capacity((n + 1).pow(3));
+    for k in 0..=n {
+        for j in 0..=n {
+            for i in 0..=n {
+                let (x, y, z) = (i as f64 * h, j as f64 * h, k as f64 * h);
+                pts.push(Vec3::new(
+                    x + a * (PI * x).sin() * (2.0 * PI * y).cos() * (2.0 * PI * z).cos(),
+                    y + a * (PI * y).sin() * (2.0 * PI * z).cos() * (2.0 * PI * x).cos(),
+                    z + a * (PI * z).sin() * (2.0 * PI * x).cos() * (2.0 * PI * y).cos(),
+                ));
+            }
+        }
+    }
+    pts
+}
+
+/// Perturbed (n+1)³ lattice of the unit box; a negative `alpha` selects the smooth
+/// distortion of amplitude −alpha instead ([`lattice_smooth`]).
 fn lattice(n: usize, alpha: f64, seed: u64) -> Vec<Vec3> {
+    if alpha < 0.0 {
+        return lattice_smooth(n, -alpha);
+    }
     let h = 1.0 / n as f64;
     let mut rng = Rng(seed ^ (n as u64).wrapping_mul(0x1234_5678_9ABC));
     let mut pts = Vec::with_capacity((n + 1).pow(3));
@@ -479,6 +506,24 @@ fn mms_tet() {
 fn mms_poly() {
     let o = study(Kind::Poly, &[4, 8, 16], ALPHA);
     check(Kind::Poly, &o);
+}
+
+/// Smoothly distorted meshes (the usual MMS family): run in release with
+/// `cargo test --release --test mms smooth -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn mms_smooth_release() {
+    let results: Vec<_> = [
+        (Kind::Hex, [8, 16, 32]),
+        (Kind::Tet, [4, 8, 16]),
+        (Kind::Poly, [4, 8, 16]),
+    ]
+    .into_iter()
+    .map(|(kind, levels)| (kind, study(kind, &levels, -0.04)))
+    .collect();
+    for (kind, o) in &results {
+        check(*kind, o);
+    }
 }
 
 /// Finer levels; run in release: `cargo test --release --test mms -- --ignored --nocapture`.
