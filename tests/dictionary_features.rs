@@ -138,3 +138,33 @@ fn lists_and_values() {
         matches!(d.get("dims").unwrap().value, EntryValue::Stream(ref s) if matches!(s[0], Item::Sqr(_)))
     );
 }
+
+#[test]
+fn symm_tensor_field_round_trip() {
+    use granfoam::fields::{SymmTensor, VolField};
+    use granfoam::io::foam::{file_bytes, Format};
+    let mesh = granfoam::mesh::read_poly_mesh_dir(
+        &std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/reference/golden/cavity/polyMesh"),
+    )
+    .unwrap();
+    let mut f = VolField::<SymmTensor>::uniform(
+        "sigma",
+        &mesh,
+        SymmTensor([1.0, 0.5, 0.0, 2.0, 0.0, 3.0]),
+        "zeroGradient",
+    );
+    f.internal[7] = SymmTensor([0.1, -0.2, 0.3, 1e-300, -0.0, 7.5]);
+    for format in [Format::Ascii, Format::Binary] {
+        let bytes = file_bytes(&f.header(format, "0"), &f.to_dict(), &[]);
+        let back = granfoam::io::foam::file::parse_bytes(
+            &bytes,
+            std::path::Path::new("sigma"),
+            &Default::default(),
+        )
+        .unwrap();
+        assert_eq!(back.header.class, "volSymmTensorField");
+        let g = VolField::<SymmTensor>::from_file(&back, &mesh).unwrap();
+        assert!(g == f, "volSymmTensorField round trip ({format:?})");
+    }
+}
