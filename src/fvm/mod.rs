@@ -203,29 +203,19 @@ pub fn div<T: FieldValue>(
             m.source[n] = m.source[n].add(&fc);
         }
     }
-    for (pi, p) in mesh.patches.iter().enumerate() {
-        let bc = &psi.bcs[pi];
-        if bc.is_empty() {
-            m.internal_coeffs[pi].clear();
-            m.boundary_coeffs[pi].clear();
-            continue;
-        }
-        let ctx = PatchCtx {
-            mesh,
-            geo,
-            patch: pi,
-        };
-        let vic = bc.value_internal_coeffs(&ctx);
-        let vbc = bc.value_boundary_coeffs(&ctx, &psi.boundary[pi]);
-        if bc.coupled() {
-            // coupled patches: bc multiplies the partner's value (see FvMatrix::coupled)
-            m.set_coupled(pi, geo.partner_cell[p.range()].to_vec());
-        }
-        for (j, f) in p.range().enumerate() {
-            m.internal_coeffs[pi][j] = vic[j].scale(phi[f]);
-            m.boundary_coeffs[pi][j] = vbc[j].scale(-phi[f]);
-        }
-    }
+    patch_coeffs(
+        &mut m,
+        mesh,
+        geo,
+        psi,
+        |bc, ctx, vals| {
+            (
+                bc.value_internal_coeffs(ctx),
+                bc.value_boundary_coeffs(ctx, vals),
+            )
+        },
+        |f| phi[f],
+    );
     m
 }
 
@@ -342,8 +332,36 @@ fn laplacian_impl<T: FieldValue>(
             m.face_flux_correction = Some(corr);
         }
     }
+    patch_coeffs(
+        &mut m,
+        mesh,
+        geo,
+        psi,
+        |bc, ctx, vals| {
+            (
+                bc.gradient_internal_coeffs(ctx),
+                bc.gradient_boundary_coeffs(ctx, vals),
+            )
+        },
+        |f| gamma[f] * mag_sf(f),
+    );
+    m
+}
+
+/// Boundary coefficients of an operator whose patch terms are s_f·(a ⊙ ψ_P) and −s_f·b
+/// for the condition's coefficient pair (a, b) (value pair for convection with s = F_b,
+/// gradient pair for diffusion with s = Γ_b |S_b|); empty patches take no part, coupled
+/// patches are marked with their partner cells.
+fn patch_coeffs<T: FieldValue>(
+    m: &mut FvMatrix<T>,
+    mesh: &PolyMesh,
+    geo: &Geometry,
+    psi: &GeoField<T>,
+    pair: impl Fn(&dyn crate::fields::bc::BoundaryCondition<T>, &PatchCtx, &[T]) -> (Vec<T>, Vec<T>),
+    scale: impl Fn(usize) -> f64,
+) {
     for (pi, p) in mesh.patches.iter().enumerate() {
-        let bc = &psi.bcs[pi];
+        let bc = psi.bcs[pi].as_ref();
         if bc.is_empty() {
             m.internal_coeffs[pi].clear();
             m.boundary_coeffs[pi].clear();
@@ -354,19 +372,17 @@ fn laplacian_impl<T: FieldValue>(
             geo,
             patch: pi,
         };
-        let gic = bc.gradient_internal_coeffs(&ctx);
-        let gbc = bc.gradient_boundary_coeffs(&ctx, &psi.boundary[pi]);
+        let (a, b) = pair(bc, &ctx, &psi.boundary[pi]);
         if bc.coupled() {
-            // coupled patches: bc multiplies the partner's value (see FvMatrix::coupled)
+            // coupled patches: b multiplies the partner's value (see FvMatrix::coupled)
             m.set_coupled(pi, geo.partner_cell[p.range()].to_vec());
         }
         for (j, f) in p.range().enumerate() {
-            let g = gamma[f] * mag_sf(f);
-            m.internal_coeffs[pi][j] = gic[j].scale(g);
-            m.boundary_coeffs[pi][j] = gbc[j].scale(-g);
+            let s = scale(f);
+            m.internal_coeffs[pi][j] = a[j].scale(s);
+            m.boundary_coeffs[pi][j] = b[j].scale(-s);
         }
     }
-    m
 }
 
 /// Implicit source V a ψ (a per unit volume, per cell).

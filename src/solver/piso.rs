@@ -425,15 +425,19 @@ fn pressure_corrector(
         }
         _ => (st.phi_old.clone(), phi_u0.clone()),
     };
-    for f in 0..mesh.n_faces() {
-        let corr_flux = st.phi_old[f] - phi_u0[f];
-        let mut coeff = 1.0 - (corr_flux.abs() / (st.phi_old[f].abs() + 1e-15)).min(1.0);
-        if f >= mesh.n_internal_faces() {
-            let pi = mesh.which_patch(f).unwrap_or(0);
-            if st.u.bcs[pi].fixes_value() || st.u.bcs[pi].is_empty() {
-                coeff = 0.0;
-            }
+    // no coupling term on patches that fix U (or take no part)
+    let mut use_corr = vec![true; mesh.n_faces()];
+    for (pi, p) in mesh.patches.iter().enumerate() {
+        if st.u.bcs[pi].fixes_value() || st.u.bcs[pi].is_empty() {
+            use_corr[p.range()].iter_mut().for_each(|x| *x = false);
         }
+    }
+    for f in 0..mesh.n_faces() {
+        if !use_corr[f] {
+            continue;
+        }
+        let corr_flux = st.phi_old[f] - phi_u0[f];
+        let coeff = 1.0 - (corr_flux.abs() / (st.phi_old[f].abs() + 1e-15)).min(1.0);
         phi_hbya[f] += rau_f[f] * coeff * (phi_comb[f] - phi_u_comb[f]) / dt;
     }
     // constrainPressure: fixedFluxPressure gradients consistent with phiHbyA
