@@ -18,4 +18,6 @@ pub mod matrix;
 pub mod mesh;
 /// Mesh generators (drum) and importers.
 pub mod meshgen;
+pub mod motion;
+pub mod nonconformal;
 pub mod solver;

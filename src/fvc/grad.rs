@@ -54,6 +54,10 @@ pub fn gauss_linear(
             g[mesh.owner[f] as usize] += geo.face_areas[f] * boundary[pi][j];
         }
     }
+    // cells not closed by their area vectors (non-conformal interface): Σ (φ_f − φ_P) S_f
+    for (c, e) in &geo.closure {
+        g[*c as usize] -= e * cells[*c as usize];
+    }
     for (gc, v) in g.iter_mut().zip(&geo.cell_volumes) {
         *gc /= *v;
     }

@@ -56,6 +56,10 @@ pub fn grad_vector(
             );
         }
     }
+    for (c, e) in &geo.closure {
+        let uc = u.internal[*c as usize];
+        add(&mut g[*c as usize], e, &uc, -1.0);
+    }
     for (t, v) in g.iter_mut().zip(&geo.cell_volumes) {
         t.iter_mut().for_each(|x| *x /= v);
     }

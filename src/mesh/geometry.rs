@@ -73,6 +73,16 @@ pub fn face_centre_area(points: &[Vec3], f: &[u32]) -> (Vec3, Vec3) {
     }
 }
 
+/// Centre and area vector of a face given by its points (same algorithm as
+/// [`face_centre_area`]).
+pub fn face_centre_area_of(pts: &[Vec3]) -> (Vec3, Vec3) {
+    let idx: Vec<u32> = (0..pts.len() as u32).collect();
+    if pts.is_empty() {
+        return (Vec3::zeros(), Vec3::zeros());
+    }
+    face_centre_area(pts, &idx)
+}
+
 /// Cell-to-face addressing in CSR form: for each cell, its owned faces (ascending), then the
 /// faces it neighbours (ascending).
 #[derive(Debug, Clone, Default)]
@@ -124,6 +134,43 @@ impl CellFaces {
     }
 }
 
+/// Weight, delta coefficient, non-orthogonal delta coefficient and correction vector of a
+/// face with area vector `s` and centre `cf` between the cell centres `co` and `cn`
+/// (`None`: a boundary face).
+pub fn face_coefficients(
+    s: &Vec3,
+    cf: &Vec3,
+    co: &Vec3,
+    cn: Option<&Vec3>,
+) -> (f64, f64, f64, Vec3) {
+    let ms = mag(s);
+    let n = if ms > ROOTVSMALL {
+        s / ms
+    } else {
+        Vec3::zeros()
+    };
+    match cn {
+        Some(cn) => {
+            let sfd_own = dot(s, &(cf - co)).abs();
+            let sfd_nei = dot(s, &(cn - cf)).abs();
+            let w = if sfd_own + sfd_nei > VSMALL {
+                sfd_nei / (sfd_own + sfd_nei)
+            } else {
+                0.5
+            };
+            let d = cn - co;
+            let dc = 1.0 / mag(&d);
+            let nodc = 1.0 / dot(&n, &d).max(0.05 * mag(&d));
+            (w, dc, nodc, n - d * nodc)
+        }
+        None => {
+            let d = n * dot(&n, &(cf - co));
+            let dc = 1.0 / mag(&d).max(VSMALL);
+            (1.0, dc, dc, Vec3::zeros())
+        }
+    }
+}
+
 /// Geometry of a mesh, cached.
 #[derive(Debug, Clone, Default)]
 pub struct Geometry {
@@ -149,6 +196,10 @@ pub struct Geometry {
     /// every other face). Weights, delta coefficients and correction vectors of those faces
     /// are the coupled ones (as if the face were internal, neighbour translated across).
     pub partner_cell: Vec<u32>,
+    /// Cells that are not closed by their face area vectors (next to a non-conformal
+    /// interface, see [`crate::nonconformal`]) and their defect E = Σ_f ±S_f; Gauss
+    /// gradients subtract φ_P E. Empty for an ordinary mesh.
+    pub closure: Vec<(u32, Vec3)>,
 }
 
 impl Geometry {
@@ -192,33 +243,13 @@ impl Geometry {
         let per_face: Vec<(f64, f64, f64, Vec3)> = (0..nf)
             .into_par_iter()
             .map(|f| {
-                let s = &face_areas[f];
-                let cf = &face_centres[f];
-                let co = &cell_centres[mesh.owner[f] as usize];
-                let ms = mag(s);
-                let n = if ms > ROOTVSMALL {
-                    s / ms
-                } else {
-                    Vec3::zeros()
-                };
-                if f < ni {
-                    let cn = &cell_centres[mesh.neighbour[f] as usize];
-                    let sfd_own = dot(s, &(cf - co)).abs();
-                    let sfd_nei = dot(s, &(cn - cf)).abs();
-                    let w = if sfd_own + sfd_nei > VSMALL {
-                        sfd_nei / (sfd_own + sfd_nei)
-                    } else {
-                        0.5
-                    };
-                    let d = cn - co;
-                    let dc = 1.0 / mag(&d);
-                    let nodc = 1.0 / dot(&n, &d).max(0.05 * mag(&d));
-                    (w, dc, nodc, n - d * nodc)
-                } else {
-                    let d = n * dot(&n, &(cf - co));
-                    let dc = 1.0 / mag(&d).max(VSMALL);
-                    (1.0, dc, dc, Vec3::zeros())
-                }
+                let cn = (f < ni).then(|| &cell_centres[mesh.neighbour[f] as usize]);
+                face_coefficients(
+                    &face_areas[f],
+                    &face_centres[f],
+                    &cell_centres[mesh.owner[f] as usize],
+                    cn,
+                )
             })
             .collect();
         let mut g = Geometry {

@@ -850,6 +850,26 @@ fn zones_body(zones: &[Zone], key: &str, ztype: &str, faces: bool) -> Vec<Item> 
     vec![Item::List(List::Items(items))]
 }
 
+/// Write only the `points` file into `dir` (a `polyMesh` directory of a time, for a moving
+/// mesh).
+pub fn write_points(dir: &Path, points: &[Vec3], format: Format) -> Result<(), MeshError> {
+    let empty = Dict::new();
+    let pts: Vec<f64> = points.iter().flat_map(|p| [p.x, p.y, p.z]).collect();
+    write_atomic(
+        &dir.join("points"),
+        &file_bytes(
+            &header(format, "vectorField", "points", None),
+            &empty,
+            &[Item::List(List::Tuples {
+                width: 3,
+                data: pts,
+            })],
+        ),
+        false,
+    )?;
+    Ok(())
+}
+
 /// Write the mesh into `dir` (a `polyMesh` directory), each file atomically.
 pub fn write_poly_mesh_dir(
     dir: &Path,

@@ -1,2 +1,3 @@
+pub mod annulus;
 pub mod drum;
 pub mod import;

@@ -16,6 +16,14 @@ pub struct SolverCache {
 }
 
 impl SolverCache {
+    /// Forget every solver (the matrix pattern changed: a re-stitched mesh).
+    pub fn clear(&self) {
+        self.solvers
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .clear();
+    }
+
     /// Solve `m x = b` for `field` with `controls` (entry `entry` of fvSolution's solvers).
     pub fn solve(
         &self,

@@ -79,6 +79,10 @@ pub struct PisoSetup {
     pub fv_options: Vec<super::fv_options::SemiImplicitSource>,
     /// Linear solvers, reused across steps.
     pub solvers: super::linsolve::SolverCache,
+    /// Mesh fluxes (swept volume / Δt) of the step on a moving mesh: convection uses the
+    /// flux relative to the mesh, φ − φ_mesh (ALE); continuity keeps the absolute φ (the
+    /// rigid rotation changes no volume).
+    pub mesh_phi: Option<Vec<f64>>,
 }
 
 fn read_nu(case: &Path) -> Result<f64, FoamError> {
@@ -102,6 +106,16 @@ impl PisoSetup {
     /// Read what the algorithm needs from the case.
     pub fn read(case: &Path, mesh: PolyMesh, algorithm: &str) -> Result<Self, FoamError> {
         let geo = Geometry::new(&mesh);
+        Self::read_with(case, mesh, geo, algorithm)
+    }
+
+    /// As [`PisoSetup::read`] with the geometry given (a stitched mesh's).
+    pub fn read_with(
+        case: &Path,
+        mesh: PolyMesh,
+        geo: Geometry,
+        algorithm: &str,
+    ) -> Result<Self, FoamError> {
         let addr = Arc::new(LduAddressing::from_mesh(&mesh));
         let schemes = FvSchemes::read(case)?;
         let solution = FvSolution::read(case)?;
@@ -158,6 +172,7 @@ impl PisoSetup {
                 .filter(|_| pimple),
             fv_options,
             solvers: Default::default(),
+            mesh_phi: None,
         })
     }
 }
@@ -165,6 +180,16 @@ impl PisoSetup {
 impl PisoState {
     /// Read U and p from time directory `dir`; φ from the file or from U.
     pub fn read(dir: &Path, s: &PisoSetup) -> Result<Self, FoamError> {
+        Self::read_moving(dir, s, None)
+    }
+
+    /// As [`PisoState::read`]; on a stitched mesh the flux file (base-mesh faces) is mapped
+    /// onto the stitched faces.
+    pub fn read_moving(
+        dir: &Path,
+        s: &PisoSetup,
+        moving: Option<&crate::motion::MovingMesh>,
+    ) -> Result<Self, FoamError> {
         let uf = read_file(&dir.join("U"))?;
         let u = GeoField::from_vol(
             VolField::<Vec3>::from_file(&uf, &s.mesh)?,
@@ -181,7 +206,15 @@ impl PisoState {
         )?;
         // the flux written with the fields (restart), else from U
         let phi = if crate::io::foam::file::resolve(&dir.join("phi")).exists() {
-            crate::fields::surface::read_surface_scalar(dir, "phi", &s.mesh)?
+            match moving {
+                Some(mm) => {
+                    let b = crate::fields::surface::read_surface_scalar(dir, "phi", &mm.base)?;
+                    let mut out = vec![];
+                    mm.stitched.flux_from_base(&b, &mut out);
+                    out
+                }
+                None => crate::fields::surface::read_surface_scalar(dir, "phi", &s.mesh)?,
+            }
         } else {
             fvc::flux(&s.mesh, &s.geo, &u)
         };
@@ -236,7 +269,13 @@ pub fn step(
     }
     crate::fields::bc::hooks::set_time(&mut st.u, t);
     crate::fields::bc::hooks::set_time(&mut st.p, t);
-    let (co_mean, co_max) = courant(mesh, geo, &st.phi, dt);
+    let rel = |phi: &[f64]| -> Vec<f64> {
+        match &s.mesh_phi {
+            Some(m) => phi.iter().zip(m).map(|(a, b)| a - b).collect(),
+            None => phi.to_vec(),
+        }
+    };
+    let (co_mean, co_max) = courant(mesh, geo, &rel(&st.phi), dt);
     log.line(&format!(
         "Courant Number mean: {} max: {}",
         g6(co_mean),
@@ -278,8 +317,9 @@ pub fn step(
             log.line(&format!("PIMPLE: iteration {}", outer + 1));
         }
         let p_prev = st.p.internal.clone();
-        crate::fields::bc::hooks::set_flux(&mut st.u, mesh, &st.phi);
-        crate::fields::bc::hooks::set_flux(&mut st.p, mesh, &st.phi);
+        let phi_rel = rel(&st.phi);
+        crate::fields::bc::hooks::set_flux(&mut st.u, mesh, &phi_rel);
+        crate::fields::bc::hooks::set_flux(&mut st.p, mesh, &phi_rel);
         st.u.correct_bcs(mesh, geo);
         let mut ueqn: FvMatrix<Vec3> = match bdf {
             Some(dt0) => fvm::ddt_backward(
@@ -293,7 +333,7 @@ pub fn step(
             ),
             None => fvm::ddt(&s.addr, mesh, geo, &st.u, dt),
         };
-        ueqn.add_scaled(&fvm::div(&s.addr, mesh, geo, &st.phi, &st.u, conv), 1.0);
+        ueqn.add_scaled(&fvm::div(&s.addr, mesh, geo, &phi_rel, &st.u, conv), 1.0);
         ueqn.add_scaled(
             &fvm::laplacian(&s.addr, mesh, geo, &nu_f, &st.u, lap_u, None),
             -1.0,
@@ -617,13 +657,15 @@ pub fn g6(x: f64) -> String {
     }
 }
 
-/// Write U, p and phi at `time_name`.
+/// Write U, p and phi at `time_name` (on a moving mesh: phi on the base mesh's faces, and
+/// the current points in `<time>/polyMesh/points`, as OpenFOAM writes moving meshes).
 pub fn write_state(
     case: &Path,
     time_name: &str,
     st: &PisoState,
     cd: &ControlDict,
     mesh: &PolyMesh,
+    moving: Option<&crate::motion::MovingMesh>,
 ) -> Result<(), FoamError> {
     crate::case::write_time_dir(case, time_name, |dir| {
         crate::fields::write_vol_field(dir, &st.u.to_vol(), cd.write_format, time_name)?;
@@ -634,15 +676,31 @@ pub fn write_state(
                 .map(|&x| Item::Label(x))
                 .collect(),
         );
+        let (phi, m) = match moving {
+            Some(mm) => {
+                let mut b = vec![];
+                mm.stitched.flux_to_base(&st.phi, &mut b);
+                (std::borrow::Cow::Owned(b), &mm.base)
+            }
+            None => (std::borrow::Cow::Borrowed(&st.phi[..]), mesh),
+        };
         crate::fields::surface::write_surface_scalar(
             dir,
             "phi",
-            &st.phi,
+            &phi,
             dims,
-            mesh,
+            m,
             cd.write_format,
             time_name,
         )?;
+        if let Some(mm) = moving.filter(|mm| mm.rotating()) {
+            let pm = dir.join("polyMesh");
+            std::fs::create_dir_all(&pm).map_err(|e| {
+                FoamError::content(pm.display().to_string(), format!("cannot create: {e}"))
+            })?;
+            crate::mesh::io::write_points(&pm, &mm.points, cd.write_format)
+                .map_err(|e| FoamError::content(pm.display().to_string(), e.to_string()))?;
+        }
         Ok(())
     })?;
     Ok(())

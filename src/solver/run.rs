@@ -9,6 +9,7 @@ use crate::case::control::{StartFrom, WriteControl};
 use crate::case::{list_times, time_name, ControlDict};
 use crate::io::foam::FoamError;
 use crate::mesh::read_poly_mesh;
+use crate::motion::MovingMesh;
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -48,9 +49,34 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
     })?;
     let mesh = read_poly_mesh(case)
         .map_err(|e| FoamError::content(case.display().to_string(), e.to_string()))?;
-    let setup = PisoSetup::read(case, mesh, algorithm)?;
-    let mut st = PisoState::read(&case.join(&start.name), &setup)?;
+    let spec = crate::motion::read_dynamic_mesh_dict(case)?;
+    let mut moving = MovingMesh::new(mesh.clone(), &spec, start.value)?;
+    let mut setup = match &mut moving {
+        Some(mm) => {
+            let m = std::mem::take(&mut mm.stitched.mesh);
+            let g = std::mem::take(&mut mm.stitched.geo);
+            PisoSetup::read_with(case, m, g, algorithm)?
+        }
+        None => PisoSetup::read(case, mesh, algorithm)?,
+    };
+    let mut st = PisoState::read_moving(&case.join(&start.name), &setup, moving.as_ref())?;
     let mut log = RunLog::new(quiet);
+    if let Some(mm) = &moving {
+        if let Some(z) = mm.zone() {
+            log.line(&format!(
+                "Rotating cellZone {} ({} cells): origin ({} {} {}), axis ({} {} {}), omega {} rad/s at t = {}",
+                z.cell_zone,
+                mm.moving_cells().iter().filter(|&&m| m).count(),
+                piso::g6(z.origin.x), piso::g6(z.origin.y), piso::g6(z.origin.z),
+                piso::g6(z.axis.x), piso::g6(z.axis.y), piso::g6(z.axis.z),
+                piso::g6(z.omega_at(start.value)),
+                start.name
+            ));
+        }
+        for r in &mm.stitched.reports {
+            log.line(&r.to_string());
+        }
+    }
     log.line(&format!(
         "granfoam {} ({algorithm}), case {}",
         cd.application,
@@ -89,6 +115,18 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
                 };
             }
         }
+        if let Some(mm) = &moving {
+            // the seed's restriction: the rotor may not move more than one interface cell
+            let lim = mm.max_dt(t);
+            if dt > lim {
+                log.line(&format!(
+                    "deltaT {} reduced to {} by the interface restriction omega R dt <= ds",
+                    piso::g6(dt),
+                    piso::g6(lim)
+                ));
+                dt = lim;
+            }
+        }
         if t + dt > cd.end_time {
             dt = cd.end_time - t;
         }
@@ -98,6 +136,9 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
         log.line(&format!("Time = {tn}\n"));
         if cd.adjust_time_step {
             log.line(&format!("deltaT = {}", piso::g6(dt)));
+        }
+        if let Some(mm) = &mut moving {
+            move_mesh(mm, &mut setup, &mut st, t, &mut log)?;
         }
         piso::step(&setup, &mut st, t, dt, &mut log)?;
         st.dt_old = Some(dt);
@@ -116,7 +157,7 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
         } || t >= cd.end_time - eps;
         let interrupted = stop.load(Ordering::SeqCst);
         if write || interrupted {
-            piso::write_state(case, &tn, &st, &cd, &setup.mesh)?;
+            piso::write_state(case, &tn, &st, &cd, &setup.mesh, moving.as_ref())?;
         }
         log.end_step(t, start.value, cd.end_time, step);
         if interrupted {
@@ -126,4 +167,51 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
     }
     log.line("End\n");
     Ok(t)
+}
+
+/// Move the mesh to `t`, re-stitch, and carry the state's fluxes over (through the base
+/// faces: a sub-face flux is rebuilt from the fluxes of its two interface faces).
+fn move_mesh(
+    mm: &mut MovingMesh,
+    setup: &mut PisoSetup,
+    st: &mut PisoState,
+    t: f64,
+    log: &mut RunLog,
+) -> Result<(), FoamError> {
+    // the stitched mesh lives in the setup during the step; put it back for the maps
+    mm.stitched.mesh = std::mem::take(&mut setup.mesh);
+    let to_base = |mm: &MovingMesh, phi: &[f64]| {
+        let mut b = vec![];
+        mm.stitched.flux_to_base(phi, &mut b);
+        b
+    };
+    let phi_b = to_base(mm, &st.phi);
+    let phi_old_b = to_base(mm, &st.phi_old);
+    let phi_old_old_b = st.phi_old_old.as_ref().map(|p| to_base(mm, p));
+    mm.move_to(t)?;
+    let from_base = |mm: &MovingMesh, b: &[f64]| {
+        let mut out = vec![];
+        mm.stitched.flux_from_base(b, &mut out);
+        out
+    };
+    st.phi = from_base(mm, &phi_b);
+    st.phi_old = from_base(mm, &phi_old_b);
+    st.phi_old_old = phi_old_old_b.map(|b| from_base(mm, &b));
+    for r in &mm.stitched.reports {
+        log.line(&r.to_string());
+    }
+    setup.mesh = std::mem::take(&mut mm.stitched.mesh);
+    setup.geo = std::mem::take(&mut mm.stitched.geo);
+    setup.addr = std::sync::Arc::new(crate::matrix::LduAddressing::from_mesh(&setup.mesh));
+    setup.mesh_phi = Some(mm.mesh_phi.clone());
+    setup.solvers.clear();
+    // movingWallVelocity: the wall moves with the mesh
+    for (pi, p) in mm.base.patches.iter().enumerate() {
+        if st.u.bcs[pi].type_name() == "movingWallVelocity" {
+            for (k, f) in p.range().enumerate() {
+                st.u.boundary[pi][k] = mm.face_velocity[f];
+            }
+        }
+    }
+    Ok(())
 }

@@ -11,6 +11,7 @@
 pub mod basic_symmetry;
 pub mod calculated;
 pub mod cyclic;
+pub mod cyclic_ami;
 pub mod empty;
 pub mod fixed_flux_pressure;
 pub mod fixed_gradient;
@@ -131,6 +132,7 @@ pub const VALID_TYPES: &[&str] = &[
     "calculated",
     "empty",
     "cyclic",
+    "cyclicAMI",
     "noSlip",
     "movingWallVelocity",
     "extrapolatedCalculated",
@@ -197,6 +199,10 @@ pub fn select<T: FieldValue>(
             value.unwrap_or_else(|| vec![T::default(); n]),
         ),
         "empty" => (Box::new(empty::Empty), vec![]),
+        "cyclicAMI" => (
+            Box::new(cyclic_ami::CyclicAmi),
+            value.unwrap_or_else(|| vec![T::default(); n]),
+        ),
         "cyclic" => (
             Box::new(cyclic::Cyclic),
             value.unwrap_or_else(|| vec![T::default(); n]),

@@ -1,0 +1,365 @@
+//! The mesh a solver works on when the case has non-conformal interfaces and/or a rotating
+//! zone: the base mesh (`constant/polyMesh`, points at t = 0), the rotor's rigid motion, and
+//! the stitched mesh re-matched at every step (see [`crate::nonconformal`]).
+//!
+//! Per step, from t₀ to t₁ (done once, before the PIMPLE loop; nothing here runs in inner
+//! loops): rotor points x(t₁) = o + R(θ(t₁))(x₀ − o); rotor centres and vectors rotated;
+//! swept-volume mesh fluxes of the rotor faces between x(t₀) and x(t₁) (divided by Δt);
+//! interface re-matched; face fluxes carried over through the base faces.
+
+use super::dict::{MotionSpec, RotatingZoneSpec};
+use super::rigid::{mesh_fluxes, rotate_geometry, rotate_points, rotation_matrix};
+use crate::io::foam::FoamError;
+use crate::mesh::{Geometry, PolyMesh, Vec3};
+use crate::nonconformal::overlap::Frame;
+use crate::nonconformal::stitch::{interface_patches, stitch, Pair, Stitched};
+
+/// A mesh with rotating zone and/or non-conformal interfaces.
+pub struct MovingMesh {
+    /// The mesh as read (points at t = 0).
+    pub base: PolyMesh,
+    base_geo: Geometry,
+    zone: Option<RotatingZoneSpec>,
+    moving_cell: Vec<bool>,
+    moving_point: Vec<bool>,
+    moving_face: Vec<bool>,
+    pairs: Vec<Pair>,
+    /// Current base points.
+    pub points: Vec<Vec3>,
+    old_points: Vec<Vec3>,
+    /// Base geometry at the current position.
+    pub geo: Geometry,
+    /// Current stitched mesh.
+    pub stitched: Stitched,
+    /// Swept-volume fluxes of the base faces over the last step.
+    pub base_mesh_phi: Vec<f64>,
+    /// The same on the stitched faces.
+    pub mesh_phi: Vec<f64>,
+    /// Velocity of each base face centre over the last step.
+    pub face_velocity: Vec<Vec3>,
+    /// Time of the current position.
+    pub time: f64,
+    /// Base face -> whether it is on a rotor-side interface patch (for the Δt limit).
+    interface_ds: Vec<(f64, f64)>,
+}
+
+fn err(loc: &str, msg: impl Into<String>) -> FoamError {
+    FoamError::content(loc.to_string(), msg)
+}
+
+impl MovingMesh {
+    /// Set up from the base mesh and the motion read from dynamicMeshDict. Returns `None`
+    /// for a static mesh without interfaces.
+    pub fn new(base: PolyMesh, spec: &MotionSpec, t0: f64) -> Result<Option<Self>, FoamError> {
+        let ifaces = interface_patches(&base);
+        let zone = match spec {
+            MotionSpec::Static => None,
+            MotionSpec::Rotating(z) => z.first().cloned(),
+        };
+        if ifaces.is_empty() && zone.is_none() {
+            return Ok(None);
+        }
+        let nc = base.n_cells;
+        let mut moving_cell = vec![false; nc];
+        let (origin, axis, loc) = match &zone {
+            Some(z) => {
+                let cz = base.cell_zone(&z.cell_zone).ok_or_else(|| {
+                    err(
+                        &z.location,
+                        format!(
+                            "cellZone '{}' not found in the mesh (cellZones: {})",
+                            z.cell_zone,
+                            base.cell_zones
+                                .iter()
+                                .map(|z| z.name.as_str())
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        ),
+                    )
+                })?;
+                if cz.labels.is_empty() {
+                    return Err(err(
+                        &z.location,
+                        format!("cellZone '{}' is empty", z.cell_zone),
+                    ));
+                }
+                for &c in &cz.labels {
+                    if c as usize >= nc {
+                        return Err(err(
+                            &z.location,
+                            format!(
+                                "cellZone '{}' holds cell {c} past the {nc} cells",
+                                z.cell_zone
+                            ),
+                        ));
+                    }
+                    moving_cell[c as usize] = true;
+                }
+                (z.origin, z.axis, z.location.clone())
+            }
+            None => {
+                let names: Vec<String> = ifaces
+                    .iter()
+                    .map(|&(a, b)| format!("{}/{}", base.patches[a].name, base.patches[b].name))
+                    .collect();
+                return Err(err(
+                    "constant/dynamicMeshDict",
+                    format!(
+                        "the mesh has non-conformal patch pairs ({}) but no rotating zone: granfoam takes the interface's axis from constant/dynamicMeshDict (solidBody, rotatingMotion: origin, axis, omega; omega 0 for a rotor held static)",
+                        names.join(", ")
+                    ),
+                ));
+            }
+        };
+        // internal faces must not join moving and static cells
+        let ni = base.n_internal_faces();
+        for f in 0..ni {
+            let (o, n) = (base.owner[f] as usize, base.neighbour[f] as usize);
+            if moving_cell[o] != moving_cell[n] {
+                return Err(err(
+                    &loc,
+                    format!(
+                        "the rotating cellZone does not match the interface: internal face {f} joins rotating cell {} and static cell {} (the zone must be bounded by the non-conformal patch)",
+                        if moving_cell[o] { o } else { n },
+                        if moving_cell[o] { n } else { o }
+                    ),
+                ));
+            }
+        }
+        let mut moving_point = vec![false; base.n_points()];
+        let mut static_point = vec![false; base.n_points()];
+        let mut moving_face = vec![false; base.n_faces()];
+        for f in 0..base.n_faces() {
+            let m = moving_cell[base.owner[f] as usize];
+            moving_face[f] = m;
+            for &p in base.face(f) {
+                if m {
+                    moving_point[p as usize] = true;
+                } else {
+                    static_point[p as usize] = true;
+                }
+            }
+        }
+        if let Some(p) = (0..base.n_points()).find(|&p| moving_point[p] && static_point[p]) {
+            return Err(err(
+                &loc,
+                format!("point {p} belongs to both rotating and static cells: the rotor must be separated from the stator by a non-conformal patch pair (cyclicAMI)"),
+            ));
+        }
+        let frame = Frame::new(origin, axis).map_err(|e| err(&loc, e.to_string()))?;
+        let mut pairs = Vec::new();
+        for &(a, b) in &ifaces {
+            let side = |pi: usize| -> Option<bool> {
+                let p = &base.patches[pi];
+                if p.size == 0 {
+                    return None;
+                }
+                let m = p
+                    .range()
+                    .filter(|&f| moving_cell[base.owner[f] as usize])
+                    .count();
+                if m == p.size {
+                    Some(true)
+                } else if m == 0 {
+                    Some(false)
+                } else {
+                    None
+                }
+            };
+            let (pa, pb) = (&base.patches[a], &base.patches[b]);
+            if pa.size == 0 || pb.size == 0 {
+                return Err(err(
+                    &loc,
+                    format!(
+                        "interface patch pair {}/{} has an empty side ({} and {} faces)",
+                        pa.name, pb.name, pa.size, pb.size
+                    ),
+                ));
+            }
+            let (rot, sta) = match (side(a), side(b)) {
+                (Some(true), Some(false)) => (a, b),
+                (Some(false), Some(true)) => (b, a),
+                (Some(false), Some(false)) if zone.as_ref().is_some_and(|z| z.omega_at(t0) == 0.0) => (a, b),
+                _ => {
+                    return Err(err(
+                        &loc,
+                        format!(
+                            "interface {}/{}: one patch must lie entirely on rotating cells and the other entirely on static cells",
+                            pa.name, pb.name
+                        ),
+                    ))
+                }
+            };
+            pairs.push(Pair {
+                rotor_patch: rot,
+                stator_patch: sta,
+                frame,
+            });
+        }
+        let base_geo = Geometry::new(&base);
+        // tangential size of each rotor-side interface face and its radius
+        let mut interface_ds = Vec::new();
+        for p in &pairs {
+            for f in base.patches[p.rotor_patch].range() {
+                let fp = base.face(f);
+                let mut thetas: Vec<f64> = fp
+                    .iter()
+                    .map(|&q| frame.cylindrical(&base.points[q as usize]).1)
+                    .collect();
+                let t0 = thetas[0];
+                for t in &mut thetas {
+                    while *t - t0 > std::f64::consts::PI {
+                        *t -= 2.0 * std::f64::consts::PI;
+                    }
+                    while t0 - *t > std::f64::consts::PI {
+                        *t += 2.0 * std::f64::consts::PI;
+                    }
+                }
+                let (lo, hi) = thetas
+                    .iter()
+                    .fold((f64::MAX, f64::MIN), |(a, b), &t| (a.min(t), b.max(t)));
+                let r = frame.cylindrical(&base_geo.face_centres[f]).0;
+                if hi > lo {
+                    interface_ds.push((r * (hi - lo), r));
+                }
+            }
+        }
+        let nf = base.n_faces();
+        let mut mm = MovingMesh {
+            points: base.points.clone(),
+            old_points: base.points.clone(),
+            geo: base_geo.clone(),
+            base_geo,
+            zone,
+            moving_cell,
+            moving_point,
+            moving_face,
+            pairs,
+            stitched: Stitched::default(),
+            base_mesh_phi: vec![0.0; nf],
+            mesh_phi: vec![],
+            face_velocity: vec![Vec3::zeros(); nf],
+            time: t0,
+            interface_ds,
+            base,
+        };
+        mm.place(t0);
+        mm.old_points.clone_from(&mm.points);
+        mm.restitch().map_err(|e| err(&loc, e.to_string()))?;
+        let s = &mm.stitched;
+        let mut mp = Vec::new();
+        s.mesh_flux_from_base(&mm.base_mesh_phi, &mut mp);
+        mm.mesh_phi = mp;
+        Ok(Some(mm))
+    }
+
+    fn place(&mut self, t: f64) {
+        let (theta, origin, axis) = match &self.zone {
+            Some(z) => (z.angle(t), z.origin, z.axis),
+            None => return,
+        };
+        let r = rotation_matrix(&axis, theta);
+        rotate_points(
+            &self.base.points,
+            &self.moving_point,
+            &origin,
+            &r,
+            &mut self.points,
+        );
+        rotate_geometry(
+            &self.base_geo,
+            &self.moving_cell,
+            &self.moving_face,
+            &origin,
+            &r,
+            &mut self.geo,
+        );
+    }
+
+    fn restitch(&mut self) -> Result<(), crate::nonconformal::stitch::StitchError> {
+        // the stitching reads the base mesh's points: give it the current ones
+        std::mem::swap(&mut self.base.points, &mut self.points);
+        let r = stitch(&self.base, &self.geo, &self.pairs);
+        std::mem::swap(&mut self.base.points, &mut self.points);
+        self.stitched = r?;
+        Ok(())
+    }
+
+    /// Move from the current time to `t` (Δt = t − current): rotate, compute mesh fluxes
+    /// and face velocities, re-match the interfaces.
+    pub fn move_to(&mut self, t: f64) -> Result<(), FoamError> {
+        let dt = t - self.time;
+        self.old_points.clone_from(&self.points);
+        let old_cf: Vec<Vec3> = self.geo.face_centres.clone();
+        self.place(t);
+        if dt > 0.0 {
+            mesh_fluxes(
+                &self.base,
+                &self.moving_face,
+                &self.old_points,
+                &self.points,
+                dt,
+                &mut self.base_mesh_phi,
+            );
+            for f in 0..self.base.n_faces() {
+                self.face_velocity[f] = if self.moving_face[f] {
+                    let up = (self.geo.face_centres[f] - old_cf[f]) / dt;
+                    let s = self.geo.face_areas[f];
+                    let ms = s.norm();
+                    if ms > 0.0 {
+                        let n = s / ms;
+                        up + n * (self.base_mesh_phi[f] / ms - n.dot(&up))
+                    } else {
+                        up
+                    }
+                } else {
+                    Vec3::zeros()
+                };
+            }
+        }
+        self.time = t;
+        let loc = self
+            .zone
+            .as_ref()
+            .map(|z| z.location.clone())
+            .unwrap_or_default();
+        self.restitch().map_err(|e| err(&loc, e.to_string()))?;
+        let mut mp = std::mem::take(&mut self.mesh_phi);
+        self.stitched
+            .mesh_flux_from_base(&self.base_mesh_phi, &mut mp);
+        self.mesh_phi = mp;
+        Ok(())
+    }
+
+    /// The largest Δt allowed by the seed's restriction ω R_j Δt ≤ Δs_j at time `t`
+    /// (∞ without rotation).
+    pub fn max_dt(&self, t: f64) -> f64 {
+        let om = self
+            .zone
+            .as_ref()
+            .map(|z| z.omega_at(t).abs())
+            .unwrap_or(0.0);
+        if om == 0.0 {
+            return f64::INFINITY;
+        }
+        self.interface_ds
+            .iter()
+            .map(|&(ds, r)| ds / (om * r))
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Whether the mesh moves at all.
+    pub fn rotating(&self) -> bool {
+        self.zone.is_some()
+    }
+
+    /// Cells that rotate.
+    pub fn moving_cells(&self) -> &[bool] {
+        &self.moving_cell
+    }
+
+    /// The rotating zone.
+    pub fn zone(&self) -> Option<&RotatingZoneSpec> {
+        self.zone.as_ref()
+    }
+}

@@ -1,0 +1,515 @@
+//! Stitching: the overlaps of each non-conformal patch pair become internal faces
+//! ("sub-faces") of a stitched mesh (equations in [`super`]).
+//!
+//! The stitched mesh has the base mesh's cells, internal faces and patches, plus one internal
+//! face per overlap, merged into OpenFOAM's upper-triangular order (by owner, then
+//! neighbour) so that every matrix, smoother and preconditioner treats them as ordinary
+//! faces. The interface patches keep their faces (so fields keep their sizes) but with zero
+//! area: they take no part in any operator. Sub-faces have no point list (their geometry is
+//! computed here, not from points).
+
+use super::overlap::{overlaps, Frame, OverlapError};
+use crate::mesh::geometry::{face_coefficients, CellFaces};
+use crate::mesh::{Geometry, PolyMesh, Vec3};
+use thiserror::Error;
+
+/// Errors of the stitching layer.
+#[derive(Debug, Error)]
+pub enum StitchError {
+    /// The overlap engine refused a face.
+    #[error("interface {interface}: {source}")]
+    Overlap {
+        /// `rotorPatch/statorPatch`
+        interface: String,
+        /// the engine's error
+        source: OverlapError,
+    },
+    /// A face of one side overlaps (almost) nothing of the other side.
+    #[error("interface {interface}: face {face} of patch '{patch}' (centre {centre:?}) is covered to {covered:.3e} of its area by patch '{other}': the two interface surfaces do not coincide there")]
+    Uncovered {
+        /// the pair
+        interface: String,
+        /// the patch
+        patch: String,
+        /// the other patch
+        other: String,
+        /// face index within the patch
+        face: usize,
+        /// its centre
+        centre: [f64; 3],
+        /// covered fraction
+        covered: f64,
+    },
+}
+
+/// One sub-face of an interface.
+#[derive(Debug, Clone, Copy)]
+pub struct SubFace {
+    /// Index in the stitched mesh.
+    pub face: u32,
+    /// Base-mesh face on the rotor (first) side.
+    pub rotor_face: u32,
+    /// Base-mesh face on the stator (second) side.
+    pub stator_face: u32,
+    /// A_ij / A_i.
+    pub w_rotor: f64,
+    /// A_ij / A_j.
+    pub w_stator: f64,
+    /// Whether the rotor-side cell is the sub-face's owner.
+    pub rotor_owns: bool,
+}
+
+/// Weight-sum report of one interface (for the log).
+#[derive(Debug, Clone)]
+pub struct InterfaceReport {
+    /// `AMI1/AMI2`.
+    pub name: String,
+    /// Faces on each side.
+    pub n_faces: (usize, usize),
+    /// Sub-faces.
+    pub n_sub: usize,
+    /// (min, max) of Σ w on the first (rotor) side, before any normalisation.
+    pub rotor_sum: (f64, f64),
+    /// (min, max) on the second (stator) side.
+    pub stator_sum: (f64, f64),
+    /// Whether sums off 1 by more than 1e-9 were renormalised (non-coincident surfaces).
+    pub normalised: bool,
+}
+
+impl std::fmt::Display for InterfaceReport {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "Interface {}: {} + {} faces, {} sub-faces; weight sums min/max {:.15}/{:.15} and {:.15}/{:.15}{}",
+            self.name,
+            self.n_faces.0,
+            self.n_faces.1,
+            self.n_sub,
+            self.rotor_sum.0,
+            self.rotor_sum.1,
+            self.stator_sum.0,
+            self.stator_sum.1,
+            if self.normalised { " (renormalised: the surfaces do not coincide exactly)" } else { "" }
+        )
+    }
+}
+
+/// A patch pair to stitch: (first = rotor side, second = stator side) and its axis.
+#[derive(Debug, Clone)]
+pub struct Pair {
+    /// Rotor-side patch.
+    pub rotor_patch: usize,
+    /// Stator-side patch.
+    pub stator_patch: usize,
+    /// Axis frame of the surface of revolution.
+    pub frame: Frame,
+}
+
+/// The stitched mesh and the maps between it and the base mesh.
+#[derive(Debug, Clone, Default)]
+pub struct Stitched {
+    /// The mesh the solver works on.
+    pub mesh: PolyMesh,
+    /// Its geometry (cells as in the base mesh).
+    pub geo: Geometry,
+    /// Stitched index of every base face.
+    pub base_to_stitched: Vec<u32>,
+    /// Sub-faces of all interfaces.
+    pub subs: Vec<SubFace>,
+    /// Per interface.
+    pub reports: Vec<InterfaceReport>,
+    /// Base faces that are interface faces (zero area in the stitched mesh).
+    pub interface_face: Vec<bool>,
+}
+
+/// Below this deviation of a weight sum from 1 nothing is renormalised.
+const SUM_TOL: f64 = 1e-9;
+/// A face covered to less than this fraction is an error.
+const MIN_COVER: f64 = 0.5;
+
+/// Map the parameter-plane centroid of an overlap onto the plane of a face.
+fn onto_plane(frame: &Frame, r_ref: f64, c: [f64; 2], cyl: bool, fc: &Vec3, s: &Vec3) -> Vec3 {
+    let n = s.normalize();
+    if cyl {
+        let theta = c[0] / r_ref;
+        let e = frame.radial(theta);
+        let base = frame.origin + frame.axis * c[1];
+        let den = n.dot(&e);
+        let rho = if den.abs() > 1e-12 {
+            n.dot(&(fc - base)) / den
+        } else {
+            r_ref
+        };
+        base + e * rho
+    } else {
+        let p = frame.from_planar(c[0], c[1], 0.0);
+        let den = n.dot(&frame.axis);
+        let t = if den.abs() > 1e-12 {
+            n.dot(&(fc - p)) / den
+        } else {
+            0.0
+        };
+        p + frame.axis * t
+    }
+}
+
+/// Stitch `base` (points at their current positions, geometry `geo` of those positions).
+pub fn stitch(base: &PolyMesh, geo: &Geometry, pairs: &[Pair]) -> Result<Stitched, StitchError> {
+    let nf = base.n_faces();
+    let ni = base.n_internal_faces();
+    let mut interface_face = vec![false; nf];
+    // (owner, neighbour, S, centre, sub)
+    struct Raw {
+        o: u32,
+        n: u32,
+        s: Vec3,
+        c: Vec3,
+        sub: SubFace,
+    }
+    let mut raw: Vec<Raw> = Vec::new();
+    let mut reports = Vec::new();
+    for pair in pairs {
+        let (rp, sp) = (
+            &base.patches[pair.rotor_patch],
+            &base.patches[pair.stator_patch],
+        );
+        let name = format!("{}/{}", rp.name, sp.name);
+        for f in rp.range().chain(sp.range()) {
+            interface_face[f] = true;
+        }
+        let polys = |p: &crate::mesh::Patch| -> Vec<Vec<Vec3>> {
+            p.range()
+                .map(|f| {
+                    base.face(f)
+                        .iter()
+                        .map(|&q| base.points[q as usize])
+                        .collect()
+                })
+                .collect()
+        };
+        let rpoly = polys(rp);
+        let spoly = polys(sp);
+        let ov = overlaps(&pair.frame, &rpoly, &spoly).map_err(|e| StitchError::Overlap {
+            interface: name.clone(),
+            source: e,
+        })?;
+        let rs = ov.source_range();
+        let ss = ov.target_range();
+        for (side, sums, patch, other) in [(0, &ov.source_sum, rp, sp), (1, &ov.target_sum, sp, rp)]
+        {
+            if let Some((k, &s)) = sums.iter().enumerate().find(|(_, &s)| s < MIN_COVER) {
+                let _ = side;
+                let c = geo.face_centres[patch.start + k];
+                return Err(StitchError::Uncovered {
+                    interface: name,
+                    patch: patch.name.clone(),
+                    other: other.name.clone(),
+                    face: k,
+                    centre: [c.x, c.y, c.z],
+                    covered: s,
+                });
+            }
+        }
+        let normalise = (rs.0 - 1.0).abs() > SUM_TOL
+            || (rs.1 - 1.0).abs() > SUM_TOL
+            || (ss.0 - 1.0).abs() > SUM_TOL
+            || (ss.1 - 1.0).abs() > SUM_TOL;
+        reports.push(InterfaceReport {
+            name,
+            n_faces: (rp.size, sp.size),
+            n_sub: ov.pairs.len(),
+            rotor_sum: rs,
+            stator_sum: ss,
+            normalised: normalise,
+        });
+        for o in &ov.pairs {
+            let fi = rp.start + o.source as usize;
+            let fj = sp.start + o.target as usize;
+            let mut wr = o.area / ov.source_area[o.source as usize];
+            let mut ws = o.area / ov.target_area[o.target as usize];
+            if normalise {
+                wr /= ov.source_sum[o.source as usize];
+                ws /= ov.target_sum[o.target as usize];
+            }
+            let (si, sj) = (geo.face_areas[fi], geo.face_areas[fj]);
+            let s = 0.5 * (wr * si - ws * sj);
+            let cyl = {
+                let m = si.norm();
+                (si.dot(&pair.frame.axis) / m).abs() < 0.2
+            };
+            let ci = onto_plane(
+                &pair.frame,
+                ov.r_ref,
+                o.centroid,
+                cyl,
+                &geo.face_centres[fi],
+                &si,
+            );
+            let cj = onto_plane(
+                &pair.frame,
+                ov.r_ref,
+                o.centroid,
+                cyl,
+                &geo.face_centres[fj],
+                &sj,
+            );
+            let (cr, cs) = (base.owner[fi], base.owner[fj]);
+            let rotor_owns = cr < cs;
+            raw.push(Raw {
+                o: cr.min(cs),
+                n: cr.max(cs),
+                s: if rotor_owns { s } else { -s },
+                c: 0.5 * (ci + cj),
+                sub: SubFace {
+                    face: 0,
+                    rotor_face: fi as u32,
+                    stator_face: fj as u32,
+                    w_rotor: wr,
+                    w_stator: ws,
+                    rotor_owns,
+                },
+            });
+        }
+    }
+    raw.sort_by_key(|a| (a.o, a.n));
+    // merge the base internal faces (upper-triangular order) with the sub-faces
+    let base_sorted = (1..ni)
+        .all(|f| (base.owner[f - 1], base.neighbour[f - 1]) <= (base.owner[f], base.neighbour[f]));
+    let ns = raw.len();
+    // order: entries (is_sub, index)
+    let mut order: Vec<(bool, u32)> = Vec::with_capacity(ni + ns);
+    if base_sorted {
+        let (mut a, mut b) = (0usize, 0usize);
+        while a < ni || b < ns {
+            let take_base =
+                b == ns || (a < ni && (base.owner[a], base.neighbour[a]) <= (raw[b].o, raw[b].n));
+            if take_base {
+                order.push((false, a as u32));
+                a += 1;
+            } else {
+                order.push((true, b as u32));
+                b += 1;
+            }
+        }
+    } else {
+        order.extend((0..ni as u32).map(|f| (false, f)));
+        order.extend((0..ns as u32).map(|s| (true, s)));
+        order.sort_by_key(|&(is_sub, i)| {
+            if is_sub {
+                (raw[i as usize].o, raw[i as usize].n, 1u8, i)
+            } else {
+                (base.owner[i as usize], base.neighbour[i as usize], 0u8, i)
+            }
+        });
+    }
+    let nif = ni + ns;
+    let snf = nf + ns;
+    let mut base_to_stitched = vec![0u32; nf];
+    let mut mesh = PolyMesh {
+        points: base.points.clone(),
+        face_offsets: Vec::with_capacity(snf + 1),
+        face_points: Vec::with_capacity(base.face_points.len()),
+        owner: Vec::with_capacity(snf),
+        neighbour: Vec::with_capacity(nif),
+        n_cells: base.n_cells,
+        patches: base.patches.clone(),
+        cell_zones: base.cell_zones.clone(),
+        face_zones: vec![],
+        point_zones: base.point_zones.clone(),
+    };
+    mesh.face_offsets.push(0);
+    let mut g = Geometry {
+        face_centres: Vec::with_capacity(snf),
+        face_areas: Vec::with_capacity(snf),
+        cell_centres: geo.cell_centres.clone(),
+        cell_volumes: geo.cell_volumes.clone(),
+        weights: Vec::with_capacity(snf),
+        delta_coeffs: Vec::with_capacity(snf),
+        non_orth_delta_coeffs: Vec::with_capacity(snf),
+        non_orth_correction: Vec::with_capacity(snf),
+        ..Default::default()
+    };
+    let mut subs = Vec::with_capacity(ns);
+    let mut push_base = |f: usize, mesh: &mut PolyMesh, g: &mut Geometry, zero: bool| {
+        base_to_stitched[f] = mesh.owner.len() as u32;
+        mesh.face_points.extend_from_slice(base.face(f));
+        mesh.face_offsets.push(mesh.face_points.len());
+        mesh.owner.push(base.owner[f]);
+        if f < ni {
+            mesh.neighbour.push(base.neighbour[f]);
+        }
+        g.face_centres.push(geo.face_centres[f]);
+        if zero {
+            g.face_areas.push(Vec3::zeros());
+            g.weights.push(1.0);
+            g.delta_coeffs.push(geo.delta_coeffs[f]);
+            g.non_orth_delta_coeffs.push(geo.non_orth_delta_coeffs[f]);
+            g.non_orth_correction.push(Vec3::zeros());
+        } else {
+            g.face_areas.push(geo.face_areas[f]);
+            g.weights.push(geo.weights[f]);
+            g.delta_coeffs.push(geo.delta_coeffs[f]);
+            g.non_orth_delta_coeffs.push(geo.non_orth_delta_coeffs[f]);
+            g.non_orth_correction.push(geo.non_orth_correction[f]);
+        }
+    };
+    for &(is_sub, i) in &order {
+        if is_sub {
+            let r = &raw[i as usize];
+            let mut sub = r.sub;
+            sub.face = mesh.owner.len() as u32;
+            subs.push(sub);
+            mesh.face_offsets.push(mesh.face_points.len());
+            mesh.owner.push(r.o);
+            mesh.neighbour.push(r.n);
+            let (w, dc, nodc, k) = face_coefficients(
+                &r.s,
+                &r.c,
+                &geo.cell_centres[r.o as usize],
+                Some(&geo.cell_centres[r.n as usize]),
+            );
+            g.face_centres.push(r.c);
+            g.face_areas.push(r.s);
+            g.weights.push(w);
+            g.delta_coeffs.push(dc);
+            g.non_orth_delta_coeffs.push(nodc);
+            g.non_orth_correction.push(k);
+        } else {
+            push_base(i as usize, &mut mesh, &mut g, false);
+        }
+    }
+    for f in ni..nf {
+        push_base(f, &mut mesh, &mut g, interface_face[f]);
+    }
+    for p in &mut mesh.patches {
+        p.start += ns;
+    }
+    mesh.face_zones = base
+        .face_zones
+        .iter()
+        .map(|z| {
+            let mut z = z.clone();
+            for l in &mut z.labels {
+                *l = base_to_stitched[*l as usize];
+            }
+            z
+        })
+        .collect();
+    g.cell_faces = CellFaces::new(&mesh);
+    g.partner_cell = vec![u32::MAX; snf];
+    // closure defects of the cells next to an interface
+    let mut cells: Vec<u32> = subs
+        .iter()
+        .flat_map(|s| {
+            [
+                base.owner[s.rotor_face as usize],
+                base.owner[s.stator_face as usize],
+            ]
+        })
+        .collect();
+    cells.sort_unstable();
+    cells.dedup();
+    g.closure = cells
+        .into_iter()
+        .map(|c| {
+            let no = g.cell_faces.n_owned[c as usize] as usize;
+            let mut e = Vec3::zeros();
+            for (k, &f) in g.cell_faces.of(c as usize).iter().enumerate() {
+                if k < no {
+                    e += g.face_areas[f as usize];
+                } else {
+                    e -= g.face_areas[f as usize];
+                }
+            }
+            (c, e)
+        })
+        .collect();
+    Ok(Stitched {
+        mesh,
+        geo: g,
+        base_to_stitched,
+        subs,
+        reports,
+        interface_face,
+    })
+}
+
+impl Stitched {
+    /// Fluxes of the stitched faces from fluxes of the base faces: sub-face flux (owner to
+    /// neighbour) ½ (w_r φ_i − w_s φ_j), each φ out of its own cell.
+    pub fn flux_from_base(&self, phi_base: &[f64], out: &mut Vec<f64>) {
+        out.clear();
+        out.resize(self.mesh.n_faces(), 0.0);
+        for (f, &s) in self.base_to_stitched.iter().enumerate() {
+            out[s as usize] = if self.interface_face[f] {
+                0.0
+            } else {
+                phi_base[f]
+            };
+        }
+        for sf in &self.subs {
+            let x = 0.5
+                * (sf.w_rotor * phi_base[sf.rotor_face as usize]
+                    - sf.w_stator * phi_base[sf.stator_face as usize]);
+            out[sf.face as usize] = if sf.rotor_owns { x } else { -x };
+        }
+    }
+
+    /// Mesh fluxes of the stitched faces from the base faces' swept-volume fluxes: a
+    /// sub-face takes w_r of its rotor face's (the stator side does not move), so each rotor
+    /// cell's mesh fluxes still sum to its volume change.
+    pub fn mesh_flux_from_base(&self, phi_base: &[f64], out: &mut Vec<f64>) {
+        out.clear();
+        out.resize(self.mesh.n_faces(), 0.0);
+        for (f, &s) in self.base_to_stitched.iter().enumerate() {
+            out[s as usize] = if self.interface_face[f] {
+                0.0
+            } else {
+                phi_base[f]
+            };
+        }
+        for sf in &self.subs {
+            let x = sf.w_rotor * phi_base[sf.rotor_face as usize];
+            out[sf.face as usize] = if sf.rotor_owns { x } else { -x };
+        }
+    }
+
+    /// Base-face fluxes from stitched ones: an interface face gets the sum of its sub-faces'
+    /// fluxes, out of its own cell.
+    pub fn flux_to_base(&self, phi: &[f64], out: &mut Vec<f64>) {
+        out.clear();
+        out.resize(self.base_to_stitched.len(), 0.0);
+        for (f, &s) in self.base_to_stitched.iter().enumerate() {
+            if !self.interface_face[f] {
+                out[f] = phi[s as usize];
+            }
+        }
+        for sf in &self.subs {
+            let x = phi[sf.face as usize];
+            let r2s = if sf.rotor_owns { x } else { -x };
+            out[sf.rotor_face as usize] += r2s;
+            out[sf.stator_face as usize] -= r2s;
+        }
+    }
+}
+
+/// The non-conformal patch pairs of a mesh: patches of type `cyclicAMI` with a
+/// `neighbourPatch`, each pair once, as (first, second) in patch order.
+pub fn interface_patches(mesh: &PolyMesh) -> Vec<(usize, usize)> {
+    let mut out = vec![];
+    for (i, p) in mesh.patches.iter().enumerate() {
+        if p.patch_type != "cyclicAMI" {
+            continue;
+        }
+        if let Some(j) = p
+            .extra
+            .word("neighbourPatch")
+            .and_then(|n| mesh.patch_index(&n))
+        {
+            if i < j {
+                out.push((i, j));
+            }
+        }
+    }
+    out
+}

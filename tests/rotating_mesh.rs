@@ -1,0 +1,230 @@
+//! Rotating mesh with a conservative non-conformal interface (SPEC §5), checked without the
+//! flow solver:
+//!
+//! * geometric conservation: a uniform scalar, fluid at rest, rotor turning, stays uniform to
+//!   1e-12 over 1000 steps (implicit ALE transport ∂(Vψ)/∂t + Σ_f ψ_f (φ_f − φ_mesh,f) = 0);
+//! * conservation across the interface: a scalar convected by a flow that crosses the
+//!   joining circle keeps Σ V ψ to 1e-12 (relative) over a full revolution;
+//! * weight sums 1 to 1e-12 on both sides at every step, for 160 rotor-side against 97
+//!   stator-side faces (2-D) and for a 3-D annulus with different axial divisions.
+
+use granfoam::discretisation::ConvectionScheme;
+use granfoam::fields::bc::function1::Function1;
+use granfoam::fields::{GeoField, VolField};
+use granfoam::fvm;
+use granfoam::io::foam::parse_str;
+use granfoam::linear::{Convergence, LinearSolver, PBiCGStab, PBiCGStabParams, PreconditionerKind};
+use granfoam::matrix::LduAddressing;
+use granfoam::mesh::{PolyMesh, Vec3};
+use granfoam::meshgen::annulus::{annulus_mesh, AnnulusParams};
+use granfoam::motion::dict::{MotionSpec, RotatingZoneSpec};
+use granfoam::motion::MovingMesh;
+use std::sync::Arc;
+
+fn spec(omega: f64) -> MotionSpec {
+    MotionSpec::Rotating(vec![RotatingZoneSpec {
+        cell_zone: "rotor".into(),
+        origin: Vec3::zeros(),
+        axis: Vec3::z(),
+        omega: Function1::Constant(vec![omega]),
+        location: "test".into(),
+    }])
+}
+
+fn scalar(
+    mesh: &PolyMesh,
+    geo: &granfoam::mesh::Geometry,
+    value: f64,
+    two_d: bool,
+) -> GeoField<f64> {
+    let ends = if two_d { "empty" } else { "zeroGradient" };
+    let text = format!(
+        "FoamFile {{ version 2.0; format ascii; class volScalarField; object T; }}
+dimensions [0 0 0 0 0 0 0]; internalField uniform {value};
+boundaryField {{ inner {{ type zeroGradient; }} outer {{ type zeroGradient; }}
+AMI1 {{ type cyclicAMI; }} AMI2 {{ type cyclicAMI; }}
+front {{ type {ends}; }} back {{ type {ends}; }} }}"
+    );
+    let f = parse_str(&text, "T").unwrap();
+    let vf = VolField::<f64>::from_file(&f, mesh).unwrap();
+    GeoField::from_vol(vf, mesh, geo, "T").unwrap()
+}
+
+fn solver() -> PBiCGStab {
+    PBiCGStab::new(
+        "T",
+        PBiCGStabParams {
+            convergence: Convergence {
+                tolerance: 1e-14,
+                rel_tol: 0.0,
+                max_iter: 200,
+                min_iter: 0,
+            },
+            preconditioner: PreconditionerKind::Dilu,
+        },
+    )
+}
+
+/// One implicit Euler ALE step of ψ with absolute face flux `phi` (stitched faces).
+fn transport(mm: &MovingMesh, psi: &mut GeoField<f64>, phi: &[f64], dt: f64, s: &mut PBiCGStab) {
+    let st = &mm.stitched;
+    let addr = Arc::new(LduAddressing::from_mesh(&st.mesh));
+    let rel: Vec<f64> = phi.iter().zip(&mm.mesh_phi).map(|(a, b)| a - b).collect();
+    psi.store_old();
+    let mut m = fvm::ddt(&addr, &st.mesh, &st.geo, psi, dt);
+    m.add_scaled(
+        &fvm::div(
+            &addr,
+            &st.mesh,
+            &st.geo,
+            &rel,
+            psi,
+            ConvectionScheme::Upwind,
+        ),
+        1.0,
+    );
+    let (a, b) = m.component_system(0, &st.mesh);
+    s.solve(&a, &mut psi.internal, &b);
+    psi.correct_bcs(&st.mesh, &st.geo);
+}
+
+fn check_sums(mm: &MovingMesh, step: usize) {
+    for r in &mm.stitched.reports {
+        for (lo, hi) in [r.rotor_sum, r.stator_sum] {
+            assert!(
+                (lo - 1.0).abs() < 1e-12 && (hi - 1.0).abs() < 1e-12,
+                "step {step}: {r}"
+            );
+        }
+        assert!(!r.normalised);
+    }
+}
+
+#[test]
+fn uniform_field_stays_uniform_on_rotating_mesh() {
+    let p = AnnulusParams {
+        n_rotor_t: 160,
+        n_stator_t: 97,
+        n_rotor_r: 2,
+        n_stator_r: 2,
+        ..Default::default()
+    };
+    let base = annulus_mesh(&p).unwrap();
+    let omega = 2.0;
+    let mut mm = MovingMesh::new(base, &spec(omega), 0.0).unwrap().unwrap();
+    let mut psi = scalar(&mm.stitched.mesh, &mm.stitched.geo, 1.0, true);
+    let mut s = solver();
+    let dt = 0.25 * mm.max_dt(0.0);
+    let mut worst: f64 = 0.0;
+    for step in 1..=1000 {
+        mm.move_to(step as f64 * dt).unwrap();
+        check_sums(&mm, step);
+        let phi = vec![0.0; mm.stitched.mesh.n_faces()];
+        transport(&mm, &mut psi, &phi, dt, &mut s);
+        let e = psi
+            .internal
+            .iter()
+            .fold(0.0f64, |a, x| a.max((x - 1.0).abs()));
+        worst = worst.max(e);
+    }
+    println!(
+        "GCL: max |psi - 1| over 1000 steps = {worst:.3e} (rotor turned {:.1} degrees)",
+        (1000.0 * dt * omega).to_degrees()
+    );
+    assert!(worst < 1e-12, "{worst}");
+}
+
+#[test]
+fn scalar_is_conserved_across_the_interface_over_a_revolution() {
+    let p = AnnulusParams {
+        n_rotor_t: 80,
+        n_stator_t: 53,
+        n_rotor_r: 4,
+        n_stator_r: 4,
+        ..Default::default()
+    };
+    let base = annulus_mesh(&p).unwrap();
+    let omega = 1.0;
+    let mut mm = MovingMesh::new(base, &spec(omega), 0.0).unwrap().unwrap();
+    // a blob of scalar on the x axis, straddling the joining circle
+    let st = &mm.stitched;
+    let mut psi = scalar(&st.mesh, &st.geo, 0.0, true);
+    for (c, x) in st.geo.cell_centres.iter().enumerate() {
+        let d = (x - Vec3::new(0.75, 0.0, 0.0)).norm();
+        psi.internal[c] = (-(d / 0.1).powi(2)).exp();
+    }
+    psi.correct_bcs(&st.mesh, &st.geo);
+    let total = |mm: &MovingMesh, psi: &GeoField<f64>| -> f64 {
+        psi.internal
+            .iter()
+            .zip(&mm.stitched.geo.cell_volumes)
+            .map(|(a, v)| a * v)
+            .sum()
+    };
+    let t0 = total(&mm, &psi);
+    // a flow across the joining circle: u = (1, 0.3, 0) with no flux through the walls
+    let u = Vec3::new(1.0, 0.3, 0.0);
+    let mut s = solver();
+    let n = 400;
+    let dt = 2.0 * std::f64::consts::PI / omega / n as f64;
+    assert!(dt <= mm.max_dt(0.0));
+    let mut worst: f64 = 0.0;
+    for step in 1..=n {
+        mm.move_to(step as f64 * dt).unwrap();
+        check_sums(&mm, step);
+        let st = &mm.stitched;
+        let ni = st.mesh.n_internal_faces();
+        let mut phi: Vec<f64> = st.geo.face_areas.iter().map(|s| s.dot(&u)).collect();
+        phi[ni..].iter_mut().for_each(|x| *x = 0.0);
+        transport(&mm, &mut psi, &phi, dt, &mut s);
+        worst = worst.max(((total(&mm, &psi) - t0) / t0).abs());
+    }
+    let moved: f64 = psi
+        .internal
+        .iter()
+        .zip(&mm.stitched.geo.cell_centres)
+        .map(|(a, c)| a * c.x)
+        .sum::<f64>();
+    println!("conservation over one revolution: max relative change of the total {worst:.3e} (first moment now {moved:.3e})");
+    assert!(worst < 1e-12, "{worst}");
+}
+
+#[test]
+fn weight_sums_are_one_in_3d_with_different_axial_divisions() {
+    let p = AnnulusParams {
+        n_rotor_t: 40,
+        n_stator_t: 29,
+        n_rotor_r: 2,
+        n_stator_r: 2,
+        length: 0.4,
+        layers_rotor: 4,
+        layers_stator: 3,
+        two_d: false,
+        stator_phase: 0.1,
+        ..Default::default()
+    };
+    let base = annulus_mesh(&p).unwrap();
+    let mut mm = MovingMesh::new(base, &spec(3.0), 0.0).unwrap().unwrap();
+    for step in 0..50 {
+        mm.move_to(0.013 * step as f64 + 0.001).unwrap();
+        check_sums(&mm, step);
+    }
+    let r = &mm.stitched.reports[0];
+    println!("{r}");
+    assert_eq!(r.n_faces, (160, 87));
+    // GCL in 3-D as well
+    let mut psi = scalar(&mm.stitched.mesh, &mm.stitched.geo, 1.0, false);
+    let mut s = solver();
+    let mut t = mm.time;
+    for _ in 0..100 {
+        t += 0.01;
+        mm.move_to(t).unwrap();
+        let phi = vec![0.0; mm.stitched.mesh.n_faces()];
+        transport(&mm, &mut psi, &phi, 0.01, &mut s);
+    }
+    let e = psi
+        .internal
+        .iter()
+        .fold(0.0f64, |a, x| a.max((x - 1.0).abs()));
+    assert!(e < 1e-12, "{e}");
+}
