@@ -6,8 +6,9 @@
 //! B = ω R1² R2²/(R2² − R1²). ν = 0.5 m²/s (Re = ω R1 (R2 − R1)/ν = 0.5), run to t = 1.5 s
 //! (the slowest viscous mode has decayed by e⁻²⁰).
 //!
-//! Variants: `rotor/stator` (rotating rotor ring, dynamicMeshDict solidBody) and `sliding
-//! wall` (one conformal static mesh, rotatingWallVelocity on the inner wall).
+//! Variants: `rotor/stator` (rotating rotor ring, dynamicMeshDict solidBody), `sliding
+//! wall` (one conformal static mesh, rotatingWallVelocity on the inner wall) and `MRF` (the
+//! same conformal mesh, the inner ring an MRF zone of MRFProperties).
 //! Acceptance: relative L2 error of u_θ ≤ 0.5 % on the finer of two meshes and observed
 //! order ≥ 1.8 (printed; `cargo test --release --test taylor_couette -- --ignored --nocapture`).
 
@@ -38,6 +39,7 @@ fn header(class: &str, object: &str, location: &str) -> String {
 enum Variant {
     RotorStator,
     SlidingWall,
+    Mrf,
 }
 
 fn write(dir: &Path, name: &str, text: String) {
@@ -56,7 +58,7 @@ fn make_case(dir: &Path, v: Variant, level: usize) {
         n_stator_t: 31 * k,
         n_rotor_r: 3 * k,
         n_stator_r: 3 * k,
-        conformal: v == Variant::SlidingWall,
+        conformal: v != Variant::RotorStator,
         ..Default::default()
     };
     let mesh = annulus_mesh(&p).unwrap();
@@ -92,6 +94,12 @@ fn make_case(dir: &Path, v: Variant, level: usize) {
             format!("inner {{ type rotatingWallVelocity; origin (0 0 0); axis (0 0 1); omega {OMEGA}; }}"),
             "",
         ),
+        Variant::Mrf => {
+            write(dir, "constant/MRFProperties", header("dictionary", "MRFProperties", "constant") + &format!(
+                "MRF1\n{{\n    cellZone rotor;\n    active yes;\n    nonRotatingPatches ();\n    origin (0 0 0);\n    axis (0 0 1);\n    omega {OMEGA};\n}}\n"));
+            // the frame sets the inner wall's velocity (it rotates with the zone)
+            ("inner { type fixedValue; value uniform (0 0 0); }".to_string(), "")
+        }
     };
     write(dir, "0/U", header("volVectorField", "U", "0") + &format!(
         "dimensions [0 1 -1 0 0 0 0];\ninternalField uniform (0 0 0);\nboundaryField\n{{\n    {inner}\n    outer {{ type noSlip; }}\n    {ami}\n    front {{ type empty; }}\n    back {{ type empty; }}\n}}\n"));
@@ -129,7 +137,7 @@ fn run(v: Variant, level: usize) -> f64 {
                 .map(|(c, &m)| if m { r * c } else { *c })
                 .collect()
         }
-        Variant::SlidingWall => geo.cell_centres.clone(),
+        Variant::SlidingWall | Variant::Mrf => geo.cell_centres.clone(),
     };
     let (mut e2, mut n2) = (0.0, 0.0);
     for (c, x) in turned.iter().enumerate() {
@@ -165,11 +173,18 @@ fn taylor_couette_sliding_wall() {
     study(Variant::SlidingWall);
 }
 
+#[test]
+#[ignore = "release study (~30 s): cargo test --release --test taylor_couette -- --ignored --nocapture"]
+fn taylor_couette_mrf() {
+    study(Variant::Mrf);
+}
+
 /// CI version: the coarsest mesh, both methods (errors 4.5 % and 3.9 % there).
 #[test]
 fn taylor_couette_coarse() {
     let rs = run(Variant::RotorStator, 0);
     let sw = run(Variant::SlidingWall, 0);
-    println!("coarse: rotor/stator {rs:.4e}, sliding wall {sw:.4e}");
-    assert!(rs < 0.05 && sw < 0.045, "{rs} {sw}");
+    let mrf = run(Variant::Mrf, 0);
+    println!("coarse: rotor/stator {rs:.4e}, sliding wall {sw:.4e}, MRF {mrf:.4e}");
+    assert!(rs < 0.05 && sw < 0.045 && mrf < 0.045, "{rs} {sw} {mrf}");
 }

@@ -4,5 +4,6 @@ pub mod fv_options;
 pub mod laminar;
 pub mod linsolve;
 pub mod log;
+pub mod mrf;
 pub mod piso;
 pub mod run;

@@ -83,6 +83,8 @@ pub struct PisoSetup {
     /// flux relative to the mesh, φ − φ_mesh (ALE); continuity keeps the absolute φ (the
     /// rigid rotation changes no volume).
     pub mesh_phi: Option<Vec<f64>>,
+    /// MRF zones (constant/MRFProperties).
+    pub mrf: Vec<super::mrf::MrfZone>,
 }
 
 fn read_nu(case: &Path) -> Result<f64, FoamError> {
@@ -136,6 +138,7 @@ impl PisoSetup {
             d.scalar(name)
         };
         let fv_options = super::fv_options::read(case)?;
+        let mrf = super::mrf::read(case, &mesh)?;
         let p_ref = Some((
             alg.opt_label("pRefCell")?.unwrap_or(0).max(0) as usize,
             alg.opt_scalar("pRefValue")?.unwrap_or(0.0),
@@ -173,6 +176,7 @@ impl PisoSetup {
             fv_options,
             solvers: Default::default(),
             mesh_phi: None,
+            mrf,
         })
     }
 }
@@ -216,7 +220,11 @@ impl PisoState {
                 None => crate::fields::surface::read_surface_scalar(dir, "phi", &s.mesh)?,
             }
         } else {
-            fvc::flux(&s.mesh, &s.geo, &u)
+            let mut phi = fvc::flux(&s.mesh, &s.geo, &u);
+            for z in &s.mrf {
+                z.make_relative(&mut phi, &s.mesh, &s.geo, 0.0);
+            }
+            phi
         };
         Ok(PisoState {
             phi_old: phi.clone(),
@@ -321,6 +329,9 @@ pub fn step(
         crate::fields::bc::hooks::set_flux(&mut st.u, mesh, &phi_rel);
         crate::fields::bc::hooks::set_flux(&mut st.p, mesh, &phi_rel);
         st.u.correct_bcs(mesh, geo);
+        for z in &s.mrf {
+            z.correct_boundary_velocity(&mut st.u, mesh, geo, t);
+        }
         let mut ueqn: FvMatrix<Vec3> = match bdf {
             Some(dt0) => fvm::ddt_backward(
                 &s.addr,
@@ -342,6 +353,9 @@ pub fn step(
             // linearViscousStress: − ∇·(ν dev2(∇Uᵀ)) explicit
             let d = crate::fvc::tensor::div_nu_dev2_grad_u_t(mesh, geo, &st.u, s.nu);
             ueqn.add_volume_source(&d, geo);
+        }
+        for z in &s.mrf {
+            z.add_coriolis(&mut ueqn, &st.u.internal, geo, t);
         }
         for src in &s.fv_options {
             src.add_to(&mut ueqn, geo, t);
@@ -372,7 +386,7 @@ pub fn step(
                 s,
                 st,
                 &ueqn,
-                dt,
+                (t, dt),
                 (c_t, c_t00),
                 corr,
                 final_outer,
@@ -391,7 +405,7 @@ fn pressure_corrector(
     s: &PisoSetup,
     st: &mut PisoState,
     ueqn: &FvMatrix<Vec3>,
-    dt: f64,
+    (t, dt): (f64, f64),
     (c_t, c_t00): (f64, f64),
     corr: usize,
     final_outer: bool,
@@ -472,6 +486,9 @@ fn pressure_corrector(
             use_corr[p.range()].iter_mut().for_each(|x| *x = false);
         }
     }
+    for z in &s.mrf {
+        z.zero_filter(&mut use_corr, mesh);
+    }
     for f in 0..mesh.n_faces() {
         if !use_corr[f] {
             continue;
@@ -479,6 +496,9 @@ fn pressure_corrector(
         let corr_flux = st.phi_old[f] - phi_u0[f];
         let coeff = 1.0 - (corr_flux.abs() / (st.phi_old[f].abs() + 1e-15)).min(1.0);
         phi_hbya[f] += rau_f[f] * coeff * (phi_comb[f] - phi_u_comb[f]) / dt;
+    }
+    for z in &s.mrf {
+        z.make_relative(&mut phi_hbya, mesh, geo, t);
     }
     // constrainPressure: fixedFluxPressure gradients consistent with phiHbyA
     crate::fields::bc::hooks::constrain_pressure(&mut st.p, mesh, geo, &phi_hbya, &st.u, &rau_f);

@@ -59,6 +59,12 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
         }
         None => PisoSetup::read(case, mesh, algorithm)?,
     };
+    if moving.as_ref().is_some_and(|m| m.rotating()) && !setup.mrf.is_empty() {
+        return Err(FoamError::content(
+            "constant/MRFProperties",
+            "MRF zones on a rotating mesh are not supported: use either constant/dynamicMeshDict (rotor/stator) or constant/MRFProperties",
+        ));
+    }
     let mut st = PisoState::read_moving(&case.join(&start.name), &setup, moving.as_ref())?;
     let mut log = RunLog::new(quiet);
     if let Some(mm) = &moving {
@@ -76,6 +82,14 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
         for r in &mm.stitched.reports {
             log.line(&r.to_string());
         }
+    }
+    for z in &setup.mrf {
+        log.line(&format!(
+            "MRF zone {} on cellZone {} ({} cells)",
+            z.name,
+            z.cell_zone,
+            z.n_cells()
+        ));
     }
     log.line(&format!(
         "granfoam {} ({algorithm}), case {}",
