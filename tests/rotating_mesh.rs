@@ -228,3 +228,128 @@ fn weight_sums_are_one_in_3d_with_different_axial_divisions() {
         .fold(0.0f64, |a, x| a.max((x - 1.0).abs()));
     assert!(e < 1e-12, "{e}");
 }
+
+// ------------------------------------------------------------------ bad interfaces
+
+fn err_of(mesh: PolyMesh) -> String {
+    match MovingMesh::new(mesh, &spec(1.0), 0.0) {
+        Ok(_) => panic!("accepted"),
+        Err(e) => e.to_string(),
+    }
+}
+
+fn small() -> PolyMesh {
+    annulus_mesh(&AnnulusParams {
+        n_rotor_t: 20,
+        n_stator_t: 13,
+        n_rotor_r: 2,
+        n_stator_r: 2,
+        ..Default::default()
+    })
+    .unwrap()
+}
+
+#[test]
+fn rotor_zone_that_does_not_match_the_interface_is_refused() {
+    let mut m = small();
+    // a stator cell added to the rotor zone
+    let stator0 = m.cell_zone("stator").unwrap().labels[0];
+    let zi = m.cell_zones.iter().position(|z| z.name == "rotor").unwrap();
+    m.cell_zones[zi].labels.push(stator0);
+    let e = err_of(m);
+    println!("{e}");
+    assert!(e.contains("does not match the interface"), "{e}");
+    // a zone name that does not exist
+    let mut m = small();
+    m.cell_zones.retain(|z| z.name != "rotor");
+    let e = err_of(m);
+    assert!(e.contains("cellZone 'rotor' not found"), "{e}");
+}
+
+#[test]
+fn empty_interface_side_is_refused() {
+    let mut m = small();
+    // move AMI2's faces into AMI1 (AMI2 empty, AMI1 on both sides)
+    let i1 = m.patch_index("AMI1").unwrap();
+    let i2 = m.patch_index("AMI2").unwrap();
+    m.patches[i1].size += m.patches[i2].size;
+    m.patches[i2].size = 0;
+    m.patches[i2].start = m.patches[i1].start + m.patches[i1].size;
+    let e = err_of(m);
+    println!("{e}");
+    assert!(e.contains("empty side"), "{e}");
+}
+
+#[test]
+fn degenerate_interface_face_is_refused() {
+    let mut m = small();
+    let i1 = m.patch_index("AMI1").unwrap();
+    let f = m.patches[i1].start;
+    let pts: Vec<u32> = m.face(f).to_vec();
+    // collapse the face onto one point
+    let p0 = m.points[pts[0] as usize];
+    for &p in &pts {
+        m.points[p as usize] = p0;
+    }
+    let e = err_of(m);
+    println!("{e}");
+    assert!(e.contains("degenerate") || e.contains("covered"), "{e}");
+}
+
+#[test]
+fn slightly_non_coincident_surfaces_are_renormalised_and_reported() {
+    // 3-D: the stator ring 2 % shorter at the top, so the rotor's top faces are not fully
+    // covered
+    let p = AnnulusParams {
+        n_rotor_t: 24,
+        n_stator_t: 17,
+        n_rotor_r: 2,
+        n_stator_r: 2,
+        length: 0.4,
+        layers_rotor: 2,
+        layers_stator: 3,
+        two_d: false,
+        ..Default::default()
+    };
+    let mut m = annulus_mesh(&p).unwrap();
+    let n_rotor = m.cell_zone("rotor").unwrap().labels.len();
+    let mut stator_pt = vec![false; m.n_points()];
+    for f in 0..m.n_faces() {
+        if m.owner[f] as usize >= n_rotor {
+            for &q in m.face(f) {
+                stator_pt[q as usize] = true;
+            }
+        }
+    }
+    for (q, s) in m.points.iter_mut().zip(&stator_pt) {
+        if *s && q.z > 0.399 {
+            q.z = 0.392;
+        }
+    }
+    let mm = MovingMesh::new(m, &spec(1.0), 0.0).unwrap().unwrap();
+    let r = &mm.stitched.reports[0];
+    println!("{r}");
+    assert!(r.normalised);
+    assert!(r.rotor_sum.0 < 0.99 && r.rotor_sum.0 > 0.9, "{r}");
+    // after renormalisation each rotor face's weights sum to one
+    let mut sums = std::collections::HashMap::new();
+    for s in &mm.stitched.subs {
+        *sums.entry(s.rotor_face).or_insert(0.0) += s.w_rotor;
+    }
+    for (_, v) in sums {
+        assert!((v - 1.0f64).abs() < 1e-12, "{v}");
+    }
+    // a rotor face mostly uncovered is an error: the stator shifted up by 0.3
+    let mut m = annulus_mesh(&p).unwrap();
+    for (q, s) in m.points.iter_mut().zip(&stator_pt) {
+        if *s {
+            q.z += 0.3;
+        }
+    }
+    let e = err_of(m);
+    println!("{e}");
+    assert!(
+        e.contains("do not coincide") || e.contains("degenerate"),
+        "{e}"
+    );
+}

@@ -40,6 +40,8 @@ enum Variant {
     RotorStator,
     SlidingWall,
     Mrf,
+    /// Sliding wall on the non-conformal mesh (static interface, axis inferred).
+    SlidingWallInterface,
 }
 
 fn write(dir: &Path, name: &str, text: String) {
@@ -58,7 +60,7 @@ fn make_case(dir: &Path, v: Variant, level: usize) {
         n_stator_t: 31 * k,
         n_rotor_r: 3 * k,
         n_stator_r: 3 * k,
-        conformal: v != Variant::RotorStator,
+        conformal: !matches!(v, Variant::RotorStator | Variant::SlidingWallInterface),
         ..Default::default()
     };
     let mesh = annulus_mesh(&p).unwrap();
@@ -93,6 +95,10 @@ fn make_case(dir: &Path, v: Variant, level: usize) {
         Variant::SlidingWall => (
             format!("inner {{ type rotatingWallVelocity; origin (0 0 0); axis (0 0 1); omega {OMEGA}; }}"),
             "",
+        ),
+        Variant::SlidingWallInterface => (
+            format!("inner {{ type rotatingWallVelocity; origin (0 0 0); axis (0 0 1); omega {OMEGA}; }}"),
+            "AMI1 { type cyclicAMI; value $internalField; }\n    AMI2 { type cyclicAMI; value $internalField; }",
         ),
         Variant::Mrf => {
             write(dir, "constant/MRFProperties", header("dictionary", "MRFProperties", "constant") + &format!(
@@ -137,7 +143,7 @@ fn run(v: Variant, level: usize) -> f64 {
                 .map(|(c, &m)| if m { r * c } else { *c })
                 .collect()
         }
-        Variant::SlidingWall | Variant::Mrf => geo.cell_centres.clone(),
+        _ => geo.cell_centres.clone(),
     };
     let (mut e2, mut n2) = (0.0, 0.0);
     for (c, x) in turned.iter().enumerate() {
@@ -185,6 +191,10 @@ fn taylor_couette_coarse() {
     let rs = run(Variant::RotorStator, 0);
     let sw = run(Variant::SlidingWall, 0);
     let mrf = run(Variant::Mrf, 0);
-    println!("coarse: rotor/stator {rs:.4e}, sliding wall {sw:.4e}, MRF {mrf:.4e}");
-    assert!(rs < 0.05 && sw < 0.045 && mrf < 0.045, "{rs} {sw} {mrf}");
+    let swi = run(Variant::SlidingWallInterface, 0);
+    println!("coarse: rotor/stator {rs:.4e}, sliding wall {sw:.4e}, MRF {mrf:.4e}, sliding wall with a static interface {swi:.4e}");
+    assert!(
+        rs < 0.05 && sw < 0.045 && mrf < 0.045 && swi < 0.05,
+        "{rs} {sw} {mrf} {swi}"
+    );
 }

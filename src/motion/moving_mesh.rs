@@ -39,8 +39,11 @@ pub struct MovingMesh {
     pub face_velocity: Vec<Vec3>,
     /// Time of the current position.
     pub time: f64,
-    /// Base face -> whether it is on a rotor-side interface patch (for the Δt limit).
+    /// Tangential size and radius of each rotor-side interface face (for the Δt limit).
     interface_ds: Vec<(f64, f64)>,
+    /// Whether the last [`MovingMesh::move_to`] moved anything (else the stitched mesh,
+    /// its addressing and the solvers' agglomeration stay valid).
+    pub moved: bool,
 }
 
 fn err(loc: &str, msg: impl Into<String>) -> FoamError {
@@ -97,19 +100,22 @@ impl MovingMesh {
                 }
                 (z.origin, z.axis, z.location.clone())
             }
-            None => {
-                let names: Vec<String> = ifaces
-                    .iter()
-                    .map(|&(a, b)| format!("{}/{}", base.patches[a].name, base.patches[b].name))
-                    .collect();
-                return Err(err(
-                    "constant/dynamicMeshDict",
-                    format!(
-                        "the mesh has non-conformal patch pairs ({}) but no rotating zone: granfoam takes the interface's axis from constant/dynamicMeshDict (solidBody, rotatingMotion: origin, axis, omega; omega 0 for a rotor held static)",
-                        names.join(", ")
-                    ),
-                ));
-            }
+            None => match infer_axis_2d(&base, &ifaces) {
+                Some((o, a)) => (o, a, "constant/polyMesh/boundary".to_string()),
+                None => {
+                    let names: Vec<String> = ifaces
+                        .iter()
+                        .map(|&(a, b)| format!("{}/{}", base.patches[a].name, base.patches[b].name))
+                        .collect();
+                    return Err(err(
+                        "constant/dynamicMeshDict",
+                        format!(
+                            "the 3-D mesh has non-conformal patch pairs ({}) but no rotating zone: granfoam takes the interface's axis from constant/dynamicMeshDict (solidBody, rotatingMotion: origin, axis, omega; omega 0 for a rotor held static)",
+                            names.join(", ")
+                        ),
+                    ));
+                }
+            },
         };
         // internal faces must not join moving and static cells
         let ni = base.n_internal_faces();
@@ -179,7 +185,7 @@ impl MovingMesh {
             let (rot, sta) = match (side(a), side(b)) {
                 (Some(true), Some(false)) => (a, b),
                 (Some(false), Some(true)) => (b, a),
-                (Some(false), Some(false)) if zone.as_ref().is_some_and(|z| z.omega_at(t0) == 0.0) => (a, b),
+                (Some(false), Some(false)) if zone.is_none() => (a, b),
                 _ => {
                     return Err(err(
                         &loc,
@@ -242,6 +248,7 @@ impl MovingMesh {
             time: t0,
             interface_ds,
             base,
+            moved: true,
         };
         mm.place(t0);
         mm.old_points.clone_from(&mm.points);
@@ -289,6 +296,22 @@ impl MovingMesh {
     /// and face velocities, re-match the interfaces.
     pub fn move_to(&mut self, t: f64) -> Result<(), FoamError> {
         let dt = t - self.time;
+        let turned = self
+            .zone
+            .as_ref()
+            .is_some_and(|z| z.angle(t) != z.angle(self.time));
+        if !turned {
+            // nothing moves: the stitched mesh stays, no mesh flux
+            self.time = t;
+            self.base_mesh_phi.iter_mut().for_each(|x| *x = 0.0);
+            self.mesh_phi.iter_mut().for_each(|x| *x = 0.0);
+            self.face_velocity
+                .iter_mut()
+                .for_each(|x| *x = Vec3::zeros());
+            self.moved = false;
+            return Ok(());
+        }
+        self.moved = true;
         self.old_points.clone_from(&self.points);
         let old_cf: Vec<Vec3> = self.geo.face_centres.clone();
         self.place(t);
@@ -362,4 +385,45 @@ impl MovingMesh {
     pub fn zone(&self) -> Option<&RotatingZoneSpec> {
         self.zone.as_ref()
     }
+}
+
+/// Axis of a 2-D mesh's interfaces: the direction normal to its `empty` patches, through the
+/// least-squares circle (Kåsa fit) of the interface points projected on the plane.
+fn infer_axis_2d(mesh: &PolyMesh, ifaces: &[(usize, usize)]) -> Option<(Vec3, Vec3)> {
+    let mut n = Vec3::zeros();
+    for p in mesh.patches.iter().filter(|p| p.patch_type == "empty") {
+        for f in p.range() {
+            let (_, s) = crate::mesh::geometry::face_centre_area(&mesh.points, mesh.face(f));
+            // orient consistently
+            n += if n.dot(&s) < 0.0 { -s } else { s };
+        }
+    }
+    if n.norm() == 0.0 {
+        return None;
+    }
+    let a = n.normalize();
+    let fr = Frame::new(Vec3::zeros(), a).ok()?;
+    // fit u² + v² + D u + E v + F = 0
+    let mut m = nalgebra::Matrix3::<f64>::zeros();
+    let mut r = nalgebra::Vector3::<f64>::zeros();
+    let mut cnt = 0usize;
+    for &(i, j) in ifaces {
+        for pi in [i, j] {
+            for f in mesh.patches[pi].range() {
+                for &q in mesh.face(f) {
+                    let (u, v) = fr.planar(&mesh.points[q as usize]);
+                    let row = nalgebra::Vector3::new(u, v, 1.0);
+                    m += row * row.transpose();
+                    r -= row * (u * u + v * v);
+                    cnt += 1;
+                }
+            }
+        }
+    }
+    if cnt < 3 {
+        return None;
+    }
+    let x = m.lu().solve(&r)?;
+    let (cu, cv) = (-0.5 * x[0], -0.5 * x[1]);
+    Some((fr.from_planar(cu, cv, 0.0), a))
 }

@@ -17,10 +17,12 @@ use thiserror::Error;
 #[derive(Debug, Error)]
 pub enum StitchError {
     /// The overlap engine refused a face.
-    #[error("interface {interface}: {source}")]
+    #[error("interface {interface}: {message}")]
     Overlap {
         /// `rotorPatch/statorPatch`
         interface: String,
+        /// the engine's error, with the patch names
+        message: String,
         /// the engine's error
         source: OverlapError,
     },
@@ -191,6 +193,10 @@ pub fn stitch(base: &PolyMesh, geo: &Geometry, pairs: &[Pair]) -> Result<Stitche
         let spoly = polys(sp);
         let ov = overlaps(&pair.frame, &rpoly, &spoly).map_err(|e| StitchError::Overlap {
             interface: name.clone(),
+            message: e
+                .to_string()
+                .replacen("source face", &format!("patch '{}', face", rp.name), 1)
+                .replacen("target face", &format!("patch '{}', face", sp.name), 1),
             source: e,
         })?;
         let rs = ov.source_range();

@@ -192,6 +192,15 @@ fn move_mesh(
     t: f64,
     log: &mut RunLog,
 ) -> Result<(), FoamError> {
+    if !mm.rotating() {
+        return Ok(());
+    }
+    if mm.zone().is_some_and(|z| z.angle(t) == z.angle(mm.time)) {
+        // a rotor held still: nothing to re-match
+        mm.move_to(t)?;
+        setup.mesh_phi = None;
+        return Ok(());
+    }
     // the stitched mesh lives in the setup during the step; put it back for the maps
     mm.stitched.mesh = std::mem::take(&mut setup.mesh);
     let to_base = |mm: &MovingMesh, phi: &[f64]| {
