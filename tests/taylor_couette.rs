@@ -124,7 +124,16 @@ fn run(v: Variant, level: usize) -> f64 {
         std::env::temp_dir().join(format!("granfoam-tc-{v:?}-{level}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     make_case(&dir, v, level);
-    granfoam::solver::run::run(&dir, true, Arc::new(AtomicBool::new(false))).unwrap();
+    let t0 = std::time::Instant::now();
+    granfoam::solver::run::run(
+        &dir,
+        std::env::var("TC_LOG").is_err(),
+        Arc::new(AtomicBool::new(false)),
+    )
+    .unwrap();
+    if std::env::var("TC_TIMING").is_ok() {
+        eprintln!("{v:?} level {level}: {:.2} s", t0.elapsed().as_secs_f64());
+    }
     let mesh = read_poly_mesh(&dir).unwrap();
     let geo = Geometry::new(&mesh);
     let u = read_vol_field::<Vec3>(&dir.join("1.5"), "U", &mesh).unwrap();
@@ -183,6 +192,17 @@ fn taylor_couette_sliding_wall() {
 #[ignore = "release study (~30 s): cargo test --release --test taylor_couette -- --ignored --nocapture"]
 fn taylor_couette_mrf() {
     study(Variant::Mrf);
+}
+
+/// Wall time of the rotor/stator run against the same mesh with a static interface
+/// (sliding wall): the cost of moving and re-matching (`TC_TIMING=1`, release).
+#[test]
+#[ignore = "timing: TC_TIMING=1 cargo test --release --test taylor_couette -- --ignored --nocapture timing"]
+fn taylor_couette_timing() {
+    for _ in 0..2 {
+        run(Variant::RotorStator, 2);
+        run(Variant::SlidingWallInterface, 2);
+    }
 }
 
 /// CI version: the coarsest mesh, both methods (errors 4.5 % and 3.9 % there).

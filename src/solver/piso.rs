@@ -36,6 +36,10 @@ pub struct PisoState {
     pub phi_old_old: Option<Vec<f64>>,
     /// Previous time step (backward ddt).
     pub dt_old: Option<f64>,
+    /// On a moving mesh: the old-time flux defect φ⁰ − S⁰·U⁰_f, evaluated in the old
+    /// configuration and carried to the new faces (OpenFOAM's ddtCorr with the stored face
+    /// velocity Uf); `None` on a static mesh (computed from φ⁰ and U⁰ on the fixed faces).
+    pub ddt_defect: Option<Vec<f64>>,
 }
 
 /// The constant inputs.
@@ -234,6 +238,7 @@ impl PisoState {
             cumulative_cont_err: 0.0,
             phi_old_old: None,
             dt_old: None,
+            ddt_defect: None,
         })
     }
 }
@@ -458,6 +463,10 @@ fn pressure_corrector(
     let phi_u0 = fvc::flux_of(mesh, geo, u0, &st.u.boundary);
     let c_t0 = c_t + c_t00;
     let (phi_comb, phi_u_comb) = match (&st.u.old_old, &st.phi_old_old) {
+        _ if st.ddt_defect.is_some() => (
+            st.ddt_defect.clone().unwrap_or_default(),
+            vec![0.0; mesh.n_faces()],
+        ),
         (Some(u00), Some(phi00)) if c_t00 != 0.0 => {
             let uc: Vec<Vec3> = u0
                 .iter()
@@ -493,7 +502,10 @@ fn pressure_corrector(
         if !use_corr[f] {
             continue;
         }
-        let corr_flux = st.phi_old[f] - phi_u0[f];
+        let corr_flux = match &st.ddt_defect {
+            Some(d) => d[f],
+            None => st.phi_old[f] - phi_u0[f],
+        };
         let coeff = 1.0 - (corr_flux.abs() / (st.phi_old[f].abs() + 1e-15)).min(1.0);
         phi_hbya[f] += rau_f[f] * coeff * (phi_comb[f] - phi_u_comb[f]) / dt;
     }

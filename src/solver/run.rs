@@ -202,13 +202,17 @@ fn move_mesh(
         return Ok(());
     }
     // the stitched mesh lives in the setup during the step; put it back for the maps
-    mm.stitched.mesh = std::mem::take(&mut setup.mesh);
     let to_base = |mm: &MovingMesh, phi: &[f64]| {
         let mut b = vec![];
         mm.stitched.flux_to_base(phi, &mut b);
         b
     };
     let phi_b = to_base(mm, &st.phi);
+    // the old-time flux defect in the configuration it belongs to
+    let phi_u = crate::fvc::flux_of(&setup.mesh, &setup.geo, &st.u.internal, &st.u.boundary);
+    let defect: Vec<f64> = st.phi.iter().zip(&phi_u).map(|(a, b)| a - b).collect();
+    let defect_b = to_base(mm, &defect);
+    mm.stitched.mesh = std::mem::take(&mut setup.mesh);
     let phi_old_b = to_base(mm, &st.phi_old);
     let phi_old_old_b = st.phi_old_old.as_ref().map(|p| to_base(mm, p));
     mm.move_to(t)?;
@@ -220,6 +224,7 @@ fn move_mesh(
     st.phi = from_base(mm, &phi_b);
     st.phi_old = from_base(mm, &phi_old_b);
     st.phi_old_old = phi_old_old_b.map(|b| from_base(mm, &b));
+    st.ddt_defect = Some(from_base(mm, &defect_b));
     for r in &mm.stitched.reports {
         log.line(&r.to_string());
     }
