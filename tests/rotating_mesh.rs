@@ -353,3 +353,55 @@ fn slightly_non_coincident_surfaces_are_renormalised_and_reported() {
         "{e}"
     );
 }
+
+#[test]
+fn conservative_flux_remap_keeps_every_cell_balanced() {
+    let p = AnnulusParams {
+        n_rotor_t: 40,
+        n_stator_t: 29,
+        n_rotor_r: 2,
+        n_stator_r: 2,
+        ..Default::default()
+    };
+    let mut mm = MovingMesh::new(annulus_mesh(&p).unwrap(), &spec(1.0), 0.0)
+        .unwrap()
+        .unwrap();
+    // a divergence-free flux: rotation about an off-centre point has zero divergence, and
+    // the walls are closed by zeroing their fluxes (the net is checked per cell below only
+    // for the cells next to the interface, which touch no wall)
+    let st = &mm.stitched;
+    let u = |x: &Vec3| Vec3::new(-(x.y - 0.1), x.x, 0.0);
+    let phi: Vec<f64> = (0..st.mesh.n_faces())
+        .map(|f| st.geo.face_areas[f].dot(&u(&st.geo.face_centres[f])))
+        .collect();
+    let div = |mm: &MovingMesh, phi: &[f64]| -> Vec<f64> {
+        let m = &mm.stitched.mesh;
+        let mut d = vec![0.0; m.n_cells];
+        for f in 0..m.n_internal_faces() {
+            d[m.owner[f] as usize] += phi[f];
+            d[m.neighbour[f] as usize] -= phi[f];
+        }
+        for f in m.n_internal_faces()..m.n_faces() {
+            d[m.owner[f] as usize] += phi[f];
+        }
+        d
+    };
+    let d0 = div(&mm, &phi);
+    let mut base = vec![];
+    mm.stitched.flux_to_base(&phi, &mut base);
+    mm.move_to(0.05).unwrap();
+    let mut plain = vec![];
+    mm.stitched.flux_from_base(&base, &mut plain);
+    let mut cons = vec![];
+    mm.stitched.flux_from_base_conservative(&base, &mut cons);
+    let (d1, d2) = (div(&mm, &plain), div(&mm, &cons));
+    let worst = |d: &[f64]| {
+        d.iter()
+            .zip(&d0)
+            .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()))
+    };
+    let scale = phi.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    println!("net-flux change per cell after re-matching: plain {:.3e}, conservative {:.3e} (of max face flux {scale:.3e})", worst(&d1), worst(&d2));
+    assert!(worst(&d2) < 1e-13 * scale);
+    assert!(worst(&d1) > 1e3 * worst(&d2));
+}

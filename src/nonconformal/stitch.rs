@@ -461,6 +461,106 @@ impl Stitched {
         }
     }
 
+    /// As [`Stitched::flux_from_base`], then corrected so that every interface face keeps
+    /// its flux: Σ_j φ_ij = φ_i on the rotor side and Σ_i φ_ij = −φ_j on the stator side
+    /// (each cell's net flux is what it was before the re-matching). Minimum-norm
+    /// correction φ_ij = g_ij + a_ij (λ_i + μ_j) (a_ij the overlap area fraction), the
+    /// multipliers from the interface graph's (signless) Laplacian by conjugate gradients;
+    /// solvable because the old fluxes balance: Σ_i φ_i = −Σ_j φ_j.
+    pub fn flux_from_base_conservative(&self, phi_base: &[f64], out: &mut Vec<f64>) {
+        self.flux_from_base(phi_base, out);
+        if self.subs.is_empty() {
+            return;
+        }
+        // compact numbering of the interface faces
+        let mut idx = std::collections::HashMap::new();
+        for sf in &self.subs {
+            let n = idx.len();
+            idx.entry(sf.rotor_face).or_insert(n);
+            let n = idx.len();
+            idx.entry(sf.stator_face).or_insert(n);
+        }
+        let n = idx.len();
+        let pairs: Vec<(usize, usize, f64)> = self
+            .subs
+            .iter()
+            .map(|sf| {
+                (
+                    idx[&sf.rotor_face],
+                    idx[&sf.stator_face],
+                    0.5 * (sf.w_rotor + sf.w_stator),
+                )
+            })
+            .collect();
+        let g: Vec<f64> = self
+            .subs
+            .iter()
+            .map(|sf| {
+                let x = out[sf.face as usize];
+                if sf.rotor_owns {
+                    x
+                } else {
+                    -x
+                }
+            })
+            .collect();
+        // residuals of the marginals
+        let mut r = vec![0.0; n];
+        for sf in &self.subs {
+            r[idx[&sf.rotor_face]] = phi_base[sf.rotor_face as usize];
+            r[idx[&sf.stator_face]] = -phi_base[sf.stator_face as usize];
+        }
+        for (k, &(i, j, _)) in pairs.iter().enumerate() {
+            r[i] -= g[k];
+            r[j] -= g[k];
+        }
+        let scale = r.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+        if scale == 0.0 {
+            return;
+        }
+        let apply = |x: &[f64], y: &mut [f64]| {
+            y.iter_mut().for_each(|v| *v = 0.0);
+            for &(i, j, a) in &pairs {
+                let s = a * (x[i] + x[j]);
+                y[i] += s;
+                y[j] += s;
+            }
+        };
+        // CG on the consistent positive semi-definite system
+        let mut x = vec![0.0; n];
+        let mut res = r.clone();
+        let mut p = res.clone();
+        let mut ap = vec![0.0; n];
+        let mut rr: f64 = res.iter().map(|v| v * v).sum();
+        let tol = (1e-28 * rr).max(1e-300);
+        for _ in 0..4 * n + 100 {
+            if rr <= tol {
+                break;
+            }
+            apply(&p, &mut ap);
+            let pap: f64 = p.iter().zip(&ap).map(|(a, b)| a * b).sum();
+            if pap <= 0.0 {
+                break;
+            }
+            let alpha = rr / pap;
+            for k in 0..n {
+                x[k] += alpha * p[k];
+                res[k] -= alpha * ap[k];
+            }
+            let rr_new: f64 = res.iter().map(|v| v * v).sum();
+            let beta = rr_new / rr;
+            rr = rr_new;
+            for k in 0..n {
+                p[k] = res[k] + beta * p[k];
+            }
+        }
+        for (k, sf) in self.subs.iter().enumerate() {
+            let (i, j, a) = pairs[k];
+            let v = g[k] + a * (x[i] + x[j]);
+            out[sf.face as usize] = if sf.rotor_owns { v } else { -v };
+        }
+    }
+
     /// Mesh fluxes of the stitched faces from the base faces' swept-volume fluxes: a
     /// sub-face takes w_r of its rotor face's (the stator side does not move), so each rotor
     /// cell's mesh fluxes still sum to its volume change.

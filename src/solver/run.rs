@@ -221,10 +221,15 @@ fn move_mesh(
         mm.stitched.flux_from_base(b, &mut out);
         out
     };
-    st.phi = from_base(mm, &phi_b);
+    st.phi = {
+        let mut out = vec![];
+        mm.stitched.flux_from_base_conservative(&phi_b, &mut out);
+        out
+    };
     st.phi_old = from_base(mm, &phi_old_b);
     st.phi_old_old = phi_old_old_b.map(|b| from_base(mm, &b));
     st.ddt_defect = Some(from_base(mm, &defect_b));
+
     for r in &mm.stitched.reports {
         log.line(&r.to_string());
     }
