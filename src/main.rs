@@ -94,6 +94,56 @@ enum MeshCmd {
         #[arg(long, default_value = "ascii")]
         format: Format,
     },
+    /// Annulus between two coaxial cylinders about z (Taylor-Couette), split at a joining
+    /// radius into a rotor ring (inside) and a stator ring joined by a cyclicAMI pair.
+    Annulus {
+        /// Inner radius [m].
+        #[arg(long, default_value_t = 0.5)]
+        r_inner: f64,
+        /// Joining radius [m].
+        #[arg(long, default_value_t = 0.75)]
+        r_join: f64,
+        /// Outer radius [m].
+        #[arg(long, default_value_t = 1.0)]
+        r_outer: f64,
+        /// Tangential cells of the rotor and of the stator ring.
+        #[arg(long, default_value = "160,97")]
+        tangential: String,
+        /// Radial cells of the rotor and of the stator ring.
+        #[arg(long, default_value = "10,10")]
+        radial: String,
+        /// Length along z [m].
+        #[arg(long, default_value_t = 0.05)]
+        length: f64,
+        /// One conformal mesh (no interface; sliding-wall and MRF variants).
+        #[arg(long)]
+        conformal: bool,
+        /// Output format.
+        #[arg(long, default_value = "ascii")]
+        format: Format,
+    },
+    /// Merge a rotor mesh and a stator mesh (case or polyMesh directories) into one mesh
+    /// with cellZones rotor/stator and a cyclicAMI pair (rotating-mesh cases).
+    Merge {
+        /// The rotor's case (or polyMesh) directory.
+        #[arg(long)]
+        rotor: PathBuf,
+        /// The stator's case (or polyMesh) directory.
+        #[arg(long)]
+        stator: PathBuf,
+        /// The rotor's interface patch.
+        #[arg(long)]
+        rotor_patch: String,
+        /// The stator's interface patch.
+        #[arg(long)]
+        stator_patch: String,
+        /// Names of the interface pair in the merged mesh.
+        #[arg(long, default_value = "AMI1,AMI2")]
+        names: String,
+        /// Output format.
+        #[arg(long, default_value = "ascii")]
+        format: Format,
+    },
     /// Build a polyMesh from a cell interchange JSON file (converters/granfoam_convert.py).
     Import {
         /// The JSON file.
@@ -173,6 +223,56 @@ fn run(cli: Cli) -> Result<i32, AppError> {
                 app::mesh_cmds::mesh_drum(&case, &p, format)
             }
             MeshCmd::Import { file, format } => app::mesh_cmds::mesh_import(&case, &file, format),
+            MeshCmd::Annulus {
+                r_inner,
+                r_join,
+                r_outer,
+                tangential,
+                radial,
+                length,
+                conformal,
+                format,
+            } => {
+                let pair = |s: &str, what: &str| -> Result<(usize, usize), AppError> {
+                    let v: Vec<usize> =
+                        s.split(',').filter_map(|x| x.trim().parse().ok()).collect();
+                    match v[..] {
+                        [a, b] => Ok((a, b)),
+                        _ => Err(AppError::Other(format!(
+                            "--{what}: expected two counts 'ROTOR,STATOR' (got '{s}')"
+                        ))),
+                    }
+                };
+                let (nt_r, nt_s) = pair(&tangential, "tangential")?;
+                let (nr_r, nr_s) = pair(&radial, "radial")?;
+                let p = granfoam::meshgen::annulus::AnnulusParams {
+                    r_inner,
+                    r_join,
+                    r_outer,
+                    n_rotor_t: nt_r,
+                    n_stator_t: nt_s,
+                    n_rotor_r: nr_r,
+                    n_stator_r: nr_s,
+                    length,
+                    conformal,
+                    ..Default::default()
+                };
+                app::mesh_cmds::mesh_annulus(&case, &p, format)
+            }
+            MeshCmd::Merge {
+                rotor,
+                stator,
+                rotor_patch,
+                stator_patch,
+                names,
+                format,
+            } => app::mesh_cmds::mesh_merge(
+                &case,
+                (&rotor, &stator),
+                (&rotor_patch, &stator_patch),
+                &names,
+                format,
+            ),
         },
     }
 }

@@ -257,3 +257,118 @@ fn convert_to_binary_and_back() {
     }
     let _ = std::fs::remove_dir_all(&case);
 }
+
+/// `granfoam mesh annulus` (both forms) and `granfoam mesh merge` of two separate rings give
+/// meshes checkMesh accepts, with the cyclicAMI pair reported.
+#[test]
+fn annulus_and_merged_meshes_pass_checkmesh() {
+    let dir = std::env::temp_dir().join(format!("granfoam-merge-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let g = env!("CARGO_BIN_EXE_granfoam");
+    let run = |args: &[&str]| {
+        let o = Command::new(g)
+            .args(args)
+            .current_dir(&dir)
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    };
+    run(&[
+        "mesh",
+        "annulus",
+        "-case",
+        "ami",
+        "--tangential",
+        "40,29",
+        "--radial",
+        "3,3",
+    ]);
+    run(&[
+        "mesh",
+        "annulus",
+        "-case",
+        "rot",
+        "--r-inner",
+        "0.5",
+        "--r-join",
+        "0.6",
+        "--r-outer",
+        "0.75",
+        "--tangential",
+        "40,40",
+        "--radial",
+        "2,2",
+        "--conformal",
+    ]);
+    run(&[
+        "mesh",
+        "annulus",
+        "-case",
+        "sta",
+        "--r-inner",
+        "0.75",
+        "--r-join",
+        "0.9",
+        "--r-outer",
+        "1",
+        "--tangential",
+        "29,29",
+        "--radial",
+        "2,2",
+        "--conformal",
+    ]);
+    run(&[
+        "mesh",
+        "merge",
+        "-case",
+        "merged",
+        "--rotor",
+        "rot",
+        "--stator",
+        "sta",
+        "--rotor-patch",
+        "outer",
+        "--stator-patch",
+        "inner",
+    ]);
+    let m = granfoam::mesh::read_poly_mesh(&dir.join("merged")).unwrap();
+    assert_eq!(m.n_cells, 160 + 116);
+    assert_eq!(m.cell_zone("rotor").unwrap().labels.len(), 160);
+    // a bad patch name is a clear error
+    let o = Command::new(g)
+        .args([
+            "mesh",
+            "merge",
+            "-case",
+            "bad",
+            "--rotor",
+            "rot",
+            "--stator",
+            "sta",
+            "--rotor-patch",
+            "nope",
+            "--stator-patch",
+            "inner",
+        ])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && e.contains("no patch 'nope'"), "{e}");
+    if have_openfoam() {
+        for case in ["ami", "merged"] {
+            let (ok, log) = foam("checkMesh", &dir.join(case), &[]);
+            assert!(ok && log.contains("Mesh OK."), "{case}: {log}");
+            assert!(
+                log.contains("AMI1") && log.contains("AMI2"),
+                "{case}: {log}"
+            );
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -1,3 +1,4 @@
 pub mod annulus;
 pub mod drum;
 pub mod import;
+pub mod merge;
