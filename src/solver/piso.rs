@@ -375,7 +375,6 @@ pub fn step(
                 dt,
                 (c_t, c_t00),
                 corr,
-                final_outer,
                 p_fixed,
                 lap_p,
                 (&p_prev, relax_p),
@@ -394,7 +393,6 @@ fn pressure_corrector(
     dt: f64,
     (c_t, c_t00): (f64, f64),
     corr: usize,
-    final_outer: bool,
     p_fixed: bool,
     lap_p: crate::discretisation::LaplacianScheme,
     (p_prev, relax_p): (&[f64], Option<f64>),
@@ -483,7 +481,9 @@ fn pressure_corrector(
     // constrainPressure: fixedFluxPressure gradients consistent with phiHbyA
     crate::fields::bc::hooks::constrain_pressure(&mut st.p, mesh, geo, &phi_hbya, &st.u, &rau_f);
     for nonorth in 0..=s.n_non_orth {
-        let final_inner = final_outer && corr + 1 == s.n_correctors && nonorth == s.n_non_orth;
+        // OpenFOAM 1912's pisoControl::finalInnerIter: the last corrector of every outer
+        // iteration solves with pFinal (not only the final outer iteration's)
+        let final_inner = corr + 1 == s.n_correctors && nonorth == s.n_non_orth;
         let gp = fvc::grad(mesh, geo, &st.p);
         let mut peqn = fvm::laplacian(&s.addr, mesh, geo, &rau_f, &st.p, lap_p, Some(&gp));
         let div = fvc::div_flux(mesh, geo, &phi_hbya);
