@@ -103,9 +103,10 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
             dt = (f * dt).min(cd.max_delta_t);
         }
         if cd.write_control == WriteControl::AdjustableRunTime {
-            // Time::adjustDeltaT: land on the next write time in whole steps
+            // Time::adjustDeltaT (OpenFOAM 1912): land on the next write time in
+            // max(1, round(n)) whole steps
             let to_write = (next_write - t).max(0.0);
-            let n = (to_write / dt - 1e-9).floor() + 1.0;
+            let n = (to_write / dt).round().max(1.0);
             if n.is_finite() && n >= 1.0 {
                 let nd = to_write / n;
                 dt = if nd >= dt {
