@@ -1,5 +1,6 @@
 //! Solvers, one file per algorithm stage, and the time loop.
 
+pub mod ale;
 pub mod fv_options;
 pub mod laminar;
 pub mod linsolve;

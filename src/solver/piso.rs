@@ -83,6 +83,9 @@ pub struct PisoSetup {
     /// flux relative to the mesh, φ − φ_mesh (ALE); continuity keeps the absolute φ (the
     /// rigid rotation changes no volume).
     pub mesh_phi: Option<Vec<f64>>,
+    /// Face area vectors at the start of the step on a moving mesh (ddtCorr's old level,
+    /// see [`super::ale::old_level_flux`]).
+    pub old_face_areas: Option<Vec<Vec3>>,
 }
 
 fn read_nu(case: &Path) -> Result<f64, FoamError> {
@@ -173,6 +176,7 @@ impl PisoSetup {
             fv_options,
             solvers: Default::default(),
             mesh_phi: None,
+            old_face_areas: None,
         })
     }
 }
@@ -439,7 +443,7 @@ fn pressure_corrector(
     // ddtCorr: c (φ*⁰ − S·U*⁰_f)/Δt with the time scheme's combination of old levels
     // (Euler: φ⁰, U⁰; backward: c₀ φ⁰ − c₀₀ φ⁰⁰, c₀ U⁰ − c₀₀ U⁰⁰), c from φ⁰ − S·U⁰_f
     let u0 = st.u.old_values();
-    let phi_u0 = fvc::flux_of(mesh, geo, u0, &st.u.boundary);
+    let phi_u0 = super::ale::old_level_flux(s, mesh, geo, u0, &st.u.boundary);
     let c_t0 = c_t + c_t00;
     let (phi_comb, phi_u_comb) = match (&st.u.old_old, &st.phi_old_old) {
         (Some(u00), Some(phi00)) if c_t00 != 0.0 => {
@@ -459,7 +463,7 @@ fn pressure_corrector(
                 .zip(phi00)
                 .map(|(a, b)| c_t0 * a - c_t00 * b)
                 .collect();
-            (pc, fvc::flux_of(mesh, geo, &uc, &bc))
+            (pc, super::ale::old_level_flux(s, mesh, geo, &uc, &bc))
         }
         _ => (st.phi_old.clone(), phi_u0.clone()),
     };

@@ -88,7 +88,7 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
     let mut step = 0usize;
     let small = 1e-15;
     if cd.adjust_time_step {
-        let (_, co) = piso::courant(&setup.mesh, &setup.geo, &st.phi, dt);
+        let (_, co) = super::ale::relative_courant(&setup, &st.phi, dt);
         if co > small {
             dt = (cd.max_co * dt / co).min(dt.min(cd.max_delta_t));
         }
@@ -97,7 +97,7 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
     while t < cd.end_time - 1e-9 * dt {
         if cd.adjust_time_step {
             // OpenFOAM's setDeltaT: grow at most 20 % (and by 10 % of the margin) per step
-            let (_, co) = piso::courant(&setup.mesh, &setup.geo, &st.phi, dt);
+            let (_, co) = super::ale::relative_courant(&setup, &st.phi, dt);
             let fact = cd.max_co / (co + small);
             let f = fact.min(1.0 + 0.1 * fact).min(1.2);
             dt = (f * dt).min(cd.max_delta_t);
@@ -189,6 +189,7 @@ fn move_mesh(
     let phi_b = to_base(mm, &st.phi);
     let phi_old_b = to_base(mm, &st.phi_old);
     let phi_old_old_b = st.phi_old_old.as_ref().map(|p| to_base(mm, p));
+    let old_base_areas = mm.geo.face_areas.clone();
     mm.move_to(t)?;
     let from_base = |mm: &MovingMesh, b: &[f64]| {
         let mut out = vec![];
@@ -205,6 +206,11 @@ fn move_mesh(
     setup.geo = std::mem::take(&mut mm.stitched.geo);
     setup.addr = std::sync::Arc::new(crate::matrix::LduAddressing::from_mesh(&setup.mesh));
     setup.mesh_phi = Some(mm.mesh_phi.clone());
+    setup.old_face_areas = Some(super::ale::old_face_areas(
+        &mm.stitched,
+        &old_base_areas,
+        &setup.geo.face_areas,
+    ));
     setup.solvers.clear();
     // movingWallVelocity: the wall moves with the mesh
     for (pi, p) in mm.base.patches.iter().enumerate() {
