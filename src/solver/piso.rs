@@ -36,6 +36,9 @@ pub struct PisoState {
     pub phi_old_old: Option<Vec<f64>>,
     /// Previous time step (backward ddt).
     pub dt_old: Option<f64>,
+    /// The flux as carried over by the mesh motion, before `correctPhi` projected `phi`:
+    /// the next step's old level for ddtCorr (see [`super::ale::correct_phi`]).
+    pub phi_before_correct: Option<Vec<f64>>,
 }
 
 /// The constant inputs.
@@ -230,6 +233,7 @@ impl PisoState {
             cumulative_cont_err: 0.0,
             phi_old_old: None,
             dt_old: None,
+            phi_before_correct: None,
         })
     }
 }
@@ -270,6 +274,9 @@ pub fn step(
     st.phi_old_old = Some(std::mem::replace(&mut st.phi_old, st.phi.clone()));
     if st.u.old_old.is_none() {
         st.phi_old_old = None;
+    }
+    if let Some(p) = st.phi_before_correct.take() {
+        st.phi_old = p;
     }
     crate::fields::bc::hooks::set_time(&mut st.u, t);
     crate::fields::bc::hooks::set_time(&mut st.p, t);

@@ -61,6 +61,7 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
     };
     let mut st = PisoState::read_moving(&case.join(&start.name), &setup, moving.as_ref())?;
     let mut log = RunLog::new(quiet);
+    let correct_phi = moving.is_some() && super::ale::correct_phi_on(&setup)?;
     if let Some(mm) = &moving {
         if let Some(z) = mm.zone() {
             log.line(&format!(
@@ -140,6 +141,9 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
         }
         if let Some(mm) = &mut moving {
             move_mesh(mm, &mut setup, &mut st, t, &mut log)?;
+            if correct_phi {
+                super::ale::correct_phi(&setup, &mut st, &mut log)?;
+            }
         }
         piso::step(&setup, &mut st, t, dt, &mut log)?;
         st.dt_old = Some(dt);
