@@ -40,6 +40,9 @@ pub struct PisoState {
     /// configuration and carried to the new faces (OpenFOAM's ddtCorr with the stored face
     /// velocity Uf); `None` on a static mesh (computed from φ⁰ and U⁰ on the fixed faces).
     pub ddt_defect: Option<Vec<f64>>,
+    /// The flux as carried over by the mesh motion, before `correctPhi` projected `phi`:
+    /// the next step's old level for ddtCorr (see [`super::ale::correct_phi`]).
+    pub phi_before_correct: Option<Vec<f64>>,
 }
 
 /// The constant inputs.
@@ -89,6 +92,9 @@ pub struct PisoSetup {
     pub mesh_phi: Option<Vec<f64>>,
     /// MRF zones (constant/MRFProperties).
     pub mrf: Vec<super::mrf::MrfZone>,
+    /// Face area vectors at the start of the step on a moving mesh (ddtCorr's old level,
+    /// see [`super::ale::old_level_flux`]).
+    pub old_face_areas: Option<Vec<Vec3>>,
 }
 
 fn read_nu(case: &Path) -> Result<f64, FoamError> {
@@ -181,6 +187,7 @@ impl PisoSetup {
             solvers: Default::default(),
             mesh_phi: None,
             mrf,
+            old_face_areas: None,
         })
     }
 }
@@ -239,6 +246,7 @@ impl PisoState {
             phi_old_old: None,
             dt_old: None,
             ddt_defect: None,
+            phi_before_correct: None,
         })
     }
 }
@@ -279,6 +287,9 @@ pub fn step(
     st.phi_old_old = Some(std::mem::replace(&mut st.phi_old, st.phi.clone()));
     if st.u.old_old.is_none() {
         st.phi_old_old = None;
+    }
+    if let Some(p) = st.phi_before_correct.take() {
+        st.phi_old = p;
     }
     crate::fields::bc::hooks::set_time(&mut st.u, t);
     crate::fields::bc::hooks::set_time(&mut st.p, t);
@@ -394,7 +405,6 @@ pub fn step(
                 (t, dt),
                 (c_t, c_t00),
                 corr,
-                final_outer,
                 p_fixed,
                 lap_p,
                 (&p_prev, relax_p),
@@ -413,7 +423,6 @@ fn pressure_corrector(
     (t, dt): (f64, f64),
     (c_t, c_t00): (f64, f64),
     corr: usize,
-    final_outer: bool,
     p_fixed: bool,
     lap_p: crate::discretisation::LaplacianScheme,
     (p_prev, relax_p): (&[f64], Option<f64>),
@@ -460,7 +469,7 @@ fn pressure_corrector(
     // ddtCorr: c (φ*⁰ − S·U*⁰_f)/Δt with the time scheme's combination of old levels
     // (Euler: φ⁰, U⁰; backward: c₀ φ⁰ − c₀₀ φ⁰⁰, c₀ U⁰ − c₀₀ U⁰⁰), c from φ⁰ − S·U⁰_f
     let u0 = st.u.old_values();
-    let phi_u0 = fvc::flux_of(mesh, geo, u0, &st.u.boundary);
+    let phi_u0 = super::ale::old_level_flux(s, mesh, geo, u0, &st.u.boundary);
     let c_t0 = c_t + c_t00;
     let (phi_comb, phi_u_comb) = match (&st.u.old_old, &st.phi_old_old) {
         _ if st.ddt_defect.is_some() => (
@@ -484,7 +493,7 @@ fn pressure_corrector(
                 .zip(phi00)
                 .map(|(a, b)| c_t0 * a - c_t00 * b)
                 .collect();
-            (pc, fvc::flux_of(mesh, geo, &uc, &bc))
+            (pc, super::ale::old_level_flux(s, mesh, geo, &uc, &bc))
         }
         _ => (st.phi_old.clone(), phi_u0.clone()),
     };
@@ -515,7 +524,9 @@ fn pressure_corrector(
     // constrainPressure: fixedFluxPressure gradients consistent with phiHbyA
     crate::fields::bc::hooks::constrain_pressure(&mut st.p, mesh, geo, &phi_hbya, &st.u, &rau_f);
     for nonorth in 0..=s.n_non_orth {
-        let final_inner = final_outer && corr + 1 == s.n_correctors && nonorth == s.n_non_orth;
+        // OpenFOAM 1912's pisoControl::finalInnerIter: the last corrector of every outer
+        // iteration solves with pFinal (not only the final outer iteration's)
+        let final_inner = corr + 1 == s.n_correctors && nonorth == s.n_non_orth;
         let gp = fvc::grad(mesh, geo, &st.p);
         let mut peqn = fvm::laplacian(&s.addr, mesh, geo, &rau_f, &st.p, lap_p, Some(&gp));
         let div = fvc::div_flux(mesh, geo, &phi_hbya);

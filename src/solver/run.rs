@@ -67,6 +67,7 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
     }
     let mut st = PisoState::read_moving(&case.join(&start.name), &setup, moving.as_ref())?;
     let mut log = RunLog::new(quiet);
+    let correct_phi = moving.is_some() && super::ale::correct_phi_on(&setup)?;
     if let Some(mm) = &moving {
         if let Some(z) = mm.zone() {
             log.line(&format!(
@@ -102,7 +103,7 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
     let mut step = 0usize;
     let small = 1e-15;
     if cd.adjust_time_step {
-        let (_, co) = piso::courant(&setup.mesh, &setup.geo, &st.phi, dt);
+        let (_, co) = super::ale::relative_courant(&setup, &st.phi, dt);
         if co > small {
             dt = (cd.max_co * dt / co).min(dt.min(cd.max_delta_t));
         }
@@ -111,15 +112,16 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
     while t < cd.end_time - 1e-9 * dt {
         if cd.adjust_time_step {
             // OpenFOAM's setDeltaT: grow at most 20 % (and by 10 % of the margin) per step
-            let (_, co) = piso::courant(&setup.mesh, &setup.geo, &st.phi, dt);
+            let (_, co) = super::ale::relative_courant(&setup, &st.phi, dt);
             let fact = cd.max_co / (co + small);
             let f = fact.min(1.0 + 0.1 * fact).min(1.2);
             dt = (f * dt).min(cd.max_delta_t);
         }
         if cd.write_control == WriteControl::AdjustableRunTime {
-            // Time::adjustDeltaT: land on the next write time in whole steps
+            // Time::adjustDeltaT (OpenFOAM 1912): land on the next write time in
+            // max(1, round(n)) whole steps
             let to_write = (next_write - t).max(0.0);
-            let n = (to_write / dt - 1e-9).floor() + 1.0;
+            let n = (to_write / dt).round().max(1.0);
             if n.is_finite() && n >= 1.0 {
                 let nd = to_write / n;
                 dt = if nd >= dt {
@@ -153,6 +155,9 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
         }
         if let Some(mm) = &mut moving {
             move_mesh(mm, &mut setup, &mut st, t, &mut log)?;
+            if correct_phi {
+                super::ale::correct_phi(&setup, &mut st, &mut log)?;
+            }
         }
         piso::step(&setup, &mut st, t, dt, &mut log)?;
         st.dt_old = Some(dt);
@@ -215,6 +220,7 @@ fn move_mesh(
     mm.stitched.mesh = std::mem::take(&mut setup.mesh);
     let phi_old_b = to_base(mm, &st.phi_old);
     let phi_old_old_b = st.phi_old_old.as_ref().map(|p| to_base(mm, p));
+    let old_base_areas = mm.geo.face_areas.clone();
     mm.move_to(t)?;
     let from_base = |mm: &MovingMesh, b: &[f64]| {
         let mut out = vec![];
@@ -237,6 +243,11 @@ fn move_mesh(
     setup.geo = std::mem::take(&mut mm.stitched.geo);
     setup.addr = std::sync::Arc::new(crate::matrix::LduAddressing::from_mesh(&setup.mesh));
     setup.mesh_phi = Some(mm.mesh_phi.clone());
+    setup.old_face_areas = Some(super::ale::old_face_areas(
+        &mm.stitched,
+        &old_base_areas,
+        &setup.geo.face_areas,
+    ));
     setup.solvers.clear();
     // movingWallVelocity: the wall moves with the mesh
     for (pi, p) in mm.base.patches.iter().enumerate() {
