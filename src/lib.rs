@@ -18,6 +18,8 @@ pub mod matrix;
 pub mod mesh;
 /// Mesh generators (drum) and importers.
 pub mod meshgen;
+/// Closures of the two-fluid granular model (issue 5).
+pub mod models;
 pub mod motion;
 pub mod nonconformal;
 pub mod solver;
