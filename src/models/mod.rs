@@ -3,8 +3,10 @@
 //! (work in progress: the module table comes with the last model families).
 
 pub mod coeffs;
+pub mod conductivity;
 pub mod granular_pressure;
 pub mod radial;
+pub mod viscosity;
 
 #[cfg(test)]
 pub(crate) mod test_util {
