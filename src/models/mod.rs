@@ -4,6 +4,7 @@
 
 pub mod coeffs;
 pub mod conductivity;
+pub mod frictional_stress;
 pub mod granular_pressure;
 pub mod radial;
 pub mod viscosity;
