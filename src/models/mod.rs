@@ -6,8 +6,12 @@ pub mod coeffs;
 pub mod conductivity;
 pub mod frictional_stress;
 pub mod granular_pressure;
+pub mod granular_temperature;
+pub mod kinetic_theory;
 pub mod radial;
 pub mod viscosity;
+
+pub use kinetic_theory::KineticTheory;
 
 #[cfg(test)]
 pub(crate) mod test_util {

@@ -1,0 +1,385 @@
+//! `kineticTheoryCoeffs` (constant/turbulenceProperties.particles, `RASModel kineticTheory`):
+//! the coefficients and the five closure selections of OpenFOAM's kineticTheoryModel, with the
+//! combinations the solver needs (total particle pressure and its α-derivative `pPrime`,
+//! viscosities with OpenFOAM's `maxNut` limit, conductivity, dissipation, equilibrium Θ).
+//!
+//! Keywords (all required as in OpenFOAM unless a default is given):
+//!
+//! | keyword | meaning | check |
+//! |---|---|---|
+//! | `equilibrium` | switch: algebraic Θ instead of the transport equation | switch |
+//! | `e` | coefficient of restitution | \[0, 1\] |
+//! | `alphaMax` | packing limit | (0, 1); default 0.64 with `SrivastavaSundaresan` |
+//! | `alphaMinFriction` | onset of friction | [0, alphaMax); default 0.5 with `SrivastavaSundaresan` |
+//! | `residualAlpha` | floor of α in the Θ-equation terms | >= 0 |
+//! | `maxNut` | limit of the total kinematic viscosity \[m²/s\] | > 0, default 1000 |
+//! | `viscosityModel`, `conductivityModel`, `granularPressureModel`, `radialModel`, `frictionalStressModel` | model names | listed on error |
+//!
+//! `maxNut`'s default 1000 is that of ESI OpenFOAM's kineticTheoryModel (older OpenFOAM-dev
+//! used a fixed 100); not checked against the 1912 sources themselves.
+
+use super::coeffs;
+use super::conductivity::{self, ConductivityModel};
+use super::frictional_stress::{self, FrictionalStressModel};
+use super::granular_pressure::{self, GranularPressureModel};
+use super::granular_temperature as gt;
+use super::radial::{self, RadialModel};
+use super::viscosity::{self, ViscosityModel};
+use crate::io::foam::{Dict, FoamError};
+
+/// Default `maxNut` \[m²/s\].
+pub const DEFAULT_MAX_NUT: f64 = 1000.0;
+
+/// The kinetic theory of granular flow with its selected closures.
+#[derive(Debug)]
+pub struct KineticTheory {
+    /// `equilibrium`: algebraic Θ.
+    pub equilibrium: bool,
+    /// `e`.
+    pub e: f64,
+    /// `alphaMax`.
+    pub alpha_max: f64,
+    /// `alphaMinFriction`.
+    pub alpha_min_friction: f64,
+    /// `residualAlpha`.
+    pub residual_alpha: f64,
+    /// `maxNut` \[m²/s\].
+    pub max_nut: f64,
+    /// `viscosityModel`.
+    pub viscosity: Box<dyn ViscosityModel>,
+    /// `conductivityModel`.
+    pub conductivity: Box<dyn ConductivityModel>,
+    /// `radialModel`.
+    pub radial: Box<dyn RadialModel>,
+    /// `granularPressureModel`.
+    pub granular_pressure: Box<dyn GranularPressureModel>,
+    /// `frictionalStressModel`.
+    pub frictional_stress: Box<dyn FrictionalStressModel>,
+}
+
+impl KineticTheory {
+    /// From `kineticTheoryCoeffs`.
+    pub fn from_dict(d: &Dict) -> Result<Self, FoamError> {
+        let equilibrium = match d.opt_switch("equilibrium")? {
+            Some(b) => b,
+            None => {
+                return Err(FoamError::content(
+                    d.location("equilibrium"),
+                    "missing keyword 'equilibrium' (a switch expected)",
+                ))
+            }
+        };
+        let e = coeffs::restitution(d)?;
+        // the Table 1 defaults apply only to the seed's model
+        let ss = d.word("frictionalStressModel").as_deref() == Some("SrivastavaSundaresan");
+        let alpha_max = if ss {
+            coeffs::opt(d, "alphaMax", 0.64, coeffs::fraction, "in (0, 1)")?
+        } else {
+            coeffs::req(d, "alphaMax", coeffs::fraction, "in (0, 1)")?
+        };
+        let alpha_min_friction = if ss {
+            coeffs::opt(d, "alphaMinFriction", 0.5, coeffs::non_negative, ">= 0")?
+        } else {
+            coeffs::req(d, "alphaMinFriction", coeffs::non_negative, ">= 0")?
+        };
+        coeffs::check_friction_range(d, alpha_min_friction, alpha_max)?;
+        let residual_alpha = coeffs::req(d, "residualAlpha", coeffs::non_negative, ">= 0")?;
+        let max_nut = coeffs::opt(
+            d,
+            "maxNut",
+            DEFAULT_MAX_NUT,
+            coeffs::positive,
+            "positive (m2/s)",
+        )?;
+        Ok(KineticTheory {
+            equilibrium,
+            e,
+            alpha_max,
+            alpha_min_friction,
+            residual_alpha,
+            max_nut,
+            viscosity: viscosity::select(d)?,
+            conductivity: conductivity::select(d)?,
+            radial: radial::select(d, alpha_min_friction, alpha_max)?,
+            granular_pressure: granular_pressure::select(d)?,
+            frictional_stress: frictional_stress::select(d, alpha_min_friction, alpha_max)?,
+        })
+    }
+
+    /// g0(α).
+    pub fn g0(&self, alpha: f64) -> f64 {
+        self.radial.g0(alpha.max(0.0))
+    }
+
+    /// Kinetic–collisional pressure p_s \[Pa\].
+    pub fn kinetic_pressure(&self, alpha: f64, theta: f64, rho: f64) -> f64 {
+        let a = alpha.max(0.0);
+        self.granular_pressure
+            .pressure(a, theta, self.radial.g0(a), rho, self.e)
+    }
+
+    /// Total particle pressure p_s + p_f \[Pa\].
+    pub fn pressure(&self, alpha: f64, theta: f64, rho: f64) -> f64 {
+        self.kinetic_pressure(alpha, theta, rho) + self.frictional_stress.pressure(alpha)
+    }
+
+    /// ∂(p_s + p_f)/∂α at fixed Θ \[Pa\]: OpenFOAM's `pPrime` (Θ C'(α) + dp_f/dα), with
+    /// granfoam's exact derivatives (see [`crate::models::radial`] and
+    /// [`crate::models::frictional_stress`]).
+    pub fn p_prime(&self, alpha: f64, theta: f64, rho: f64) -> f64 {
+        let a = alpha.max(0.0);
+        let (g0, g0p) = (self.radial.g0(a), self.radial.g0_prime(a));
+        self.granular_pressure
+            .pressure_prime(a, theta, g0, g0p, rho, self.e)
+            + self.frictional_stress.pressure_prime(alpha)
+    }
+
+    /// Kinetic–collisional shear viscosity μ_s \[Pa s\] (before the `maxNut` limit).
+    pub fn mu_kinetic(&self, alpha: f64, theta: f64, rho: f64, d: f64) -> f64 {
+        let a = alpha.max(0.0);
+        self.viscosity
+            .mu(a, theta, self.radial.g0(a), rho, d, self.e)
+    }
+
+    /// Frictional viscosity μ_f \[Pa s\] (before the `maxNut` limit); `dd` = D_dev:D_dev.
+    pub fn mu_frictional(&self, alpha: f64, theta: f64, dd: f64, d: f64) -> f64 {
+        let pf = self.frictional_stress.pressure(alpha);
+        self.frictional_stress.mu(alpha, pf, dd, theta, d)
+    }
+
+    /// OpenFOAM's limit of the viscosities: ν_kin ≤ maxNut, then ν_fric ≤ maxNut − ν_kin
+    /// (ν = μ/ρ); returns the limited (μ_kin, μ_fric), whose sum is the shear viscosity.
+    pub fn limit_viscosity(&self, mu_kin: f64, mu_fric: f64, rho: f64) -> (f64, f64) {
+        let cap = self.max_nut * rho;
+        let k = mu_kin.min(cap);
+        (k, mu_fric.min(cap - k))
+    }
+
+    /// Total shear viscosity μ_s + μ_f \[Pa s\], limited as OpenFOAM does.
+    pub fn mu(&self, alpha: f64, theta: f64, dd: f64, rho: f64, d: f64) -> f64 {
+        let (k, f) = self.limit_viscosity(
+            self.mu_kinetic(alpha, theta, rho, d),
+            self.mu_frictional(alpha, theta, dd, d),
+            rho,
+        );
+        k + f
+    }
+
+    /// Bulk viscosity λ \[Pa s\].
+    pub fn lambda(&self, alpha: f64, theta: f64, rho: f64, d: f64) -> f64 {
+        let a = alpha.max(0.0);
+        gt::bulk_viscosity(a, theta, self.radial.g0(a), rho, d, self.e)
+    }
+
+    /// Conductivity κ \[kg/(m s)\].
+    pub fn kappa(&self, alpha: f64, theta: f64, rho: f64, d: f64) -> f64 {
+        let a = alpha.max(0.0);
+        self.conductivity
+            .kappa(a, theta, self.radial.g0(a), rho, d, self.e)
+    }
+
+    /// Collisional dissipation γ \[W/m³\].
+    pub fn gamma(&self, alpha: f64, theta: f64, rho: f64, d: f64) -> f64 {
+        let a = alpha.max(0.0);
+        gt::dissipation(a, theta, self.radial.g0(a), rho, d, self.e)
+    }
+
+    /// Equilibrium Θ (`equilibrium on`), clipped to \[0, THETA_MAX\] as OpenFOAM does;
+    /// `tr_d` = ∇·U_s, `tr_d2` = D:D.
+    pub fn equilibrium_theta(&self, alpha: f64, rho: f64, d: f64, tr_d: f64, tr_d2: f64) -> f64 {
+        let a = alpha.max(0.0);
+        gt::equilibrium_theta(
+            a,
+            self.radial.g0(a),
+            rho,
+            d,
+            self.e,
+            tr_d,
+            tr_d2,
+            self.residual_alpha,
+        )
+        .clamp(0.0, gt::THETA_MAX)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::models::test_util::{assert_close, dict, fd_check};
+
+    /// OpenFOAM 1912's RAS/fluidisedBed kineticTheoryCoeffs, verbatim values.
+    const TUTORIAL: &str = "
+        equilibrium             off;
+        e                       0.8;
+        alphaMax                0.62;
+        alphaMinFriction        0.5;
+        residualAlpha           1e-4;
+        viscosityModel          Gidaspow;
+        conductivityModel       Gidaspow;
+        granularPressureModel   Lun;
+        frictionalStressModel   JohnsonJackson;
+        radialModel             SinclairJackson;
+        JohnsonJacksonCoeffs
+        {
+            Fr                      0.05;
+            eta                     2;
+            p                       5;
+            phi                     28.5;
+            alphaDeltaMin           0.05;
+        }
+    ";
+
+    #[test]
+    fn reads_the_openfoam_tutorial() {
+        let k = KineticTheory::from_dict(&dict(TUTORIAL)).unwrap();
+        assert!(!k.equilibrium);
+        assert_eq!((k.e, k.alpha_max, k.alpha_min_friction), (0.8, 0.62, 0.5));
+        assert_eq!((k.residual_alpha, k.max_nut), (1e-4, 1000.0));
+        assert_eq!(k.viscosity.name(), "Gidaspow");
+        assert_eq!(k.conductivity.name(), "Gidaspow");
+        assert_eq!(k.granular_pressure.name(), "Lun");
+        assert_eq!(k.frictional_stress.name(), "JohnsonJackson");
+        assert_eq!(k.radial.name(), "SinclairJackson");
+        // pPrime is the derivative of the total pressure, across the friction onset too
+        for a in [0.05, 0.3, 0.49, 0.53, 0.6, 0.61] {
+            fd_check(
+                |x| k.pressure(x, 0.01, 2500.0),
+                k.p_prime(a, 0.01, 2500.0),
+                a,
+                1e-6,
+            );
+        }
+        assert!(k.pressure(0.62, 0.01, 2500.0).is_finite());
+        assert!(k.p_prime(0.0, 0.01, 2500.0).is_finite());
+    }
+
+    #[test]
+    fn viscosity_limit_as_openfoam() {
+        let k = KineticTheory::from_dict(&dict(TUTORIAL)).unwrap();
+        // nu_kin <= maxNut, then nu_fric <= maxNut - nu_kin (rho 2.0: cap 2000 Pa s)
+        assert_eq!(k.limit_viscosity(1.0, 5.0, 2.0), (1.0, 5.0));
+        assert_eq!(k.limit_viscosity(1500.0, 1e9, 2.0), (1500.0, 500.0));
+        assert_eq!(k.limit_viscosity(1e9, 1e9, 2.0), (2000.0, 0.0));
+        // JohnsonJackson mu_f = 0.5 pf sin(phi) added to Gidaspow's
+        let a = 0.56;
+        let mu = k.mu(a, 0.01, 1.0, 2500.0, 3e-4);
+        let expect = k.mu_kinetic(a, 0.01, 2500.0, 3e-4) + 55.22670836338097;
+        assert_close(mu, expect, 1e-12);
+    }
+
+    #[test]
+    fn seed_defaults_with_srivastava_sundaresan() {
+        let k = KineticTheory::from_dict(&dict(
+            "equilibrium on; e 0.9; residualAlpha 1e-4; viscosityModel Syamlal; \
+             conductivityModel Syamlal; granularPressureModel Lun; radialModel CarnahanStarling; \
+             frictionalStressModel SrivastavaSundaresan;",
+        ))
+        .unwrap();
+        assert_eq!((k.alpha_max, k.alpha_min_friction), (0.64, 0.5));
+        assert_close(k.frictional_stress.pressure(0.55), 21.16885976053793, 1e-13);
+        // equilibrium Theta: the free function, clipped
+        let t = k.equilibrium_theta(0.3, 2500.0, 3e-3, 0.15, 0.44375);
+        assert!(t > 0.0 && t <= gt::THETA_MAX);
+        assert_eq!(
+            k.equilibrium_theta(0.3, 2500.0, 3e-3, 0.0, 1e12),
+            gt::THETA_MAX
+        );
+    }
+
+    fn err(text: &str) -> String {
+        KineticTheory::from_dict(&dict(text))
+            .unwrap_err()
+            .to_string()
+    }
+
+    #[test]
+    fn bad_dictionaries_name_the_keyword() {
+        let bad = |from: &str, to: &str| TUTORIAL.replace(from, to);
+        let e = err(&bad(
+            "viscosityModel          Gidaspow",
+            "viscosityModel Gidaspoww",
+        ));
+        assert!(
+            e.contains("unknown viscosityModel 'Gidaspoww' (valid: Gidaspow, Syamlal, HrenyaSinclair, none)"),
+            "{e}"
+        );
+        let e = err(&bad(
+            "radialModel             SinclairJackson",
+            "radialModel Foo",
+        ));
+        assert!(
+            e.contains(
+                "unknown radialModel 'Foo' (valid: SinclairJackson, CarnahanStarling, LunSavage)"
+            ),
+            "{e}"
+        );
+        let e = err(&bad(
+            "frictionalStressModel   JohnsonJackson",
+            "frictionalStressModel X",
+        ));
+        assert!(
+            e.contains(
+                "valid: JohnsonJackson, JohnsonJacksonSchaeffer, Schaeffer, SrivastavaSundaresan"
+            ),
+            "{e}"
+        );
+        let e = err(&bad(
+            "granularPressureModel   Lun",
+            "granularPressureModel X",
+        ));
+        assert!(e.contains("valid: Lun, SyamlalRogersOBrien"), "{e}");
+        let e = err(&bad(
+            "conductivityModel       Gidaspow",
+            "conductivityModel X",
+        ));
+        assert!(
+            e.contains("valid: Gidaspow, Syamlal, HrenyaSinclair"),
+            "{e}"
+        );
+        // restitution > 1
+        let e = err(&bad("e                       0.8", "e 1.2"));
+        assert!(e.contains("'e' must be in [0, 1]"), "{e}");
+        // alphaMax <= alphaMinFriction
+        let e = err(&bad("alphaMinFriction        0.5", "alphaMinFriction 0.62"));
+        assert!(
+            e.contains("'alphaMinFriction' (0.62) must be below 'alphaMax' (0.62)"),
+            "{e}"
+        );
+        let e = err(&bad("alphaMax                0.62", "alphaMax 1.5"));
+        assert!(e.contains("'alphaMax' must be in (0, 1)"), "{e}");
+        // missing keywords
+        let e = err(&bad("residualAlpha           1e-4;", ""));
+        assert!(e.contains("missing keyword 'residualAlpha'"), "{e}");
+        let e = err(&bad("equilibrium             off;", ""));
+        assert!(e.contains("missing keyword 'equilibrium'"), "{e}");
+        let e = err(&bad("radialModel             SinclairJackson;", ""));
+        assert!(e.contains("missing keyword 'radialModel'"), "{e}");
+        // a missing coefficient of the frictional model
+        let e = err(&bad("alphaDeltaMin           0.05;", ""));
+        assert!(e.contains("missing keyword 'alphaDeltaMin'"), "{e}");
+        let e = err(&bad("Fr                      0.05;", "Fr -1;"));
+        assert!(e.contains("'Fr' must be >= 0"), "{e}");
+        let e = err(&bad(
+            "viscosityModel          Gidaspow",
+            "viscosityModel HrenyaSinclair",
+        ));
+        assert!(e.contains("missing keyword 'L'"), "{e}");
+        let e = err(&bad("equilibrium             off", "equilibrium maybe"));
+        assert!(e.contains("'equilibrium' must be a switch"), "{e}");
+    }
+
+    #[test]
+    fn errors_carry_file_and_line() {
+        let f = crate::io::foam::parse_str(
+            &TUTORIAL.replace("e                       0.8", "e 1.2"),
+            "constant/turbulenceProperties.particles",
+        )
+        .unwrap();
+        let e = KineticTheory::from_dict(&f.dict).unwrap_err().to_string();
+        // line 1 is the rest of the opening line of TUTORIAL
+        assert!(
+            e.starts_with("constant/turbulenceProperties.particles:3:"),
+            "{e}"
+        );
+    }
+}
