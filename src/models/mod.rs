@@ -4,6 +4,7 @@
 
 pub mod coeffs;
 pub mod conductivity;
+pub mod drag;
 pub mod frictional_stress;
 pub mod granular_pressure;
 pub mod granular_temperature;
@@ -11,6 +12,7 @@ pub mod kinetic_theory;
 pub mod radial;
 pub mod viscosity;
 
+pub use drag::Drag;
 pub use kinetic_theory::KineticTheory;
 
 #[cfg(test)]
