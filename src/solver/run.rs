@@ -248,7 +248,7 @@ fn move_mesh(
         &old_base_areas,
         &setup.geo.face_areas,
     ));
-    setup.solvers.clear();
+    // the solvers see the new pattern (GAMG keeps its cell agglomeration)
     // movingWallVelocity: the wall moves with the mesh
     for (pi, p) in mm.base.patches.iter().enumerate() {
         if st.u.bcs[pi].type_name() == "movingWallVelocity" {

@@ -326,6 +326,23 @@ fn combine(a: &AggLevel, b: &AggLevel) -> AggLevel {
     )
 }
 
+/// The same cell agglomeration on a new finest face addressing (same cells): the coarse
+/// faces of every level are rebuilt from the kept fine→coarse cell maps. Used when a
+/// non-conformal interface is re-matched: its sub-faces change every step, the cells do not,
+/// and re-pairing the cells each step would cost more than the solve gains.
+pub(crate) fn reface(agg: &Agglomeration, lower: &[u32], upper: &[u32]) -> Agglomeration {
+    let mut levels = Vec::with_capacity(agg.levels.len());
+    let mut cur_lower: Cow<[u32]> = lower.into();
+    let mut cur_upper: Cow<[u32]> = upper.into();
+    for l in &agg.levels {
+        let step = coarse_level(&cur_lower, &cur_upper, l.restrict.clone(), l.n_coarse);
+        cur_lower = step.lower.clone().into();
+        cur_upper = step.upper.clone().into();
+        levels.push(step);
+    }
+    Agglomeration { levels }
+}
+
 /// Build the hierarchy from the finest addressing and face weights.
 pub(crate) fn agglomerate(
     n: usize,

@@ -197,20 +197,28 @@ impl Gamg {
         }
     }
 
-    fn build_hierarchy(&mut self, m: &LduMatrix) {
+    fn build_hierarchy(&mut self, m: &LduMatrix, keep_cells: bool) {
         let nf = m.addr.n_faces();
-        let weights: Vec<f64> = match (&self.params.face_weights, self.params.agglomerator) {
-            (Some(w), Agglomerator::FaceAreaPair) if w.len() == nf => w.to_vec(),
-            _ => m.upper.iter().map(|v| v.abs()).collect(),
+        let agg = match &self.agg {
+            Some(a) if keep_cells && a.levels.first().is_some_and(|l| l.n_fine == m.n()) => {
+                super::agglomeration::reface(a, &m.addr.lower, &m.addr.upper)
+            }
+            _ => {
+                let weights: Vec<f64> = match (&self.params.face_weights, self.params.agglomerator)
+                {
+                    (Some(w), Agglomerator::FaceAreaPair) if w.len() == nf => w.to_vec(),
+                    _ => m.upper.iter().map(|v| v.abs()).collect(),
+                };
+                agglomerate(
+                    m.n(),
+                    &m.addr.lower,
+                    &m.addr.upper,
+                    &weights,
+                    self.params.n_cells_in_coarsest_level,
+                    self.params.merge_levels,
+                )
+            }
         };
-        let agg = agglomerate(
-            m.n(),
-            &m.addr.lower,
-            &m.addr.upper,
-            &weights,
-            self.params.n_cells_in_coarsest_level,
-            self.params.merge_levels,
-        );
         self.levels = agg
             .levels
             .iter()
@@ -519,8 +527,11 @@ impl LinearSolver for Gamg {
         assert_eq!(x.len(), m.n(), "GAMG: x has the wrong length");
         assert_eq!(b.len(), m.n(), "GAMG: b has the wrong length");
         let new_pattern = self.loaded.load(m, &mut self.parts);
-        if new_pattern || self.agg.is_none() || !self.params.cache_agglomeration {
-            self.build_hierarchy(m);
+        if self.agg.is_none() || !self.params.cache_agglomeration {
+            self.build_hierarchy(m, false);
+        } else if new_pattern {
+            // same cells, new faces (a re-matched interface): keep the cell agglomeration
+            self.build_hierarchy(m, true);
         }
         self.coarse_matrices(m);
         let a = self.loaded.csr.as_ref().unwrap();
