@@ -8,3 +8,4 @@ pub mod log;
 pub mod mrf;
 pub mod piso;
 pub mod run;
+pub mod two_phase;

@@ -1,0 +1,402 @@
+//! [`TwoPhaseSetup::read`] on OpenFOAM 1912's twoPhaseEulerFoam tutorials (skipped when the
+//! examples package is not installed) and on copies of them with one entry broken.
+
+use super::setup::R_UNIVERSAL;
+use super::*;
+use crate::models::test_util::assert_close;
+use crate::models::ParticleStress;
+use crate::motion::MotionSpec;
+use std::path::{Path, PathBuf};
+
+const TUTORIALS: &str = "/usr/share/doc/openfoam-examples/examples/multiphase/twoPhaseEulerFoam";
+
+fn tutorial(rel: &str) -> Option<PathBuf> {
+    let p = Path::new(TUTORIALS).join(rel);
+    if p.join("constant/phaseProperties").exists() {
+        Some(p)
+    } else {
+        eprintln!("skipped: {} not installed", p.display());
+        None
+    }
+}
+
+fn copy_dir(src: &Path, dst: &Path) {
+    std::fs::create_dir_all(dst).unwrap();
+    for e in std::fs::read_dir(src).unwrap() {
+        let e = e.unwrap();
+        let to = dst.join(e.file_name());
+        if e.file_type().unwrap().is_dir() {
+            copy_dir(&e.path(), &to);
+        } else {
+            std::fs::copy(e.path(), &to).unwrap();
+        }
+    }
+}
+
+/// A copy of a tutorial in a temporary directory, removed on drop.
+struct TempCase(PathBuf);
+
+impl TempCase {
+    fn new(rel: &str, tag: &str) -> Option<Self> {
+        let src = tutorial(rel)?;
+        let dir = std::env::temp_dir().join(format!("granfoam-tpe-{tag}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        copy_dir(&src, &dir);
+        Some(TempCase(dir))
+    }
+
+    /// Replace the first `from` of `file` by `to`; returns the 1-based line where `from`
+    /// started.
+    fn edit(&self, file: &str, from: &str, to: &str) -> usize {
+        let p = self.0.join(file);
+        let text = std::fs::read_to_string(&p).unwrap();
+        let at = text
+            .find(from)
+            .unwrap_or_else(|| panic!("{file}: no {from:?}"));
+        let line = text[..at].matches('\n').count() + 1;
+        std::fs::write(&p, text.replacen(from, to, 1)).unwrap();
+        line
+    }
+
+    /// The 1-based line of the first `needle` of `file` after the first `after`.
+    fn line_of(&self, file: &str, after: &str, needle: &str) -> usize {
+        let text = std::fs::read_to_string(self.0.join(file)).unwrap();
+        let a = text.find(after).unwrap();
+        let at = a + text[a..].find(needle).unwrap();
+        text[..at].matches('\n').count() + 1
+    }
+
+    fn err(&self) -> String {
+        match TwoPhaseSetup::read(&self.0) {
+            Ok(_) => panic!("{}: read without error", self.0.display()),
+            Err(e) => e.to_string(),
+        }
+    }
+}
+
+impl Drop for TempCase {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+#[track_caller]
+fn has(e: &str, parts: &[&str]) {
+    for p in parts {
+        assert!(e.contains(p), "{p:?} not in: {e}");
+    }
+}
+
+// -----------------------------------------------------------------------------------------
+// the fluidisedBed tutorials read fully
+
+#[test]
+fn reads_the_ras_fluidised_bed() {
+    let Some(case) = tutorial("RAS/fluidisedBed") else {
+        return;
+    };
+    let s = TwoPhaseSetup::read(&case).unwrap();
+    assert_eq!(s.phases[0].name, "particles");
+    assert_eq!(s.phases[1].name, "air");
+    assert_eq!(s.dispersed, 0);
+    let (p, a) = (s.particles(), s.gas());
+    assert_eq!(p.diameter, 3e-4);
+    assert_eq!(p.residual_alpha, 1e-6);
+    assert_eq!(p.alpha_max, Some(0.62));
+    assert_eq!(p.rho, 2500.0);
+    assert!(matches!(p.density, Density::RhoConst { .. }));
+    assert_eq!(p.mu, 0.0);
+    match &p.turbulence {
+        PhaseTurbulence::Particles(ParticleStress::KineticTheory(k)) => {
+            assert_eq!(k.e, 0.8);
+            assert_eq!((k.alpha_max, k.alpha_min_friction), (0.62, 0.5));
+            assert!(!k.equilibrium);
+            assert_eq!(k.frictional_stress.name(), "JohnsonJackson");
+            assert_eq!(k.radial.name(), "SinclairJackson");
+        }
+        t => panic!("{t:?}"),
+    }
+    // perfectGas at the initial p = 1e5 Pa, T = 600 K
+    assert_eq!(a.residual_alpha, 0.0);
+    assert_close(a.rho, 1e5 / (R_UNIVERSAL / 28.9 * 600.0), 1e-15);
+    assert_close(a.rho, 0.579_311, 1e-6);
+    assert_eq!(
+        a.density,
+        Density::PerfectGas {
+            mol_weight: 28.9,
+            p: 1e5,
+            t: 600.0
+        }
+    );
+    assert_eq!(a.mu, 1.84e-5);
+    assert!(matches!(&a.turbulence, PhaseTurbulence::GasRas(m) if m == "kEpsilon"));
+    assert_eq!(s.drag.model.name(), "GidaspowErgunWenYu");
+    assert_eq!(s.drag.residual_alpha, 1e-6);
+    assert_eq!(s.virtual_mass, None);
+    assert_eq!(s.sigma, Some(0.0));
+    assert_eq!(s.p_min, 1e4);
+    assert_eq!((s.g.x, s.g.y, s.g.z), (0.0, -9.81, 0.0));
+    assert_eq!(s.temperature, Some(600.0));
+    assert_eq!(
+        s.pimple,
+        PimpleControls {
+            n_outer: 3,
+            n_correctors: 1,
+            n_non_orth: 0,
+            n_energy_correctors: 1,
+            face_momentum: false,
+            p_ref: None
+        }
+    );
+    assert_eq!(
+        s.alpha,
+        AlphaControls {
+            n_alpha_corr: 1,
+            n_alpha_sub_cycles: 2,
+            c_alpha: None,
+            implicit_phase_pressure: true
+        }
+    );
+    assert_eq!(
+        s.time,
+        TimeControls {
+            delta_t: 2e-4,
+            adjust_time_step: false,
+            max_co: 0.9,
+            max_alpha_co: None,
+            max_delta_t: 1e-5
+        }
+    );
+    assert!(s.mrf_zones.is_empty());
+    assert!(matches!(s.motion, MotionSpec::Static));
+
+    let log = s.log_lines();
+    let text = log.join("\n");
+    assert_eq!(
+        log[0],
+        "particles: d = 0.0003 m, rho = 2500 kg/m3 (constant), residualAlpha = 1e-06, \
+         kineticTheory (Lun, SinclairJackson, viscosity Gidaspow, conductivity Gidaspow, \
+         friction JohnsonJackson, e = 0.8, alphaMax = 0.62, alphaMinFriction = 0.5, Theta equation)"
+    );
+    assert_eq!(
+        log[1],
+        "air: continuous phase, rho = 0.579311 kg/m3 (perfectGas at the initial state, held constant), RAS kEpsilon, mu = 1.84e-05 Pa s"
+    );
+    has(
+        &text,
+        &[
+            "(particles in air): drag GidaspowErgunWenYu, swarmCorrection none, no virtual mass",
+            "isothermal at T = 600 K",
+            "air: rho = 0.579311 kg/m3 held constant, from perfectGas p/(R T) at the initial p = 100000 Pa",
+            "0/p:19) and T = 600 K, R = 8314.47/molWeight 28.9",
+            "particles: rho = 2500 kg/m3 held constant, from rhoConst",
+            "thermophysicalProperties.particles:",
+            "heatTransfer (particles in air) RanzMarshall",
+            "ignored, the run is isothermal",
+            // the inlet gas at 300 K of OpenFOAM's tutorial is noted
+            "air: boundary temperatures",
+            "inlet value 300",
+            "differ from the initial 600 K",
+        ],
+    );
+}
+
+#[test]
+fn reads_the_laminar_fluidised_bed() {
+    let Some(case) = tutorial("laminar/fluidisedBed") else {
+        return;
+    };
+    let s = TwoPhaseSetup::read(&case).unwrap();
+    let (p, a) = (s.particles(), s.gas());
+    assert_eq!(p.name, "particles");
+    match &p.turbulence {
+        PhaseTurbulence::Particles(ParticleStress::PhasePressure(pp)) => {
+            assert_eq!((pp.g0, pp.alpha_max), (1000.0, 0.62))
+        }
+        t => panic!("{t:?}"),
+    }
+    assert!(matches!(a.turbulence, PhaseTurbulence::Laminar));
+    assert_eq!(s.virtual_mass, Some(0.5));
+    assert_eq!(s.drag.model.name(), "GidaspowErgunWenYu");
+    let log = s.log_lines();
+    assert_eq!(
+        log[0],
+        "particles: d = 0.0003 m, rho = 2500 kg/m3 (constant), residualAlpha = 1e-06, \
+         phasePressure (g0 = 1000 Pa, preAlphaExp = 500, expMax = 1000, alphaMax = 0.62)"
+    );
+    assert_eq!(
+        log[1],
+        "air: continuous phase, rho = 0.579311 kg/m3 (perfectGas at the initial state, held constant), laminar, mu = 1.84e-05 Pa s"
+    );
+    has(&log[2], &["virtual mass Cvm = 0.5"]);
+}
+
+// -----------------------------------------------------------------------------------------
+// the other tutorials: "not supported: <feature>", one feature after the other
+
+#[test]
+fn bubble_column_mixer_and_injection_tutorials_are_refused() {
+    for (rel, model) in [
+        ("laminar/bubbleColumn", "isothermal"),
+        ("RAS/bubbleColumn", "isothermal"),
+        ("LES/bubbleColumn", "isothermal"),
+        ("laminar/bubbleColumnIATE", "IATE"),
+        ("laminar/injection", "isothermal"),
+        ("laminar/mixerVessel2D", "isothermal"),
+    ] {
+        let Some(case) = tutorial(rel) else {
+            continue;
+        };
+        let e = TwoPhaseSetup::read(&case).unwrap_err().to_string();
+        has(
+            &e,
+            &[
+                "constant/phaseProperties:2",
+                &format!("not supported: phase 'air': diameterModel {model}"),
+                "diameterModel constant",
+            ],
+        );
+    }
+}
+
+/// The edits that take the bubble-column-like tutorials past each refusal, with the error
+/// each one removes.
+fn walk_refusals(rel: &str, tag: &str, expect_last: Option<&[&str]>) -> Option<TempCase> {
+    let c = TempCase::new(rel, tag)?;
+    let pp = "constant/phaseProperties";
+    let model = if rel.ends_with("IATE") {
+        "IATE"
+    } else {
+        "isothermal"
+    };
+    let l = c.line_of(pp, "air\n{", "diameterModel");
+    has(
+        &c.err(),
+        &[
+            &format!("phaseProperties:{l}"),
+            &format!("diameterModel {model}"),
+        ],
+    );
+    c.edit(
+        pp,
+        &format!("diameterModel   {model};"),
+        "diameterModel constant; constantCoeffs { d 3e-3; }",
+    );
+    // bubbly-flow blending
+    let l = c.line_of(pp, "blending", "type");
+    has(
+        &c.err(),
+        &[
+            &format!("phaseProperties:{l}"),
+            "not supported: blending default: type linear",
+        ],
+    );
+    c.edit(
+        pp,
+        "type            linear;",
+        "type none; continuousPhase water;",
+    );
+    // bubble shapes
+    let l = c.line_of(pp, "aspectRatio", "{");
+    has(
+        &c.err(),
+        &[
+            &format!("phaseProperties:{l}"),
+            "not supported: aspectRatio (air in water)",
+        ],
+    );
+    c.edit(pp, "aspectRatio\n", "aspectRatioOff\n");
+    if let Some(parts) = expect_last {
+        has(&c.err(), parts);
+    }
+    Some(c)
+}
+
+#[test]
+fn laminar_bubble_column_reads_once_its_unsupported_features_are_removed() {
+    let Some(c) = walk_refusals("laminar/bubbleColumn", "bc", None) else {
+        return;
+    };
+    // air 300 K, water 350 K
+    let l = c.line_of("0/T.air", "", "internalField");
+    has(
+        &c.err(),
+        &[
+            &format!("0/T.air:{l}: non-isothermal two-phase runs are not supported"),
+            "0/T.air:19: 300 K",
+            "0/T.water:19: 350 K",
+        ],
+    );
+    c.edit("0/T.water", "uniform 350", "uniform 300");
+    let s = TwoPhaseSetup::read(&c.0).unwrap();
+    assert_eq!(s.particles().name, "air");
+    assert_eq!(s.gas().name, "water");
+    assert_eq!(s.drag.model.name(), "SchillerNaumann");
+    assert_eq!(s.virtual_mass, Some(0.5));
+    assert_eq!(s.sigma, Some(0.07));
+    // perfectFluid water: rho0 + p/(R T); perfectGas air: p/(R/M T)
+    assert_close(s.gas().rho, 1027.0 + 1e5 / (3000.0 * 300.0), 1e-15);
+    assert_close(s.particles().rho, 1e5 / (R_UNIVERSAL / 28.9 * 300.0), 1e-15);
+    let text = s.log_lines().join("\n");
+    has(
+        &text,
+        &[
+            "drag (water in air)",
+            "drag (air and water)",
+            "ignored (weight 0 with blending none, continuousPhase water)",
+            "water: rho = 1027.11 kg/m3 held constant, from perfectFluid",
+        ],
+    );
+}
+
+#[test]
+fn other_bubble_columns_mixer_and_injection_refusals() {
+    // RAS: mixtureKEpsilon is not a particle-stress model
+    walk_refusals(
+        "RAS/bubbleColumn",
+        "rbc",
+        Some(&[
+            "turbulenceProperties.air:",
+            "unknown RASModel 'mixtureKEpsilon' (valid: kineticTheory, phasePressure)",
+        ]),
+    );
+    walk_refusals(
+        "LES/bubbleColumn",
+        "lbc",
+        Some(&[
+            "turbulenceProperties.air:",
+            "not supported: simulationType LES for phase 'air'",
+        ]),
+    );
+    walk_refusals(
+        "laminar/bubbleColumnIATE",
+        "iate",
+        Some(&["non-isothermal two-phase runs are not supported"]),
+    );
+    if let Some(c) = walk_refusals(
+        "laminar/mixerVessel2D",
+        "mix",
+        Some(&[
+            "non-isothermal two-phase runs are not supported",
+            "0/T.water:19: 500 K",
+        ]),
+    ) {
+        c.edit("0/T.water", "uniform 500", "uniform 300");
+        let s = TwoPhaseSetup::read(&c.0).unwrap();
+        assert_eq!(s.mrf_zones, ["MRF1"]);
+        assert_eq!(s.pimple.p_ref, Some((0, 0.0)));
+        assert!(s.time.adjust_time_step);
+        assert_eq!(s.time.max_co, 0.2);
+    }
+    // injection: both at 300 K, but fvOptions sources
+    if let Some(c) = walk_refusals("laminar/injection", "inj", None) {
+        let l = c.line_of("constant/fvOptions", "", "injector1");
+        has(
+            &c.err(),
+            &[
+                &format!("constant/fvOptions:{l}"),
+                "not supported: fvOptions in two-phase runs ('injector1'",
+            ],
+        );
+    }
+}
