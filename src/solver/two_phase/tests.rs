@@ -400,3 +400,440 @@ fn other_bubble_columns_mixer_and_injection_refusals() {
         );
     }
 }
+
+// -----------------------------------------------------------------------------------------
+// bad input: one entry of RAS/fluidisedBed broken
+
+const PP: &str = "constant/phaseProperties";
+const TP: &str = "constant/turbulenceProperties.particles";
+
+fn bed(tag: &str) -> Option<TempCase> {
+    TempCase::new("RAS/fluidisedBed", tag)
+}
+
+#[test]
+fn unknown_drag_model_lists_the_valid_ones() {
+    let Some(c) = bed("drag") else { return };
+    let l = c.edit(PP, "GidaspowErgunWenYu", "Stokes");
+    has(
+        &c.err(),
+        &[
+            &format!("constant/phaseProperties:{l}: drag (particles in air): unknown type 'Stokes' (valid: SchillerNaumann, WenYu, Ergun, GidaspowErgunWenYu, GidaspowSchillerNaumann, SyamlalOBrien)"),
+        ],
+    );
+    // an OpenFOAM model granfoam lacks
+    c.edit(PP, "Stokes", "segregated");
+    has(
+        &c.err(),
+        &[
+            &format!("constant/phaseProperties:{l}: not supported: drag (particles in air): type segregated"),
+            "GidaspowErgunWenYu",
+        ],
+    );
+}
+
+#[test]
+fn missing_drag_entries() {
+    let Some(c) = bed("nodrag") else { return };
+    c.edit(
+        PP,
+        "(particles in air)\n    {\n        type            GidaspowErgunWenYu",
+        "(air in particles)\n    {\n        type            GidaspowErgunWenYu",
+    );
+    let l = c.line_of(PP, "", "\ndrag") + 1;
+    has(
+        &c.err(),
+        &[&format!(
+            "constant/phaseProperties:{l}: 'drag' has no entry for (particles in air) (entries: (air in particles))"
+        )],
+    );
+    c.edit(PP, "\ndrag\n", "\ndragOff\n");
+    has(&c.err(), &["missing keyword 'drag'"]);
+}
+
+#[test]
+fn missing_diameter() {
+    let Some(c) = bed("diam") else { return };
+    c.edit(PP, "d               3e-4;", "");
+    let l = c.line_of(PP, "constantCoeffs", "{");
+    has(
+        &c.err(),
+        &[&format!(
+            "constant/phaseProperties:{l}: phase 'particles', diameterModel constant: missing keyword 'd'"
+        )],
+    );
+    c.edit(
+        PP,
+        "constantCoeffs\n    {\n    ",
+        "constantCoeffs\n    {\n    d 3e-4;",
+    );
+    let l = c.edit(PP, "d               1;", "d -1;");
+    has(
+        &c.err(),
+        &[&format!(
+            "constant/phaseProperties:{l}: phase 'air', diameterModel constant: 'd' must be positive (the diameter in m), found -1"
+        )],
+    );
+}
+
+#[test]
+fn unknown_diameter_model() {
+    let Some(c) = bed("dmodel") else { return };
+    let l = c.edit(PP, "diameterModel constant;", "diameterModel fixed;");
+    has(
+        &c.err(),
+        &[&format!(
+            "constant/phaseProperties:{l}: phase 'particles': unknown diameterModel 'fixed' (valid: constant, isothermal, IATE)"
+        )],
+    );
+}
+
+#[test]
+fn alpha_max_at_or_below_alpha_min_friction() {
+    let Some(c) = bed("amax") else { return };
+    // in kineticTheoryCoeffs
+    let l = c.edit(TP, "alphaMinFriction        0.5;", "alphaMinFriction 0.62;");
+    has(
+        &c.err(),
+        &[&format!(
+            "constant/turbulenceProperties.particles:{l}: 'alphaMinFriction' (0.62) must be below 'alphaMax' (0.62)"
+        )],
+    );
+    c.edit(TP, "alphaMinFriction 0.62;", "alphaMinFriction 0.5;");
+    // the phase's packing limit of phaseProperties
+    let l = c.edit(PP, "alphaMax        0.62;", "alphaMax 0.45;");
+    has(
+        &c.err(),
+        &[
+            &format!("constant/phaseProperties:{l}: phase 'particles': 'alphaMax' (0.45) must be above 'alphaMinFriction' (0.5) of kineticTheoryCoeffs"),
+            "turbulenceProperties.particles",
+        ],
+    );
+    c.edit(PP, "alphaMax 0.45;", "alphaMax 1.5;");
+    has(&c.err(), &[&format!("constant/phaseProperties:{l}: phase 'particles': 'alphaMax' must be in (0, 1], found 1.5")]);
+}
+
+#[test]
+fn restitution_above_one() {
+    let Some(c) = bed("rest") else { return };
+    let l = c.edit(TP, "e                       0.8;", "e 1.2;");
+    has(
+        &c.err(),
+        &[&format!(
+            "constant/turbulenceProperties.particles:{l}: 'e' must be in [0, 1] (coefficient of restitution), found 1.2"
+        )],
+    );
+}
+
+#[test]
+fn unknown_phase_in_a_pair() {
+    let Some(c) = bed("pair") else { return };
+    let l = c.edit(
+        PP,
+        "(particles in air)\n    {\n        type            GidaspowErgunWenYu",
+        "(beads in air)\n    {\n        type            GidaspowErgunWenYu",
+    ) + 1;
+    has(
+        &c.err(),
+        &[&format!(
+            "constant/phaseProperties:{l}: drag: unknown phase 'beads' in (beads in air) (phases: particles, air)"
+        )],
+    );
+    c.edit(PP, "(beads in air)", "(particles on air)");
+    has(
+        &c.err(),
+        &[&format!(
+            "constant/phaseProperties:{l}: drag: pair (particles on air): expected 'in' or 'and'"
+        )],
+    );
+    c.edit(PP, "(particles on air)", "(particles in air)");
+    c.edit(PP, "(particles and air) 0", "(particles and gas) 0");
+    let l = c.line_of(PP, "", "\nsigma") + 1;
+    has(
+        &c.err(),
+        &[&format!(
+            "constant/phaseProperties:{l}: sigma: unknown phase 'gas' in (particles and gas) (phases: particles, air)"
+        )],
+    );
+}
+
+#[test]
+fn missing_thermophysical_properties() {
+    let Some(c) = bed("thermo") else { return };
+    std::fs::remove_file(c.0.join("constant/thermophysicalProperties.particles")).unwrap();
+    let l = c.line_of(PP, "", "phases");
+    has(
+        &c.err(),
+        &[
+            "constant/thermophysicalProperties.particles: file not found (the density and viscosity of phase 'particles'",
+            &format!("'phases' at {}:{l})", c.0.join(PP).display()),
+        ],
+    );
+}
+
+#[test]
+fn bad_thermophysical_properties() {
+    let Some(c) = bed("eos") else { return };
+    let f = "constant/thermophysicalProperties.air";
+    let l = c.edit(
+        f,
+        "equationOfState perfectGas;",
+        "equationOfState Boussinesq;",
+    );
+    has(
+        &c.err(),
+        &[&format!("{f}:{l}: not supported: equationOfState Boussinesq (granfoam takes a constant density from: rhoConst, perfectGas, perfectFluid, incompressiblePerfectGas)")],
+    );
+    c.edit(
+        f,
+        "equationOfState Boussinesq;",
+        "equationOfState perfectGas;",
+    );
+    let l = c.edit(f, "transport       const;", "transport sutherland;");
+    has(
+        &c.err(),
+        &[&format!("{f}:{l}: not supported: transport sutherland")],
+    );
+    c.edit(f, "transport sutherland;", "transport       const;");
+    let l = c.edit(f, "mu          1.84e-05;", "mu 0;");
+    has(
+        &c.err(),
+        &[&format!(
+            "{f}:{l}: 'mu' of the continuous phase 'air' must be positive (Pa s), found 0"
+        )],
+    );
+    c.edit(f, "mu 0;", "mu          1.84e-05;");
+    let l = c.edit(f, "molWeight   28.9;", "molWeight   -1;");
+    has(
+        &c.err(),
+        &[&format!(
+            "{f}:{l}: 'molWeight' must be positive (kg/kmol), found -1"
+        )],
+    );
+    // the gas density needs the initial pressure
+    c.edit(f, "molWeight   -1;", "molWeight   28.9;");
+    std::fs::remove_file(c.0.join("0/p")).unwrap();
+    has(
+        &c.err(),
+        &["0/p: file not found (the initial pressure is needed: equationOfState perfectGas"],
+    );
+}
+
+#[test]
+fn non_isothermal_start_names_both_files() {
+    let Some(c) = bed("temp") else { return };
+    let l = c.edit(
+        "0/T.particles",
+        "internalField       uniform 600;",
+        "internalField uniform 500;",
+    );
+    has(
+        &c.err(),
+        &[
+            "non-isothermal two-phase runs are not supported",
+            "0/T.air:19: 600 K",
+            &format!("0/T.particles:{l}: 500 K"),
+        ],
+    );
+    std::fs::remove_file(c.0.join("0/T.particles")).unwrap();
+    has(
+        &c.err(),
+        &["0/T.particles: file not found while", "0/T.air exists"],
+    );
+}
+
+#[test]
+fn unsupported_interface_forces() {
+    let Some(c) = bed("lift") else { return };
+    let l = c.edit(
+        PP,
+        "lift\n(\n);",
+        "lift\n(\n    (particles in air)\n    {\n        type constantCoefficient;\n        Cl 0.5;\n    }\n);",
+    );
+    has(
+        &c.err(),
+        &[&format!(
+            "constant/phaseProperties:{}: not supported: lift (particles in air) type constantCoefficient",
+            l + 4
+        )],
+    );
+    c.edit(PP, "type constantCoefficient;", "type none;");
+    assert!(TwoPhaseSetup::read(&c.0).is_ok());
+    let l = c.edit(
+        PP,
+        "virtualMass\n(\n);",
+        "virtualMass\n(\n    (particles in air)\n    {\n        type Lamb;\n    }\n);",
+    );
+    has(
+        &c.err(),
+        &[&format!(
+            "constant/phaseProperties:{}: not supported: virtualMass (particles in air): type Lamb",
+            l + 4
+        )],
+    );
+}
+
+#[test]
+fn bad_blending_and_phases() {
+    let Some(c) = bed("blend") else { return };
+    let l = c.edit(PP, "continuousPhase air;", "continuousPhase gas;");
+    has(
+        &c.err(),
+        &[&format!(
+            "constant/phaseProperties:{l}: blending default: unknown continuousPhase 'gas' (phases: particles, air)"
+        )],
+    );
+    c.edit(PP, "continuousPhase gas;", "continuousPhase air;");
+    let l = c.edit(
+        PP,
+        "type            none;\n        continuousPhase",
+        "type            smooth;\n        continuousPhase",
+    );
+    has(
+        &c.err(),
+        &[&format!(
+            "constant/phaseProperties:{l}: blending default: unknown type 'smooth' (valid: none, linear, hyperbolic)"
+        )],
+    );
+    c.edit(PP, "type            smooth;", "type            none;");
+    let l = c.edit(
+        PP,
+        "phases (particles air);",
+        "phases (particles air water);",
+    );
+    has(
+        &c.err(),
+        &[&format!(
+            "constant/phaseProperties:{l}: not supported: 3 phases (particles air water)"
+        )],
+    );
+    c.edit(
+        PP,
+        "phases (particles air water);",
+        "phases (particles beads);",
+    );
+    has(
+        &c.err(),
+        &[&format!(
+            "constant/phaseProperties:{l}: phases: no dictionary 'beads' for the phase 'beads' listed in 'phases'"
+        )],
+    );
+}
+
+#[test]
+fn bad_turbulence_and_solution_controls() {
+    let Some(c) = bed("turb") else { return };
+    let f = "constant/turbulenceProperties.air";
+    let l = c.edit(f, "RASModel kEpsilon;", "RASModel kineticTheory;");
+    has(
+        &c.err(),
+        &[&format!("{f}:{l}: unknown RASModel 'kineticTheory' (valid: kEpsilon, kOmegaSST, kOmegaSSTSato, LaheyKEpsilon, continuousGasKEpsilon, mixtureKEpsilon)")],
+    );
+    c.edit(f, "RASModel kineticTheory;", "RASModel kEpsilon;");
+    let l = c.edit(f, "simulationType  RAS;", "simulationType  DNS;");
+    has(
+        &c.err(),
+        &[&format!(
+            "{f}:{l}: unknown simulationType 'DNS' (valid: laminar, RAS, LES)"
+        )],
+    );
+    c.edit(f, "simulationType  DNS;", "simulationType  RAS;");
+    let s = "system/fvSolution";
+    c.edit(s, "nAlphaSubCycles 2;", "");
+    has(
+        &c.err(),
+        &[
+            &format!("{s}:"),
+            "missing keyword 'nAlphaSubCycles' (an integer >= 1 expected)",
+        ],
+    );
+    c.edit(
+        s,
+        "nAlphaCorr      1;",
+        "nAlphaCorr 1; nAlphaSubCycles 3; cAlpha 1;",
+    );
+    let l = c.edit(
+        s,
+        "nOuterCorrectors 3;",
+        "nOuterCorrectors 0; faceMomentum yes; nEnergyCorrectors 2;",
+    );
+    has(
+        &c.err(),
+        &[&format!(
+            "{s}:{l}: 'nOuterCorrectors' must be an integer >= 1, found 0"
+        )],
+    );
+    c.edit(s, "nOuterCorrectors 0;", "nOuterCorrectors 2;");
+    let st = TwoPhaseSetup::read(&c.0).unwrap();
+    assert_eq!(
+        (st.alpha.n_alpha_sub_cycles, st.alpha.c_alpha),
+        (3, Some(1.0))
+    );
+    assert_eq!(
+        (
+            st.pimple.n_outer,
+            st.pimple.face_momentum,
+            st.pimple.n_energy_correctors
+        ),
+        (2, true, 2)
+    );
+    // controlDict
+    let l = c.edit(
+        "system/controlDict",
+        "maxCo           0.9;",
+        "maxCo 0.5; maxAlphaCo 0.2;",
+    );
+    assert_eq!(
+        TwoPhaseSetup::read(&c.0).unwrap().time.max_alpha_co,
+        Some(0.2)
+    );
+    c.edit("system/controlDict", "maxAlphaCo 0.2;", "maxAlphaCo -1;");
+    has(
+        &c.err(),
+        &[&format!(
+            "system/controlDict:{l}: 'maxAlphaCo' must be positive, found -1"
+        )],
+    );
+}
+
+#[test]
+fn gravity_mrf_and_rotating_mesh() {
+    let Some(c) = bed("mrf") else { return };
+    let l = c.edit(
+        "constant/g",
+        "value           (0 -9.81 0);",
+        "value (0 -9.81);",
+    );
+    has(
+        &c.err(),
+        &[&format!(
+            "constant/g:{l}: 'value' must be a vector (gx gy gz)"
+        )],
+    );
+    c.edit("constant/g", "value (0 -9.81);", "value (0 -9.81 0);");
+    std::fs::write(
+        c.0.join("constant/MRFProperties"),
+        "MRF1 { cellZone rotor; active yes; origin (0 0 0); axis (0 0 1); omega 10; }\n\
+         MRF2 { cellZone other; active no; }\n",
+    )
+    .unwrap();
+    let s = TwoPhaseSetup::read(&c.0).unwrap();
+    assert_eq!(s.mrf_zones, ["MRF1"]);
+    std::fs::write(
+        c.0.join("constant/dynamicMeshDict"),
+        "dynamicFvMesh dynamicMotionSolverFvMesh; motionSolver solidBody; cellZone rotor;\n\
+         solidBodyMotionFunction rotatingMotion; origin (0 0 0); axis (0 0 1); omega 1;\n",
+    )
+    .unwrap();
+    has(
+        &c.err(),
+        &["MRFProperties: not supported: MRF zones on a rotating mesh"],
+    );
+    std::fs::remove_file(c.0.join("constant/MRFProperties")).unwrap();
+    let s = TwoPhaseSetup::read(&c.0).unwrap();
+    assert!(matches!(&s.motion, MotionSpec::Rotating(z) if z[0].cell_zone == "rotor"));
+    has(
+        &s.log_lines().join("\n"),
+        &["rotating cellZone rotor", "has no dynamic mesh"],
+    );
+}
