@@ -43,6 +43,8 @@ enum Cmd {
         #[arg(long)]
         latest: bool,
     },
+    /// Values of vol fields along a line (OpenFOAM's uniform set, cell values), as CSV.
+    Sample(app::sample::SampleArgs),
     /// Rewrite the mesh and all fields in ASCII or binary (like foamFormatConvert).
     Convert {
         /// ascii or binary.
@@ -136,6 +138,7 @@ fn run(cli: Cli) -> Result<i32, AppError> {
             };
             app::to_vtk::to_vtk(&app::case_dir(&case)?, &sel)
         }
+        Cmd::Sample(a) => app::sample::sample(&app::case_dir(&case)?, &a),
         Cmd::Convert { format } => app::convert::convert(&app::case_dir(&case)?, format),
         Cmd::Mesh { cmd } => match cmd {
             MeshCmd::Drum {

@@ -3,6 +3,7 @@
 
 pub mod convert;
 pub mod mesh_cmds;
+pub mod sample;
 pub mod to_vtk;
 
 use crate::io::foam::FoamError;

@@ -797,6 +797,12 @@ pub fn read_poly_mesh_dir(dir: &Path) -> Result<PolyMesh, MeshError> {
     })
 }
 
+/// Read a `points` file alone (`path` may name `points` or `points.gz`): the point
+/// positions a moving-mesh run writes into `<time>/polyMesh/`.
+pub fn read_points_file(path: &Path) -> Result<Vec<Vec3>, MeshError> {
+    read_points(path)
+}
+
 /// Read the mesh of a case (`CASE/constant/polyMesh`).
 pub fn read_poly_mesh(case: &Path) -> Result<PolyMesh, MeshError> {
     read_poly_mesh_dir(&case.join("constant").join("polyMesh"))
