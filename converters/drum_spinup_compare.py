@@ -224,8 +224,9 @@ def main():
         if rs in errs:
             good = errs[rs] < errs[pf]
             ok &= good
-            print(f"max error granfoam rotor/stator {100 * errs[rs]:.3f} % < pimpleFoam "
-                  f"{100 * errs[pf]:.3f} % (same mesh, same time step): {'PASS' if good else 'FAIL'}")
+            print(f"max error granfoam rotor/stator {100 * errs[rs]:.3f} % vs pimpleFoam "
+                  f"{100 * errs[pf]:.3f} % (same mesh, same time step; granfoam's must be "
+                  f"below): {'PASS' if good else 'FAIL'}")
         sw = "granfoam sliding wall"
         if sw in errs:
             good = errs[sw] < errs[pf]

@@ -10,8 +10,7 @@
 #   sliding     sliding wall: the --conformal mesh, no dynamicMeshDict, wall
 #               rotatingWallVelocity omega 1.21 (foam-cases/drum-spinup/slidingWall/0)
 #   static      rotor held static: the V1 mesh, dynamicMeshDict with omega 0, wall
-#               rotatingWallVelocity omega 1.21 (same flow, same interface, no motion);
-#               PIMPLE correctPhi no (for pimpleFoam; see below)
+#               rotatingWallVelocity omega 1.21 (same flow, same interface, no motion)
 # Needs $GRANFOAM (the granfoam binary) and $DRUM_CASE (foam-cases/drum-spinup).
 
 drum_set() { # FILE KEY VALUE: replace a top-level 'KEY value;' line
@@ -39,11 +38,6 @@ drum_make_case() {
             sed -i "/the wall belongs to the rotating crown/d" "$dest/0/U"
             sed -i -E '/^    wall$/,/^    }$/c\    wall\n    {\n        type            rotatingWallVelocity;\n        origin          (0 0 0);\n        axis            (0 0 1);\n        omega           1.21;\n    }' "$dest/0/U"
             grep -q rotatingWallVelocity "$dest/0/U" || { echo "static: wall not replaced" >&2; return 1; }
-            # pimpleFoam: no correctPhi (on this closed, static case its adjustPhi stops with
-            # "Continuity error cannot be removed by adjusting the outflow": the wall's
-            # round-off flux 1.8e-20 against a total of 1e-300); granfoam has no correctPhi
-            sed -i -E '/^PIMPLE/,/^}/ s|^(    nOuterCorrectors.*)$|    correctPhi          no;\n\1|' "$dest/system/fvSolution"
-            grep -q "correctPhi          no;" "$dest/system/fvSolution" || { echo "static: correctPhi not set" >&2; return 1; }
             "$GRANFOAM" mesh drum -case "$dest" > "$dest/log.mesh"
             ;;
         *)
@@ -53,6 +47,12 @@ drum_make_case() {
     esac
     drum_set "$dest/system/controlDict" endTime "$end"
     drum_set "$dest/system/controlDict" writeInterval "$wi"
+}
+
+# pimpleFoam's correctPhi on (its default for a moving mesh; the case sets it off)
+drum_correct_phi_on() {
+    sed -i -E 's|^(    correctPhi[[:space:]]+)no;|\1yes;|' "$1/system/fvSolution"
+    grep -qE '^    correctPhi[[:space:]]+yes;' "$1/system/fvSolution"
 }
 
 drum_now() { date +%s.%N; }

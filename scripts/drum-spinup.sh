@@ -5,6 +5,7 @@
 #   1. granfoam, rotor/stator (rotating crown, cyclicAMI pair, wall movingWallVelocity)
 #   2. granfoam, sliding wall (conformal mesh, wall rotatingWallVelocity)
 #   3. pimpleFoam (OpenFOAM 1912), rotor/stator: its cyclicAMI and solidBody rotation
+#      (PIMPLE correctPhi no, as the case sets it: granfoam has no such correction)
 #
 # then u_theta along the x axis (0 to 0.12 m, z = 0.005) from all three (`granfoam sample`),
 # compared by converters/drum_spinup_compare.py: relative L2 granfoam vs pimpleFoam (<= 2 %),
@@ -17,6 +18,9 @@
 #   --ddt S       time scheme of all three runs instead of the case's (Euler, backward)
 #   --work DIR    where the cases go (default ${TMPDIR:-/tmp}/granfoam-drum-spinup); kept
 #   --threads N   RAYON_NUM_THREADS for granfoam (default 1: pimpleFoam runs serial)
+#   --pimple-correctphi  also run pimpleFoam with correctPhi yes (its default for a moving
+#                 mesh; the case sets no, as granfoam does) and print its figures (not an
+#                 acceptance figure)
 #   --golden      copy the sampled profiles to tests/reference/golden/drum-spinup/
 #                 (at T and, when written, at t = 3), with pimpleFoam's at t = 0.5 from an
 #                 extra 50-step run (the golden of tests/drum_spinup.rs' CI test)
@@ -30,6 +34,7 @@ threads=1
 ddt=""
 golden=0
 skip_run=0
+correctphi=0
 while [ $# -gt 0 ]; do
     case "$1" in
         --end) end="$2"; shift 2 ;;
@@ -37,6 +42,7 @@ while [ $# -gt 0 ]; do
         --work) work="$2"; shift 2 ;;
         --threads) threads="$2"; shift 2 ;;
         --golden) golden=1; shift ;;
+        --pimple-correctphi) correctphi=1; shift ;;
         --skip-run) skip_run=1; shift ;;
         -h|--help) awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; exit 0 ;;
         *) echo "drum-spinup: unknown option '$1'" >&2; exit 64 ;;
@@ -86,8 +92,14 @@ if [ "$skip_run" = 0 ]; then
     drum_make_case "$work/granfoam-rotor" rotor "$end" "$wi"
     drum_make_case "$work/granfoam-sliding" sliding "$end" "$wi"
     drum_make_case "$work/pimpleFoam-rotor" rotor "$end" "$wi"
+    cases="granfoam-rotor granfoam-sliding pimpleFoam-rotor"
+    if [ "$correctphi" = 1 ]; then
+        drum_make_case "$work/pimpleFoam-rotor-correctPhi" rotor "$end" "$wi"
+        drum_correct_phi_on "$work/pimpleFoam-rotor-correctPhi"
+        cases="$cases pimpleFoam-rotor-correctPhi"
+    fi
     if [ -n "$ddt" ]; then
-        for c in granfoam-rotor granfoam-sliding pimpleFoam-rotor; do
+        for c in $cases; do
             sed -i -E "/^ddtSchemes/,/^}/ s|^(    default[[:space:]]+)[A-Za-z]+;|\1$ddt;|" "$work/$c/system/fvSchemes"
             grep -q "default         $ddt;" "$work/$c/system/fvSchemes"
         done
@@ -100,6 +112,9 @@ if [ "$skip_run" = 0 ]; then
     run_case "granfoam sliding wall" "$work/granfoam-sliding" \
         env RAYON_NUM_THREADS="$threads" "$GRANFOAM" run
     run_case "pimpleFoam rotor/stator" "$work/pimpleFoam-rotor" pimpleFoam
+    if [ "$correctphi" = 1 ]; then
+        run_case "pimpleFoam rotor/stator, correctPhi yes" "$work/pimpleFoam-rotor-correctPhi" pimpleFoam
+    fi
 fi
 
 sample() { # CASE TIME OUT
@@ -114,6 +129,9 @@ for t in $sample_times; do
     sample "$work/granfoam-rotor" "$t" "$prof/granfoam-rotor_U_$t.csv"
     sample "$work/granfoam-sliding" "$t" "$prof/granfoam-sliding_U_$t.csv"
     sample "$work/pimpleFoam-rotor" "$t" "$prof/pimpleFoam-rotor_U_$t.csv"
+    if [ -d "$work/pimpleFoam-rotor-correctPhi/$t" ]; then
+        sample "$work/pimpleFoam-rotor-correctPhi" "$t" "$prof/pimpleFoam-rotor-correctPhi_U_$t.csv"
+    fi
 done
 
 status=0
@@ -131,6 +149,15 @@ for t in $sample_times; do
     fi
 done
 
+if [ -f "$prof/pimpleFoam-rotor-correctPhi_U_$end.csv" ]; then
+    echo
+    echo "== for the record (not an acceptance figure): pimpleFoam with correctPhi yes"
+    "$python" "$repo/converters/drum_spinup_compare.py" --time "$end" \
+        --granfoam "$prof/granfoam-rotor_U_$end.csv" \
+        --pimplefoam "$prof/pimpleFoam-rotor-correctPhi_U_$end.csv" \
+        --json "$prof/figures_${end}_correctPhi.json" | sed -e '/^drum spin-up: /d' || true
+fi
+
 if [ "$golden" = 1 ]; then
     g="$repo/tests/reference/golden/drum-spinup"
     mkdir -p "$g"
@@ -144,6 +171,7 @@ if [ "$golden" = 1 ]; then
     sample "$work/pimpleFoam-rotor-0.5" 0.5 "$prof/pimpleFoam-rotor_U_0.5.csv"
     cp "$prof"/*.csv "$g/"
     cp "$prof/figures_$end.json" "$g/"
+    if [ -f "$prof/figures_${end}_correctPhi.json" ]; then cp "$prof/figures_${end}_correctPhi.json" "$g/"; fi
     {
         echo "# wall times [s] of scripts/drum-spinup.sh --end $end --threads $threads ($(date -u +%F), $(nproc) cores)"
         cat "$times"
