@@ -34,7 +34,16 @@ impl SolverCache {
         field: &str,
         entry: &str,
     ) -> Result<SolverPerformance, FoamError> {
-        let key = format!("{field}/{entry}/{}", m.n());
+        // the kind of matrix is part of the key: a matrix that was diagonal (or symmetric)
+        // on one call may not be on the next (a field at rest that starts to move)
+        let kind = if m.upper.iter().chain(&m.lower).all(|&v| v == 0.0) {
+            "diagonal"
+        } else if m.symmetric() {
+            "symmetric"
+        } else {
+            "asymmetric"
+        };
+        let key = format!("{field}/{entry}/{}/{kind}", m.n());
         let mut map = self.solvers.lock().unwrap_or_else(|e| e.into_inner());
         if !map.contains_key(&key) {
             let s = linear::select(controls, field, m).map_err(|e| {

@@ -15,7 +15,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
 /// Applications `run` knows.
-pub const APPLICATIONS: &[&str] = &["icoFoam", "pimpleFoam"];
+pub const APPLICATIONS: &[&str] = &["icoFoam", "pimpleFoam", "twoPhaseEulerFoam"];
 
 /// Run the case. Returns the final time.
 pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamError> {
@@ -23,6 +23,7 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
     let algorithm = match cd.application.as_str() {
         "icoFoam" => "PISO",
         "pimpleFoam" => "PIMPLE",
+        "twoPhaseEulerFoam" => return super::two_phase::run::run(case, quiet, stop),
         other => {
             return Err(FoamError::content(
                 cd.dict.location("application"),

@@ -145,6 +145,8 @@ pub const VALID_TYPES: &[&str] = &[
     "pressureInletOutletVelocity",
     "rotatingWallVelocity",
     "uniformFixedValue",
+    "interstitialInletVelocity",
+    "prghPressure",
 ];
 
 /// `n` copies of the all-ones value.

@@ -26,6 +26,8 @@ pub const TYPES: &[&str] = &[
     "pressureInletOutletVelocity",
     "rotatingWallVelocity",
     "uniformFixedValue",
+    "interstitialInletVelocity",
+    "prghPressure",
 ];
 
 fn boxed<T: FieldValue>(
@@ -156,6 +158,31 @@ fn build<T: FieldValue>(e: &EntryCtx<T>, ctx: &PatchCtx) -> Result<Selected<T>, 
                 None => vec![b.value_at::<T>(0.0); n],
             };
             boxed::<T>(b, v)
+        }
+        "interstitialInletVelocity" => {
+            // U = inletVelocity/α_phase: the two-fluid solver sets the values each iteration
+            if !is_vector {
+                return Err(e.vector_only());
+            }
+            let vin = e.req_field("inletVelocity")?;
+            e.opt_word("alpha")?;
+            let v = pf.value.clone().unwrap_or(vin);
+            boxed::<T>(
+                super::fixed_value::FixedValue::new("interstitialInletVelocity"),
+                v,
+            )
+        }
+        "prghPressure" => {
+            // p_rgh = p − ρ g·x: the two-fluid solver sets the values from `p` and ρ
+            if T::N != 1 {
+                return Err(e.error(
+                    "type",
+                    "type prghPressure applies to p_rgh (a scalar field) only",
+                ));
+            }
+            let pv = e.req_field("p")?;
+            let v = pf.value.clone().unwrap_or(pv);
+            boxed::<T>(super::fixed_value::FixedValue::new("prghPressure"), v)
         }
         other => Err(e.error("type", format!("type {other} is not built here"))),
     }

@@ -30,7 +30,10 @@
 //! particles), (gas and particles)) have weight 0 under `blending none` in OpenFOAM and are
 //! ignored with a note.
 
+pub mod run;
 pub mod setup;
+pub mod solver;
+pub mod theta;
 
 pub use setup::{
     AlphaControls, Density, Phase, PhaseTurbulence, PimpleControls, TimeControls, TwoPhaseSetup,

@@ -1,0 +1,1254 @@
+//! The coupled two-fluid step (SPEC §4; the structure of Passalacqua & Fox 2011 and of
+//! twoPhaseEulerFoam). Phases k = d (dispersed, particles) and c (continuous, gas),
+//! incompressible, α_c = 1 − α_d:
+//!
+//! ```text
+//! ∂α_d/∂t + ∇·(α_d U_d) = 0
+//! α_k ρ_k (∂U_k/∂t + U_k·∇U_k) = −α_k ∇p + ∇·τ_k + α_k ρ_k g + K (U_o − U_k)
+//! τ_c = α_c μ_c (∇U_c + ∇U_cᵀ − ⅔ ∇·U_c I)
+//! τ_d = −P_s I + μ_s (∇U_d + ∇U_dᵀ − ⅔ ∇·U_d I) + λ_s ∇·U_d I       (P_s, μ_s, λ_s per
+//!                                                                  mixture volume, models/)
+//! ```
+//!
+//! with p = p_rgh + ρ_m g·(x − x_ref), ρ_m = α_d ρ_d + α_c ρ_c, so that
+//! −α_k ∇p + α_k ρ_k g = −α_k ∇p_rgh + α_k [(ρ_k − ρ_m) g − (g·x) ∇ρ_m].
+//!
+//! # Discretisation (one time step, `nOuterCorrectors` outer iterations)
+//!
+//! 1. **α equation**, implicit and bounded: V (α − α⁰)/Δt + Σ_f [α_f^up φ*_d − D_f ∇_f α |S_f|]
+//!    = 0, where φ*_d is the particle flux of the last pressure correction without its
+//!    particle-pressure part and D_f = α_d,f (a_d/det) P′_f the implicit particle-pressure
+//!    diffusivity (∇P_s = P′ ∇α). Upwind convection plus diffusion gives an M-matrix whose
+//!    columns are diagonally dominant (V/Δt > 0), so α ≥ 0 whatever Δt; the upper bound comes
+//!    from P′ growing without bound near α_max. Each face carries one flux, so Σ α V changes
+//!    only by the boundary fluxes (to the linear solver's tolerance).
+//! 2. **Momentum** of each phase: M_k U_k with M_k = (α_k + max(α_r − α_k, 0)) ρ_k/Δt + the
+//!    bounded convection ∇·(α_k ρ_k φ_k U) − U ∇·(α_k ρ_k φ_k) − ∇·(μ_k,f ∇U) + K (drag
+//!    implicit in U_k), explicit stress parts in the source. Optional predictor (the
+//!    `momentumPredictor` switch) with the cell pressure gradient and explicit drag partner.
+//! 3. **Pressure** (`nCorrectors` times), face fluxes with partial elimination of drag:
+//!    with a_k = 1/A_k (face), b_k = a_k K_f, G = |S| ∇_f p_rgh and the explicit part
+//!    B_k = S·(H_k/A_k)_f + a_k ρ_k α_k,f φ⁰_k/Δt + a_k α_k,f [(ρ_k − ρ_m,f) g·S − (g·x)_f
+//!    |S| ∇_f ρ_m] (− a_d P′_f |S| ∇_f α for the particles),
+//!    φ_k = B_k + b_k φ_o − a_k α_k,f G is solved for both phases at once (det = 1 − b_d b_c,
+//!    in (0, 1]); mixture continuity Σ_f (α_d,f φ_d + α_c,f φ_c) = 0 gives
+//!    ∇·(Γ ∇p_rgh) = ∇·C with Γ_f = [α_d(a_d α_d + b_d a_c α_c) + α_c(a_c α_c + b_c a_d α_d)]/det.
+//!    Then φ_k from the solved G, and U_k = H_k/A_k + R(φ_k − S·(H_k/A_k)_f) with R the
+//!    least-squares reconstruction of a cell vector from face fluxes (OpenFOAM's
+//!    fvc::reconstruct), which keeps buoyancy and particle pressure in balance at faces.
+//! 4. **Granular temperature**: the algebraic equilibrium Θ (`equilibrium on`), or a
+//!    transport equation (see [`super::theta`]).
+//!
+//! Faces where a phase's velocity is fixed carry its boundary flux S·U_b and take no part in
+//! the pressure equation (a_k = b_k = 0 there).
+
+use super::setup::{PhaseTurbulence, TwoPhaseSetup};
+use crate::case::{FvSchemes, FvSolution};
+use crate::discretisation::{ConvectionScheme, LaplacianScheme};
+use crate::fields::{GeoField, VolField};
+use crate::io::foam::{read_file, FoamError};
+use crate::matrix::{FvMatrix, LduAddressing};
+use crate::mesh::{check::solution_directions, Geometry, PolyMesh, Vec3};
+use crate::models::ParticleStress;
+use crate::solver::log::RunLog;
+use crate::solver::piso::g6;
+use crate::{fvc, fvm};
+use std::path::Path;
+use std::sync::Arc;
+
+/// Mesh, schemes and the per-step constants.
+pub struct TwoPhaseCase {
+    /// The dictionaries.
+    pub setup: TwoPhaseSetup,
+    /// Mesh.
+    pub mesh: PolyMesh,
+    /// Geometry.
+    pub geo: Geometry,
+    /// Matrix pattern.
+    pub addr: Arc<LduAddressing>,
+    /// fvSchemes.
+    pub schemes: FvSchemes,
+    /// fvSolution.
+    pub solution: FvSolution,
+    /// Linear solvers, reused.
+    pub solvers: crate::solver::linsolve::SolverCache,
+    /// Solved velocity components (2-D cases leave the empty direction out).
+    pub directions: [bool; 3],
+    /// g·x at the cell centres.
+    pub gh: Vec<f64>,
+    /// g·x at the face centres.
+    pub ghf: Vec<f64>,
+    /// The `momentumPredictor` switch of PIMPLE (default on, as OpenFOAM's pimpleControl).
+    pub momentum_predictor: bool,
+    /// MRF zones.
+    pub mrf: Vec<crate::solver::mrf::MrfZone>,
+}
+
+/// The fields of a run.
+pub struct TwoPhaseState {
+    /// α of the dispersed phase (`alpha.<particles>`).
+    pub alpha: GeoField<f64>,
+    /// Velocities, indexed as [`TwoPhaseSetup::phases`].
+    pub u: [GeoField<Vec3>; 2],
+    /// p − ρ_m g·x.
+    pub p_rgh: GeoField<f64>,
+    /// The static pressure p (written; `calculated`).
+    pub p: GeoField<f64>,
+    /// Granular temperature (kinetic theory only).
+    pub theta: Option<GeoField<f64>>,
+    /// Volume fluxes of the phases (S·U_k at faces), indexed as the phases.
+    pub phi: [Vec<f64>; 2],
+    /// Old-time fluxes.
+    pub phi_old: [Vec<f64>; 2],
+    /// The particle flux of the last pressure correction without its particle-pressure
+    /// part (the α equation's convecting flux).
+    pub phi_star: Vec<f64>,
+    /// The implicit particle-pressure coefficient (a_d/det) P′ at faces.
+    pub dps: Vec<f64>,
+    /// The conservative particle volume flux α_f φ_d of the last α solve.
+    pub alpha_phi: Vec<f64>,
+    /// Drag coefficient K per cell \[kg/(m³ s)\].
+    pub k_drag: Vec<f64>,
+    /// Total particle volume at the start (Σ α V).
+    pub particle_volume0: f64,
+    /// Particle volume that left through the boundary since the start.
+    pub particle_volume_out: f64,
+}
+
+/// The per-cell particle properties of an outer iteration.
+struct ParticleProps {
+    /// P_s \[Pa\].
+    ps: Vec<f64>,
+    /// ∂P_s/∂α \[Pa\].
+    p_prime: Vec<f64>,
+    /// Shear viscosity \[Pa s\].
+    mu: Vec<f64>,
+    /// Bulk viscosity \[Pa s\].
+    lambda: Vec<f64>,
+}
+
+fn read_scalar(dir: &Path, name: &str, c: &TwoPhaseCase) -> Result<GeoField<f64>, FoamError> {
+    let f = read_file(&dir.join(name))?;
+    GeoField::from_vol(
+        VolField::<f64>::from_file(&f, &c.mesh)?,
+        &c.mesh,
+        &c.geo,
+        &f.path.display().to_string(),
+    )
+}
+
+fn read_vector(dir: &Path, name: &str, c: &TwoPhaseCase) -> Result<GeoField<Vec3>, FoamError> {
+    let f = read_file(&dir.join(name))?;
+    GeoField::from_vol(
+        VolField::<Vec3>::from_file(&f, &c.mesh)?,
+        &c.mesh,
+        &c.geo,
+        &f.path.display().to_string(),
+    )
+}
+
+impl TwoPhaseCase {
+    /// Read the case's dictionaries on `mesh`.
+    pub fn new(setup: TwoPhaseSetup, mesh: PolyMesh) -> Result<Self, FoamError> {
+        let geo = Geometry::new(&mesh);
+        let addr = Arc::new(LduAddressing::from_mesh(&mesh));
+        let schemes = FvSchemes::read(&setup.case)?;
+        let solution = FvSolution::read(&setup.case)?;
+        let dirs = solution_directions(&mesh, &geo);
+        let g = setup.g;
+        let gh = geo.cell_centres.iter().map(|x| g.dot(x)).collect();
+        let ghf = geo.face_centres.iter().map(|x| g.dot(x)).collect();
+        let momentum_predictor = solution
+            .algorithm("PIMPLE")
+            .opt_switch("momentumPredictor")?
+            .unwrap_or(true);
+        let mrf = setup.read_mrf(&mesh)?;
+        Ok(TwoPhaseCase {
+            setup,
+            mesh,
+            geo,
+            addr,
+            schemes,
+            solution,
+            solvers: Default::default(),
+            directions: [dirs[0] == 1, dirs[1] == 1, dirs[2] == 1],
+            gh,
+            ghf,
+            momentum_predictor,
+            mrf,
+        })
+    }
+
+    /// Index of the dispersed phase.
+    pub fn d(&self) -> usize {
+        self.setup.dispersed
+    }
+
+    /// Index of the continuous phase.
+    pub fn c(&self) -> usize {
+        1 - self.setup.dispersed
+    }
+
+    /// Read the fields of time directory `dir`.
+    pub fn read_state(&self, dir: &Path) -> Result<TwoPhaseState, FoamError> {
+        let d = self.d();
+        let names = [&self.setup.phases[0].name, &self.setup.phases[1].name];
+        let alpha = read_scalar(dir, &format!("alpha.{}", names[d]), self)?;
+        let u = [
+            read_vector(dir, &format!("U.{}", names[0]), self)?,
+            read_vector(dir, &format!("U.{}", names[1]), self)?,
+        ];
+        let p_rgh = read_scalar(dir, "p_rgh", self)?;
+        let p = if crate::io::foam::file::resolve(&dir.join("p")).exists() {
+            read_scalar(dir, "p", self)?
+        } else {
+            let mut p = p_rgh.clone_as("p");
+            p.internal = p_rgh.internal.clone();
+            p
+        };
+        let theta = match &self.setup.phases[d].turbulence {
+            PhaseTurbulence::Particles(ParticleStress::KineticTheory(_)) => {
+                Some(read_scalar(dir, &format!("Theta.{}", names[d]), self)?)
+            }
+            _ => None,
+        };
+        let phi = [
+            fvc::flux(&self.mesh, &self.geo, &u[0]),
+            fvc::flux(&self.mesh, &self.geo, &u[1]),
+        ];
+        let particle_volume0 = alpha
+            .internal
+            .iter()
+            .zip(&self.geo.cell_volumes)
+            .map(|(a, v)| a * v)
+            .sum();
+        let nf = self.mesh.n_faces();
+        Ok(TwoPhaseState {
+            phi_star: phi[d].clone(),
+            phi_old: phi.clone(),
+            phi,
+            alpha,
+            u,
+            p_rgh,
+            p,
+            theta,
+            dps: vec![0.0; nf],
+            alpha_phi: vec![0.0; nf],
+            k_drag: vec![0.0; self.mesh.n_cells],
+            particle_volume0,
+            particle_volume_out: 0.0,
+        })
+    }
+
+    /// Particle-stress properties from the current fields.
+    fn particle_props(&self, st: &TwoPhaseState, grad_ud: &[[f64; 9]]) -> ParticleProps {
+        let d = self.d();
+        let ph = &self.setup.phases[d];
+        let n = self.mesh.n_cells;
+        let mut pr = ParticleProps {
+            ps: vec![0.0; n],
+            p_prime: vec![0.0; n],
+            mu: vec![0.0; n],
+            lambda: vec![0.0; n],
+        };
+        match &ph.turbulence {
+            PhaseTurbulence::Particles(ParticleStress::KineticTheory(kt)) => {
+                let th = st.theta.as_ref().map(|t| &t.internal[..]);
+                for c in 0..n {
+                    let a = st.alpha.internal[c];
+                    let theta = th.map(|t| t[c].max(0.0)).unwrap_or(0.0);
+                    let dd = dev_strain_sq(&grad_ud[c]);
+                    pr.ps[c] = kt.pressure(a, theta, ph.rho);
+                    pr.p_prime[c] = kt.p_prime(a, theta, ph.rho).max(0.0);
+                    pr.mu[c] = kt.mu(a, theta, dd, ph.rho, ph.diameter);
+                    pr.lambda[c] = kt.lambda(a, theta, ph.rho, ph.diameter);
+                }
+            }
+            PhaseTurbulence::Particles(ParticleStress::PhasePressure(pp)) => {
+                for c in 0..n {
+                    let a = st.alpha.internal[c];
+                    pr.ps[c] = pp.pressure(a);
+                    pr.p_prime[c] = pp.pressure_prime(a);
+                }
+            }
+            _ => {
+                // laminar particles: their own μ times α
+                for c in 0..n {
+                    pr.mu[c] = st.alpha.internal[c].max(0.0) * ph.mu;
+                }
+            }
+        }
+        pr
+    }
+}
+
+impl GeoField<f64> {
+    /// A copy under another name (the conditions are cloned through the source entry).
+    pub fn clone_as(&self, name: &str) -> GeoField<f64> {
+        let mut src = self.source.clone();
+        src.name = name.to_string();
+        for pf in &mut src.boundary {
+            if !crate::fields::vol_field::CONSTRAINT_TYPES.contains(&pf.bc_type.as_str()) {
+                pf.bc_type = "calculated".into();
+                pf.dict = Default::default();
+            }
+        }
+        let mut bcs = Vec::with_capacity(self.bcs.len());
+        for pf in &src.boundary {
+            let b: Box<dyn crate::fields::bc::BoundaryCondition<f64>> = if pf.bc_type == "empty" {
+                Box::new(crate::fields::bc::empty::Empty)
+            } else {
+                Box::new(crate::fields::bc::calculated::Calculated)
+            };
+            bcs.push(b);
+        }
+        GeoField {
+            name: name.to_string(),
+            internal: self.internal.clone(),
+            boundary: self.boundary.clone(),
+            bcs,
+            old: None,
+            old_old: None,
+            source: src,
+        }
+    }
+}
+
+/// D_dev:D_dev of a velocity gradient (row-major ∇U, G_ij = ∂U_j/∂x_i).
+pub fn dev_strain_sq(g: &[f64; 9]) -> f64 {
+    let tr = (g[0] + g[4] + g[8]) / 3.0;
+    let mut s = 0.0;
+    for i in 0..3 {
+        for j in 0..3 {
+            let d = 0.5 * (g[3 * i + j] + g[3 * j + i]) - if i == j { tr } else { 0.0 };
+            s += d * d;
+        }
+    }
+    s
+}
+
+/// D:D and tr D of a velocity gradient.
+pub fn strain_invariants(g: &[f64; 9]) -> (f64, f64) {
+    let mut s = 0.0;
+    for i in 0..3 {
+        for j in 0..3 {
+            let d = 0.5 * (g[3 * i + j] + g[3 * j + i]);
+            s += d * d;
+        }
+    }
+    (g[0] + g[4] + g[8], s)
+}
+
+/// ∇·X per unit volume for the explicit stress part X = μ (∇Uᵀ − ⅔ tr(∇U) I) + λ tr(∇U) I,
+/// cell tensors interpolated linearly to faces, the boundary gradient on patches.
+fn div_explicit_stress(
+    mesh: &PolyMesh,
+    geo: &Geometry,
+    u: &GeoField<Vec3>,
+    g: &[[f64; 9]],
+    gb: &[[f64; 9]],
+    mu: &[f64],
+    lambda: &[f64],
+) -> Vec<Vec3> {
+    let x_of = |t: &[f64; 9], m: f64, l: f64| -> [f64; 9] {
+        let tr = t[0] + t[4] + t[8];
+        let mut x = [0.0; 9];
+        for i in 0..3 {
+            for j in 0..3 {
+                x[3 * i + j] = m * t[3 * j + i]
+                    + if i == j {
+                        (l - 2.0 / 3.0 * m) * tr
+                    } else {
+                        0.0
+                    };
+            }
+        }
+        x
+    };
+    let x: Vec<[f64; 9]> = (0..mesh.n_cells)
+        .map(|c| x_of(&g[c], mu[c], lambda[c]))
+        .collect();
+    let dot = |s: &Vec3, t: &[f64; 9]| {
+        Vec3::new(
+            s.x * t[0] + s.y * t[3] + s.z * t[6],
+            s.x * t[1] + s.y * t[4] + s.z * t[7],
+            s.x * t[2] + s.y * t[5] + s.z * t[8],
+        )
+    };
+    let mut d = vec![Vec3::zeros(); mesh.n_cells];
+    for f in 0..mesh.n_internal_faces() {
+        let w = geo.weights[f];
+        let (o, n) = (mesh.owner[f] as usize, mesh.neighbour[f] as usize);
+        let mut xf = [0.0; 9];
+        for k in 0..9 {
+            xf[k] = w * x[o][k] + (1.0 - w) * x[n][k];
+        }
+        let v = dot(&geo.face_areas[f], &xf);
+        d[o] += v;
+        d[n] -= v;
+    }
+    for (pi, p) in mesh.patches.iter().enumerate() {
+        if u.bcs[pi].is_empty() {
+            continue;
+        }
+        for f in p.range() {
+            let o = mesh.owner[f] as usize;
+            let xf = x_of(&gb[f], mu[o], lambda[o]);
+            d[o] += dot(&geo.face_areas[f], &xf);
+        }
+    }
+    for (v, vol) in d.iter_mut().zip(&geo.cell_volumes) {
+        *v /= *vol;
+    }
+    d
+}
+
+/// fvc::reconstruct: the cell vector whose face projections best fit the face fluxes,
+/// U = (Σ_f S_f S_fᵀ/|S_f|)⁻¹ Σ_f S_f φ_f/|S_f|. Faces of empty patches enter with zero
+/// flux (they close the tensor of a 2-D cell without adding a velocity).
+pub fn reconstruct(mesh: &PolyMesh, geo: &Geometry, phi: &[f64]) -> Vec<Vec3> {
+    use nalgebra::Matrix3;
+    let mut t = vec![Matrix3::<f64>::zeros(); mesh.n_cells];
+    let mut r = vec![Vec3::zeros(); mesh.n_cells];
+    let mut add = |c: usize, s: &Vec3, ph: f64| {
+        let m = s.norm();
+        if m > 0.0 {
+            t[c] += s * s.transpose() / m;
+            r[c] += s * (ph / m);
+        }
+    };
+    for f in 0..mesh.n_faces() {
+        let s = &geo.face_areas[f];
+        add(mesh.owner[f] as usize, s, phi[f]);
+        if f < mesh.n_internal_faces() {
+            add(mesh.neighbour[f] as usize, s, phi[f]);
+        }
+    }
+    t.iter()
+        .zip(&r)
+        .map(|(m, v)| m.try_inverse().map(|i| i * v).unwrap_or_else(Vec3::zeros))
+        .collect()
+}
+
+/// Face flux S·(x)_f of a cell vector field: linear inside; on patches the owner's value,
+/// or the value of `boundary` where given (fixed velocities).
+fn flux_cells(
+    mesh: &PolyMesh,
+    geo: &Geometry,
+    x: &[Vec3],
+    u: &GeoField<Vec3>,
+    fixed: &[bool],
+) -> Vec<f64> {
+    let mut phi = vec![0.0; mesh.n_faces()];
+    for f in 0..mesh.n_internal_faces() {
+        let w = geo.weights[f];
+        let xf = x[mesh.owner[f] as usize] * w + x[mesh.neighbour[f] as usize] * (1.0 - w);
+        phi[f] = xf.dot(&geo.face_areas[f]);
+    }
+    for (pi, p) in mesh.patches.iter().enumerate() {
+        if u.bcs[pi].is_empty() {
+            continue;
+        }
+        for (j, f) in p.range().enumerate() {
+            let v = if fixed[f] {
+                u.boundary[pi][j]
+            } else {
+                x[mesh.owner[f] as usize]
+            };
+            phi[f] = v.dot(&geo.face_areas[f]);
+        }
+    }
+    phi
+}
+
+/// Face values: linear inside, the boundary values on patches (0 on empty ones).
+fn face_scalar(mesh: &PolyMesh, geo: &Geometry, x: &[f64], b: Option<&GeoField<f64>>) -> Vec<f64> {
+    let mut out = fvc::interpolate(mesh, geo, x);
+    if let Some(b) = b {
+        for (pi, p) in mesh.patches.iter().enumerate() {
+            if b.boundary[pi].len() == p.size {
+                for (j, f) in p.range().enumerate() {
+                    out[f] = b.boundary[pi][j];
+                }
+            }
+        }
+    }
+    out
+}
+
+/// The mask of faces where the velocity of `u` is fixed (fixes_value and not assignable as
+/// a whole: inletOutlet-type conditions are left to the pressure equation).
+fn fixed_faces(mesh: &PolyMesh, u: &GeoField<Vec3>) -> Vec<bool> {
+    let mut m = vec![false; mesh.n_faces()];
+    for (pi, p) in mesh.patches.iter().enumerate() {
+        let b = &u.bcs[pi];
+        if b.is_empty() || !b.assignable() {
+            for f in p.range() {
+                m[f] = true;
+            }
+        }
+    }
+    m
+}
+
+/// Result of one step, for the log and the checks.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct StepReport {
+    /// min α_d.
+    pub alpha_min: f64,
+    /// max α_d.
+    pub alpha_max: f64,
+    /// Relative change of the particle volume, corrected for what crossed the boundary.
+    pub particle_volume_error: f64,
+}
+
+impl TwoPhaseCase {
+    /// Boundary values that depend on other fields: `interstitialInletVelocity` (U/α of the
+    /// phase), `prghPressure` (p_rgh = p − ρ_m g·x), the dispersed fraction's complement.
+    fn update_coupled_bcs(&self, st: &mut TwoPhaseState) -> Result<(), FoamError> {
+        let mesh = &self.mesh;
+        let d = self.d();
+        st.alpha.correct_bcs(mesh, &self.geo);
+        for k in 0..2 {
+            for (pi, p) in mesh.patches.iter().enumerate() {
+                if st.u[k].bcs[pi].type_name() != "interstitialInletVelocity" {
+                    continue;
+                }
+                let pf = &st.u[k].source.boundary[pi];
+                let items = pf.dict.stream("inletVelocity").ok_or_else(|| {
+                    FoamError::content(
+                        pf.dict.location(""),
+                        format!(
+                            "U.{}: patch {}: missing 'inletVelocity'",
+                            self.setup.phases[k].name, p.name
+                        ),
+                    )
+                })?;
+                let vin = crate::fields::vol_field::parse_field_values::<Vec3>(
+                    items,
+                    p.size,
+                    &pf.dict.location("inletVelocity"),
+                    "inletVelocity",
+                )?;
+                for (j, v) in vin.iter().enumerate() {
+                    let ad = st.alpha.boundary[pi][j];
+                    let a = if k == d { ad } else { 1.0 - ad };
+                    st.u[k].boundary[pi][j] = v / a.max(1e-6);
+                }
+            }
+        }
+        let rho = [self.setup.phases[0].rho, self.setup.phases[1].rho];
+        for (pi, p) in mesh.patches.iter().enumerate() {
+            if st.p_rgh.bcs[pi].type_name() != "prghPressure" {
+                continue;
+            }
+            let pf = &st.p_rgh.source.boundary[pi];
+            let items = pf.dict.stream("p").ok_or_else(|| {
+                FoamError::content(
+                    pf.dict.location(""),
+                    format!("p_rgh: patch {}: prghPressure needs 'p'", p.name),
+                )
+            })?;
+            let pv = crate::fields::vol_field::parse_field_values::<f64>(
+                items,
+                p.size,
+                &pf.dict.location("p"),
+                "p",
+            )?;
+            for (j, f) in p.range().enumerate() {
+                let ad = st.alpha.boundary[pi][j];
+                let rm = ad * rho[d] + (1.0 - ad) * rho[1 - d];
+                st.p_rgh.boundary[pi][j] = pv[j] - rm * self.ghf[f];
+            }
+        }
+        Ok(())
+    }
+
+    /// One time step from t − Δt to t.
+    pub fn step(
+        &self,
+        st: &mut TwoPhaseState,
+        t: f64,
+        dt: f64,
+        log: &mut RunLog,
+    ) -> Result<StepReport, FoamError> {
+        let mesh = &self.mesh;
+        let geo = &self.geo;
+        let (d, c) = (self.d(), self.c());
+        let rho = [self.setup.phases[0].rho, self.setup.phases[1].rho];
+        let nf = mesh.n_faces();
+        let ni = mesh.n_internal_faces();
+        let ncells = mesh.n_cells;
+        st.alpha.store_old();
+        for k in 0..2 {
+            st.u[k].store_old();
+            crate::fields::bc::hooks::set_time(&mut st.u[k], t);
+        }
+        if let Some(th) = &mut st.theta {
+            th.store_old();
+        }
+        st.phi_old = st.phi.clone();
+        let n_outer = self.setup.pimple.n_outer.max(1);
+        let n_corr = self.setup.pimple.n_correctors.max(1);
+        let mut alpha_phi_sum = vec![0.0; nf];
+        for outer in 0..n_outer {
+            let final_outer = outer + 1 == n_outer;
+            if n_outer > 1 {
+                log.line(&format!("PIMPLE: iteration {}", outer + 1));
+            }
+            for k in 0..2 {
+                crate::fields::bc::hooks::set_flux(&mut st.u[k], mesh, &st.phi[k]);
+            }
+            crate::fields::bc::hooks::set_flux(&mut st.alpha, mesh, &st.phi[d]);
+            // 1. α
+            self.solve_alpha(st, dt, log)?;
+            alpha_phi_sum.copy_from_slice(&st.alpha_phi);
+            self.update_coupled_bcs(st)?;
+            for k in 0..2 {
+                st.u[k].correct_bcs(mesh, geo);
+            }
+            self.update_coupled_bcs(st)?;
+            // 2. properties
+            let (g_d, gb_d) = fvc::tensor::grad_vector(mesh, geo, &st.u[d]);
+            let props = self.particle_props(st, &g_d);
+            let ph_d = &self.setup.phases[d];
+            let ph_c = &self.setup.phases[c];
+            for cell in 0..ncells {
+                let slip = (st.u[d].internal[cell] - st.u[c].internal[cell]).norm();
+                st.k_drag[cell] = self.setup.drag.k(
+                    st.alpha.internal[cell].max(0.0),
+                    slip,
+                    ph_c.rho,
+                    ph_c.mu,
+                    ph_d.diameter,
+                );
+            }
+            let alpha_k = |k: usize, cell: usize| -> f64 {
+                let a = st.alpha.internal[cell];
+                if k == d {
+                    a
+                } else {
+                    1.0 - a
+                }
+            };
+            // 3. momentum matrices (without the ddt source)
+            let (g_c, gb_c) = fvc::tensor::grad_vector(mesh, geo, &st.u[c]);
+            let mut mu_cells: [Vec<f64>; 2] = [vec![0.0; ncells], vec![0.0; ncells]];
+            let mut lambda_cells: [Vec<f64>; 2] = [vec![0.0; ncells], vec![0.0; ncells]];
+            mu_cells[d] = props.mu.clone();
+            lambda_cells[d] = props.lambda.clone();
+            for cell in 0..ncells {
+                mu_cells[c][cell] = alpha_k(c, cell).max(0.0) * ph_c.mu;
+            }
+            let mut ddt_coeff: [Vec<f64>; 2] = [vec![0.0; ncells], vec![0.0; ncells]];
+            let mut eqns: Vec<FvMatrix<Vec3>> = Vec::with_capacity(2);
+            for k in 0..2 {
+                let ph = &self.setup.phases[k];
+                let res = ph.residual_alpha;
+                for cell in 0..ncells {
+                    let a = alpha_k(k, cell).max(0.0);
+                    ddt_coeff[k][cell] = (a + (res - a).max(0.0)) * ph.rho / dt;
+                }
+                let mut m: FvMatrix<Vec3> = FvMatrix::new(self.addr.clone(), mesh);
+                for cell in 0..ncells {
+                    m.ldu.diag[cell] =
+                        (ddt_coeff[k][cell] + st.k_drag[cell]) * geo.cell_volumes[cell];
+                }
+                // mass flux ρ α_f φ (the particles: the α equation's conservative flux)
+                let mass_flux: Vec<f64> = if k == d {
+                    st.alpha_phi.iter().map(|x| x * ph.rho).collect()
+                } else {
+                    let af = face_scalar(mesh, geo, &st.alpha.internal, Some(&st.alpha));
+                    st.phi[k]
+                        .iter()
+                        .zip(&af)
+                        .map(|(p, a)| p * (1.0 - a) * ph.rho)
+                        .collect()
+                };
+                let name = format!("div(alphaRhoPhi.{},U.{})", ph.name, ph.name);
+                let scheme = crate::discretisation::convection_scheme(&self.schemes, &name)
+                    .unwrap_or(ConvectionScheme::Upwind);
+                m.add_scaled(
+                    &fvm::div(&self.addr, mesh, geo, &mass_flux, &st.u[k], scheme),
+                    1.0,
+                );
+                let dv = fvc::div_flux(mesh, geo, &mass_flux);
+                let neg: Vec<f64> = dv.iter().map(|x| -x).collect();
+                m.add_scaled(&fvm::sp(&self.addr, mesh, geo, &neg), 1.0);
+                let mu_f = face_scalar(mesh, geo, &mu_cells[k], None);
+                m.add_scaled(
+                    &fvm::laplacian(
+                        &self.addr,
+                        mesh,
+                        geo,
+                        &mu_f,
+                        &st.u[k],
+                        LaplacianScheme::Uncorrected,
+                        None,
+                    ),
+                    -1.0,
+                );
+                let (g, gb) = if k == d { (&g_d, &gb_d) } else { (&g_c, &gb_c) };
+                let ex =
+                    div_explicit_stress(mesh, geo, &st.u[k], g, gb, &mu_cells[k], &lambda_cells[k]);
+                m.add_volume_source(&ex, geo);
+                for z in &self.mrf {
+                    let scaled: Vec<Vec3> = st.u[k].internal.to_vec();
+                    let mut mz: FvMatrix<Vec3> = FvMatrix::new(self.addr.clone(), mesh);
+                    z.add_coriolis(&mut mz, &scaled, geo, t);
+                    // Coriolis per unit mass: scale by α ρ
+                    for cell in 0..ncells {
+                        let s = alpha_k(k, cell).max(0.0) * ph.rho;
+                        mz.ldu.diag[cell] *= s;
+                        mz.source[cell] *= s;
+                    }
+                    m.add_scaled(&mz, 1.0);
+                }
+                eqns.push(m);
+            }
+            // momentum predictor
+            let rho_m: Vec<f64> = (0..ncells)
+                .map(|cell| alpha_k(d, cell) * rho[d] + alpha_k(c, cell) * rho[c])
+                .collect();
+            if self.momentum_predictor {
+                let gp = fvc::grad(mesh, geo, &st.p_rgh);
+                let mut rho_m_field = st.alpha.clone_as("rho_m");
+                rho_m_field.internal = rho_m.clone();
+                for (pi, p) in mesh.patches.iter().enumerate() {
+                    if rho_m_field.boundary[pi].len() == p.size {
+                        for j in 0..p.size {
+                            let a = st.alpha.boundary[pi][j];
+                            rho_m_field.boundary[pi][j] = a * rho[d] + (1.0 - a) * rho[c];
+                        }
+                    }
+                }
+                let grho = fvc::grad(mesh, geo, &rho_m_field);
+                let gps = {
+                    let mut ps = st.alpha.clone_as("ps");
+                    ps.internal = props.ps.clone();
+                    for (pi, p) in mesh.patches.iter().enumerate() {
+                        if ps.boundary[pi].len() == p.size {
+                            for (j, f) in p.range().enumerate() {
+                                let _ = j;
+                                ps.boundary[pi][j] = props.ps[mesh.owner[f] as usize];
+                            }
+                        }
+                    }
+                    fvc::grad(mesh, geo, &ps)
+                };
+                for k in 0..2 {
+                    let o = 1 - k;
+                    let mut m: FvMatrix<Vec3> = FvMatrix::new(self.addr.clone(), mesh);
+                    m.add_scaled(&eqns[k], 1.0);
+                    let src: Vec<Vec3> = (0..ncells)
+                        .map(|cell| {
+                            let a = alpha_k(k, cell).max(0.0);
+                            let mut f = -gp[cell] * a
+                                + (self.setup.g * (rho[k] - rho_m[cell])
+                                    - grho[cell] * self.gh[cell])
+                                    * a
+                                + st.u[o].internal[cell] * st.k_drag[cell]
+                                + st.u[k].old_values()[cell] * ddt_coeff[k][cell];
+                            if k == d {
+                                f -= gps[cell];
+                            }
+                            f
+                        })
+                        .collect();
+                    m.add_volume_source(&src, geo);
+                    self.solve_vector(
+                        &m,
+                        &mut st.u[k],
+                        &format!("U.{}", self.setup.phases[k].name),
+                        final_outer,
+                        log,
+                    )?;
+                }
+            }
+            // 4. pressure correctors
+            for corr in 0..n_corr {
+                self.pressure_corrector(
+                    st,
+                    &eqns,
+                    &ddt_coeff,
+                    &props,
+                    &rho_m,
+                    dt,
+                    final_outer && corr + 1 == n_corr,
+                    log,
+                )?;
+            }
+            // 5. Θ
+            self.correct_theta(st, dt, &props, log)?;
+        }
+        // p from p_rgh
+        let alpha_f_b = &st.alpha;
+        for cell in 0..ncells {
+            let a = st.alpha.internal[cell];
+            let rm = a * rho[d] + (1.0 - a) * rho[c];
+            st.p.internal[cell] = st.p_rgh.internal[cell] + rm * self.gh[cell];
+        }
+        for (pi, p) in mesh.patches.iter().enumerate() {
+            if st.p.boundary[pi].len() == p.size {
+                for (j, f) in p.range().enumerate() {
+                    let a = alpha_f_b.boundary[pi][j];
+                    let rm = a * rho[d] + (1.0 - a) * rho[c];
+                    st.p.boundary[pi][j] = st.p_rgh.boundary[pi][j] + rm * self.ghf[f];
+                }
+            }
+        }
+        // conservation and bounds
+        let out: f64 = (ni..nf).map(|f| alpha_phi_sum[f]).sum::<f64>() * dt;
+        st.particle_volume_out += out;
+        let vol: f64 = st
+            .alpha
+            .internal
+            .iter()
+            .zip(&geo.cell_volumes)
+            .map(|(a, v)| a * v)
+            .sum();
+        let err = (vol + st.particle_volume_out - st.particle_volume0)
+            / st.particle_volume0.abs().max(1e-300);
+        let (amin, amax) = st
+            .alpha
+            .internal
+            .iter()
+            .fold((f64::MAX, f64::MIN), |(l, h), &a| (l.min(a), h.max(a)));
+        log.line(&format!(
+            "alpha.{} min {} max {}, particle volume error {}",
+            self.setup.phases[d].name,
+            g6(amin),
+            g6(amax),
+            g6(err)
+        ));
+        self.check_finite(st, t)?;
+        Ok(StepReport {
+            alpha_min: amin,
+            alpha_max: amax,
+            particle_volume_error: err,
+        })
+    }
+
+    /// SPEC §8: stop with the field, cell and time named when a value is not finite.
+    fn check_finite(&self, st: &TwoPhaseState, t: f64) -> Result<(), FoamError> {
+        let bad = |name: &str, cell: usize| {
+            let x = self.geo.cell_centres[cell];
+            Err(FoamError::content(
+                self.setup.case.display().to_string(),
+                format!(
+                    "the solution diverged at time {}: {} is not finite in cell {} (centre ({} {} {})); the last written time directory is intact",
+                    g6(t), name, cell, g6(x.x), g6(x.y), g6(x.z)
+                ),
+            ))
+        };
+        let dn = &self.setup.phases[self.d()].name;
+        if let Some(c) = st.alpha.internal.iter().position(|a| !a.is_finite()) {
+            return bad(&format!("alpha.{dn}"), c);
+        }
+        for k in 0..2 {
+            if let Some(c) = st.u[k]
+                .internal
+                .iter()
+                .position(|u| !u.iter().all(|x| x.is_finite()))
+            {
+                return bad(&format!("U.{}", self.setup.phases[k].name), c);
+            }
+        }
+        if let Some(c) = st.p_rgh.internal.iter().position(|a| !a.is_finite()) {
+            return bad("p_rgh", c);
+        }
+        if let Some(th) = &st.theta {
+            if let Some(c) = th.internal.iter().position(|a| !a.is_finite()) {
+                return bad(&format!("Theta.{dn}"), c);
+            }
+        }
+        Ok(())
+    }
+
+    fn solve_vector(
+        &self,
+        m: &FvMatrix<Vec3>,
+        u: &mut GeoField<Vec3>,
+        name: &str,
+        final_iter: bool,
+        log: &mut RunLog,
+    ) -> Result<(), FoamError> {
+        let controls = if final_iter {
+            self.solution
+                .solver(&format!("{name}Final"))
+                .or_else(|_| self.solution.solver(name))?
+        } else {
+            self.solution.solver(name)?
+        };
+        for k in 0..3 {
+            if !self.directions[k] {
+                continue;
+            }
+            let (mk, bk) = m.component_system(k, &self.mesh);
+            let mut x: Vec<f64> = u.internal.iter().map(|v| v[k]).collect();
+            let cname = format!("{name}{}", ["x", "y", "z"][k]);
+            let perf = self
+                .solvers
+                .solve(&mk, &mut x, &bk, &controls, &cname, name)?;
+            log.line(&perf.to_string());
+            for (v, xi) in u.internal.iter_mut().zip(&x) {
+                v[k] = *xi;
+            }
+        }
+        u.correct_bcs(&self.mesh, &self.geo);
+        Ok(())
+    }
+
+    /// The implicit, bounded α equation (see the module documentation).
+    fn solve_alpha(
+        &self,
+        st: &mut TwoPhaseState,
+        dt: f64,
+        log: &mut RunLog,
+    ) -> Result<(), FoamError> {
+        let mesh = &self.mesh;
+        let geo = &self.geo;
+        let ni = mesh.n_internal_faces();
+        let name = format!("alpha.{}", self.setup.phases[self.d()].name);
+        let old = st.alpha.old_values().to_vec();
+        let mut m: FvMatrix<f64> = FvMatrix::new(self.addr.clone(), mesh);
+        for cell in 0..mesh.n_cells {
+            m.ldu.diag[cell] = geo.cell_volumes[cell] / dt;
+            m.source[cell] = old[cell] * geo.cell_volumes[cell] / dt;
+        }
+        m.add_scaled(
+            &fvm::div(
+                &self.addr,
+                mesh,
+                geo,
+                &st.phi_star,
+                &st.alpha,
+                ConvectionScheme::Upwind,
+            ),
+            1.0,
+        );
+        let af = face_scalar(mesh, geo, &st.alpha.internal, Some(&st.alpha));
+        let gamma: Vec<f64> = st
+            .dps
+            .iter()
+            .zip(&af)
+            .map(|(d, a)| d * a.max(0.0))
+            .collect();
+        let lap = fvm::laplacian(
+            &self.addr,
+            mesh,
+            geo,
+            &gamma,
+            &st.alpha,
+            LaplacianScheme::Uncorrected,
+            None,
+        );
+        m.add_scaled(&lap, -1.0);
+        let (mm, b) = m.component_system(0, mesh);
+        let controls = self.solution.solver(&name)?;
+        let perf = self
+            .solvers
+            .solve(&mm, &mut st.alpha.internal, &b, &controls, &name, &name)?;
+        log.line(&perf.to_string());
+        st.alpha.correct_bcs(mesh, geo);
+        // the conservative flux: upwind convection minus the diffusion flux
+        let lap_flux = lap.flux(&st.alpha, mesh);
+        for f in 0..mesh.n_faces() {
+            let up = if f < ni {
+                if st.phi_star[f] >= 0.0 {
+                    st.alpha.internal[mesh.owner[f] as usize]
+                } else {
+                    st.alpha.internal[mesh.neighbour[f] as usize]
+                }
+            } else {
+                af_boundary(mesh, &st.alpha, f)
+            };
+            st.alpha_phi[f] = up * st.phi_star[f] - lap_flux[f];
+        }
+        Ok(())
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn pressure_corrector(
+        &self,
+        st: &mut TwoPhaseState,
+        eqns: &[FvMatrix<Vec3>],
+        ddt_coeff: &[Vec<f64>; 2],
+        props: &ParticleProps,
+        rho_m: &[f64],
+        dt: f64,
+        final_iter: bool,
+        log: &mut RunLog,
+    ) -> Result<(), FoamError> {
+        let _ = dt;
+        let mesh = &self.mesh;
+        let geo = &self.geo;
+        let (d, c) = (self.d(), self.c());
+        let nf = mesh.n_faces();
+        let ncells = mesh.n_cells;
+        let rho = [self.setup.phases[0].rho, self.setup.phases[1].rho];
+        let alpha_d_f = face_scalar(mesh, geo, &st.alpha.internal, Some(&st.alpha));
+        let alpha_f = |k: usize, f: usize| -> f64 {
+            let a = alpha_d_f[f].clamp(0.0, 1.0);
+            if k == d {
+                a
+            } else {
+                1.0 - a
+            }
+        };
+        let mag_s: Vec<f64> = geo.face_areas.iter().map(|s| s.norm()).collect();
+        // ρ_m at faces and its snGrad
+        let rho_m_f: Vec<f64> = (0..nf)
+            .map(|f| alpha_f(d, f) * rho[d] + alpha_f(c, f) * rho[c])
+            .collect();
+        let sn = |x: &[f64], xb: &dyn Fn(usize) -> f64, f: usize| -> f64 {
+            if f < mesh.n_internal_faces() {
+                (x[mesh.neighbour[f] as usize] - x[mesh.owner[f] as usize])
+                    * geo.non_orth_delta_coeffs[f]
+            } else {
+                (xb(f) - x[mesh.owner[f] as usize]) * geo.delta_coeffs[f]
+            }
+        };
+        let rho_m_b = |f: usize| rho_m_f[f];
+        let a_d_b = |f: usize| af_boundary(mesh, &st.alpha, f);
+        let mut rp_d = vec![0.0; nf];
+        let mut a = [vec![0.0; nf], vec![0.0; nf]];
+        let mut bb = [vec![0.0; nf], vec![0.0; nf]];
+        let mut big_b = [vec![0.0; nf], vec![0.0; nf]];
+        let mut hbya: [Vec<Vec3>; 2] = [vec![], vec![]];
+        let mut phi_hbya: [Vec<f64>; 2] = [vec![], vec![]];
+        let mut fixed: [Vec<bool>; 2] = [vec![], vec![]];
+        let mut ps_part = vec![0.0; nf];
+        for k in 0..2 {
+            let m = &eqns[k];
+            let a_cells = m.a(mesh, geo);
+            let ra: Vec<f64> = a_cells.iter().map(|x| 1.0 / x).collect();
+            let h = m.h(&st.u[k].internal, mesh, geo);
+            let hb: Vec<Vec3> = h.iter().zip(&ra).map(|(h, r)| h * *r).collect();
+            fixed[k] = fixed_faces(mesh, &st.u[k]);
+            let ph = flux_cells(mesh, geo, &hb, &st.u[k], &fixed[k]);
+            // coefficients interpolated as whole products (OpenFOAM's alpharAUf): each is
+            // bounded by its cell values, so an empty cell next to a packed one cannot give
+            // a face a large particle mobility
+            let interp_prod = |x: &dyn Fn(usize) -> f64| -> Vec<f64> {
+                let v: Vec<f64> = (0..ncells).map(x).collect();
+                face_scalar(mesh, geo, &v, None)
+            };
+            let ar_f = interp_prod(&|cell| {
+                let a = st.alpha.internal[cell].clamp(0.0, 1.0);
+                ra[cell] * if k == d { a } else { 1.0 - a }
+            });
+            // b = (K/A)_f: in [0, 1) on every face, so det > 0
+            let rak_f = interp_prod(&|cell| ra[cell] * st.k_drag[cell]);
+            let rddt_f = interp_prod(&|cell| ra[cell] * ddt_coeff[k][cell]);
+            let rp_f = if k == d {
+                interp_prod(&|cell| ra[cell] * props.p_prime[cell])
+            } else {
+                vec![]
+            };
+            for f in 0..nf {
+                if fixed[k][f] {
+                    big_b[k][f] = ph[f];
+                    continue;
+                }
+                a[k][f] = ar_f[f];
+                bb[k][f] = rak_f[f];
+                let buoy = ar_f[f]
+                    * ((rho[k] - rho_m_f[f]) * self.setup.g.dot(&geo.face_areas[f])
+                        - self.ghf[f] * sn(rho_m, &rho_m_b, f) * mag_s[f]);
+                big_b[k][f] = ph[f] + rddt_f[f] * st.phi_old[k][f] + buoy;
+                if k == d {
+                    let ga = sn(&st.alpha.internal, &a_d_b, f) * mag_s[f];
+                    ps_part[f] = rp_f[f] * ga;
+                    rp_d[f] = rp_f[f];
+                    big_b[k][f] -= ps_part[f];
+                }
+            }
+            // the cell velocity's HbyA with the ddt part
+            let hb_full: Vec<Vec3> = (0..ncells)
+                .map(|cell| hb[cell] + st.u[k].old_values()[cell] * (ddt_coeff[k][cell] * ra[cell]))
+                .collect();
+            phi_hbya[k] = flux_cells(mesh, geo, &hb_full, &st.u[k], &fixed[k]);
+            hbya[k] = hb_full;
+        }
+        // elimination and the pressure equation
+        let mut gamma = vec![0.0; nf];
+        let mut cflux = vec![0.0; nf];
+        let mut det = vec![1.0; nf];
+        for f in 0..nf {
+            let (ad, ac) = (alpha_f(d, f), alpha_f(c, f));
+            let dt_ = 1.0 - bb[d][f] * bb[c][f];
+            det[f] = dt_;
+            let cd = (big_b[d][f] + bb[d][f] * big_b[c][f]) / dt_;
+            let cc = (big_b[c][f] + bb[c][f] * big_b[d][f]) / dt_;
+            let dd_ = (a[d][f] + bb[d][f] * a[c][f]) / dt_;
+            let dc_ = (a[c][f] + bb[c][f] * a[d][f]) / dt_;
+            gamma[f] = ad * dd_ + ac * dc_;
+            cflux[f] = ad * cd + ac * cc;
+        }
+        // empty faces carry nothing
+        for (pi, p) in mesh.patches.iter().enumerate() {
+            if st.p_rgh.bcs[pi].is_empty() {
+                for f in p.range() {
+                    gamma[f] = 0.0;
+                    cflux[f] = 0.0;
+                }
+            }
+        }
+        // fixedFluxPressure: the gradient that gives the boundary flux (zero where Γ = 0)
+        for (pi, p) in mesh.patches.iter().enumerate() {
+            if st.p_rgh.bcs[pi].type_name() == "fixedFluxPressure" {
+                let g: Vec<f64> = p
+                    .range()
+                    .map(|f| {
+                        if gamma[f] > 0.0 {
+                            let want = alpha_f(d, f)
+                                * st.u[d].boundary[pi][f - p.start].dot(&geo.face_areas[f])
+                                + alpha_f(c, f)
+                                    * st.u[c].boundary[pi][f - p.start].dot(&geo.face_areas[f]);
+                            (cflux[f] - want) / (gamma[f] * mag_s[f])
+                        } else {
+                            0.0
+                        }
+                    })
+                    .collect();
+                st.p_rgh.bcs[pi].set_gradient(&g);
+            }
+        }
+        st.p_rgh.correct_bcs(mesh, geo);
+        let p_fixed = st.p_rgh.bcs.iter().any(|b| b.fixes_value());
+        let n_non_orth = self.setup.pimple.n_non_orth;
+        let lap_scheme = crate::discretisation::laplacian_scheme(&self.schemes, "laplacian(p_rgh)")
+            .unwrap_or(LaplacianScheme::Uncorrected);
+        let mut gflux = vec![0.0; nf];
+        for nonorth in 0..=n_non_orth {
+            let gp = fvc::grad(mesh, geo, &st.p_rgh);
+            let mut peqn = fvm::laplacian(
+                &self.addr,
+                mesh,
+                geo,
+                &gamma,
+                &st.p_rgh,
+                lap_scheme,
+                Some(&gp),
+            );
+            let div = fvc::div_flux(mesh, geo, &cflux);
+            peqn.add_volume_source(&div, geo);
+            if !p_fixed {
+                let (cell, v) = self.setup.pimple.p_ref.unwrap_or((0, st.p_rgh.internal[0]));
+                if cell < mesh.n_cells {
+                    peqn.set_reference(cell, v);
+                }
+            }
+            let (mm, b) = peqn.component_system(0, mesh);
+            let last = final_iter && nonorth == n_non_orth;
+            let name = if last { "p_rghFinal" } else { "p_rgh" };
+            let controls = self
+                .solution
+                .solver(name)
+                .or_else(|_| self.solution.solver("p_rgh"))?;
+            let perf =
+                self.solvers
+                    .solve(&mm, &mut st.p_rgh.internal, &b, &controls, "p_rgh", name)?;
+            log.line(&perf.to_string());
+            st.p_rgh.correct_bcs(mesh, geo);
+            if nonorth == n_non_orth {
+                gflux = peqn.flux(&st.p_rgh, mesh);
+            }
+        }
+        // phase fluxes from the solved pressure
+        for f in 0..nf {
+            let g = if gamma[f] > 0.0 {
+                gflux[f] / gamma[f]
+            } else {
+                0.0
+            };
+            let pd = (big_b[d][f] + bb[d][f] * big_b[c][f] - (a[d][f] + bb[d][f] * a[c][f]) * g)
+                / det[f];
+            let pc = (big_b[c][f] + bb[c][f] * big_b[d][f] - (a[c][f] + bb[c][f] * a[d][f]) * g)
+                / det[f];
+            st.phi[d][f] = pd;
+            st.phi[c][f] = pc;
+            st.dps[f] = if fixed[d][f] { 0.0 } else { rp_d[f] / det[f] };
+            st.phi_star[f] = pd + ps_part[f] / det[f];
+        }
+        for (pi, p) in mesh.patches.iter().enumerate() {
+            if st.p_rgh.bcs[pi].is_empty() {
+                for f in p.range() {
+                    st.phi[0][f] = 0.0;
+                    st.phi[1][f] = 0.0;
+                    st.phi_star[f] = 0.0;
+                    st.dps[f] = 0.0;
+                }
+            }
+        }
+        // velocities
+        for k in 0..2 {
+            let diff: Vec<f64> = (0..nf).map(|f| st.phi[k][f] - phi_hbya[k][f]).collect();
+            let r = reconstruct(mesh, geo, &diff);
+            for cell in 0..ncells {
+                st.u[k].internal[cell] = hbya[k][cell] + r[cell];
+            }
+            st.u[k].correct_bcs(mesh, geo);
+        }
+        // continuity error of the mixture
+        let mix: Vec<f64> = (0..nf)
+            .map(|f| alpha_f(d, f) * st.phi[d][f] + alpha_f(c, f) * st.phi[c][f])
+            .collect();
+        let cont = fvc::div_flux(mesh, geo, &mix);
+        let vt: f64 = geo.cell_volumes.iter().sum();
+        let local = cont
+            .iter()
+            .zip(&geo.cell_volumes)
+            .map(|(x, v)| x.abs() * v)
+            .sum::<f64>()
+            / vt;
+        log.line(&format!(
+            "mixture continuity error: sum local = {} (1/s)",
+            g6(local)
+        ));
+        Ok(())
+    }
+
+    /// Θ: the algebraic equilibrium, or the transport equation.
+    fn correct_theta(
+        &self,
+        st: &mut TwoPhaseState,
+        dt: f64,
+        _props: &ParticleProps,
+        log: &mut RunLog,
+    ) -> Result<(), FoamError> {
+        let d = self.d();
+        let ph = &self.setup.phases[d];
+        let PhaseTurbulence::Particles(ParticleStress::KineticTheory(kt)) = &ph.turbulence else {
+            return Ok(());
+        };
+        let (g, _) = fvc::tensor::grad_vector(&self.mesh, &self.geo, &st.u[d]);
+        let Some(theta) = &mut st.theta else {
+            return Ok(());
+        };
+        if kt.equilibrium {
+            for cell in 0..self.mesh.n_cells {
+                let (tr, dd) = strain_invariants(&g[cell]);
+                theta.internal[cell] =
+                    kt.equilibrium_theta(st.alpha.internal[cell], ph.rho, ph.diameter, tr, dd);
+            }
+            theta.correct_bcs(&self.mesh, &self.geo);
+            return Ok(());
+        }
+        super::theta::solve_theta(self, st, kt, &g, dt, log)
+    }
+}
+
+/// The boundary value of α on boundary face `f` (the owner's value off patches with values).
+fn af_boundary(mesh: &PolyMesh, alpha: &GeoField<f64>, f: usize) -> f64 {
+    for (pi, p) in mesh.patches.iter().enumerate() {
+        if p.range().contains(&f) {
+            if alpha.boundary[pi].len() == p.size {
+                return alpha.boundary[pi][f - p.start];
+            }
+            break;
+        }
+    }
+    alpha.internal[mesh.owner[f] as usize]
+}
