@@ -1,0 +1,157 @@
+//! The two-fluid solver on whole cases (issue 5), shortened for CI:
+//!
+//! * the V1 numerical drum of `foam-cases/drum-numerical` (sliding wall, kinetic theory with
+//!   the Θ transport equation and Srivastava–Sundaresan friction, no gravity) on a coarse
+//!   conformal drum mesh: α_p stays within [0, α_max], the particle volume is conserved to
+//!   1e-10 relative, and the wall sets both phases turning in its direction;
+//! * twoPhaseEulerFoam's laminar fluidisedBed tutorial, unmodified apart from endTime (mesh
+//!   by OpenFOAM's blockMesh; skipped with a message where OpenFOAM is not installed):
+//!   bounded, conserving, and the gas pressure drops from the inlet to the outlet.
+//!
+//! The full runs (40 s of the drum, 2 s of the bed) are `scripts/two-phase-cases.sh`'s.
+
+mod common;
+
+use granfoam::fields::read_vol_field;
+use granfoam::mesh::{read_poly_mesh, write_poly_mesh, Vec3};
+use granfoam::meshgen::drum::{drum_mesh, DrumParams};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
+
+fn set_entry(file: &Path, key: &str, value: &str) {
+    let text = std::fs::read_to_string(file).unwrap();
+    let re = regex::Regex::new(&format!(r"(?m)^({key})\s+[^;]+;")).unwrap();
+    assert!(re.is_match(&text), "{key} not in {}", file.display());
+    let text = re.replace_all(&text, format!("$1 {value};").as_str());
+    std::fs::write(file, text.as_ref()).unwrap();
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("granfoam-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn run(dir: &Path) -> f64 {
+    granfoam::solver::run::run(dir, true, Arc::new(AtomicBool::new(false))).unwrap()
+}
+
+fn total(alpha: &[f64], vol: &[f64]) -> f64 {
+    alpha.iter().zip(vol).map(|(a, v)| a * v).sum()
+}
+
+#[test]
+fn drum_v1_sliding_wall_short() {
+    let src = common::repo().join("foam-cases/drum-numerical");
+    let dir = tmp("drum-v1");
+    for d in ["system", "constant", "0"] {
+        common::copy_dir(&src.join(d), &dir.join(d));
+    }
+    // coarse conformal drum: 16² core, 8-cell ring, 64 x 4 crown (768 cells)
+    let p = DrumParams {
+        n_core: 16,
+        n_ring: 8,
+        n_crown_tangential: 64,
+        n_crown_radial: 4,
+        ..DrumParams::conformal()
+    };
+    let mesh = drum_mesh(&p).unwrap();
+    write_poly_mesh(&dir, &mesh, granfoam::io::foam::Format::Ascii).unwrap();
+    let cd = dir.join("system/controlDict");
+    set_entry(&cd, "endTime", "0.1");
+    set_entry(&cd, "writeInterval", "0.1");
+    set_entry(&cd, "writeFormat", "ascii");
+    let t = run(&dir);
+    assert!((t - 0.1).abs() < 1e-9);
+    let mesh = read_poly_mesh(&dir).unwrap();
+    let geo = granfoam::mesh::Geometry::new(&mesh);
+    let a0 = read_vol_field::<f64>(&dir.join("0"), "alpha.particles", &mesh).unwrap();
+    let a1 = read_vol_field::<f64>(&dir.join("0.1"), "alpha.particles", &mesh).unwrap();
+    let (lo, hi) = a1
+        .internal
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(l, h), &a| (l.min(a), h.max(a)));
+    println!("alpha_p in [{lo}, {hi}]");
+    assert!(
+        lo >= 0.0 && hi <= 0.64,
+        "alpha_p out of [0, 0.64]: [{lo}, {hi}]"
+    );
+    let v0 = total(&a0.internal, &geo.cell_volumes);
+    let v1 = total(&a1.internal, &geo.cell_volumes);
+    let err = (v1 - v0).abs() / v0;
+    println!("particle volume: relative change {err:e}");
+    assert!(err < 1e-10, "particle volume changed by {err:e}");
+    // the wall turns counter-clockwise about z: in the wall cells both phases move with it
+    for ph in ["particles", "air"] {
+        let u = read_vol_field::<Vec3>(&dir.join("0.1"), &format!("U.{ph}"), &mesh).unwrap();
+        let wall = mesh.patches.iter().find(|p| p.name == "wall").unwrap();
+        let mut ut = 0.0;
+        for f in wall.range() {
+            let c = mesh.owner[f] as usize;
+            let x = geo.cell_centres[c];
+            let et = Vec3::new(-x.y, x.x, 0.0) / (x.x * x.x + x.y * x.y).sqrt();
+            ut += u.internal[c].dot(&et) / wall.size as f64;
+        }
+        println!("U.{ph}: mean tangential velocity in the wall cells {ut} m/s (wall 0.1452)");
+        assert!(ut > 0.01 && ut < 0.1452, "U.{ph} tangential {ut}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn fluidised_bed_laminar_short() {
+    let tut = Path::new(
+        "/usr/share/doc/openfoam-examples/examples/multiphase/twoPhaseEulerFoam/laminar/fluidisedBed",
+    );
+    if !tut.exists() || !Path::new("/usr/bin/blockMesh").exists() {
+        eprintln!("skipped: OpenFOAM 1912 (blockMesh and the tutorials) is not installed; scripts/install-openfoam.sh installs it");
+        return;
+    }
+    let dir = tmp("fluidised-bed");
+    common::copy_dir(tut, &dir);
+    let status = std::process::Command::new("bash")
+        .arg("-c")
+        .arg(format!(
+            "source {} && cd {} && blockMesh > log.blockMesh 2>&1",
+            common::repo().join("scripts/openfoam-env.sh").display(),
+            dir.display()
+        ))
+        .status()
+        .unwrap();
+    assert!(status.success(), "blockMesh failed");
+    let cd = dir.join("system/controlDict");
+    set_entry(&cd, "endTime", "0.004");
+    set_entry(&cd, "writeInterval", "0.004");
+    let t = run(&dir);
+    assert!((t - 0.004).abs() < 1e-9);
+    let mesh = read_poly_mesh(&dir).unwrap();
+    let geo = granfoam::mesh::Geometry::new(&mesh);
+    let a0 = read_vol_field::<f64>(&dir.join("0"), "alpha.particles", &mesh).unwrap();
+    let a1 = read_vol_field::<f64>(&dir.join("0.004"), "alpha.particles", &mesh).unwrap();
+    let (lo, hi) = a1
+        .internal
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(l, h), &a| (l.min(a), h.max(a)));
+    println!("alpha_p in [{lo}, {hi}]");
+    assert!(
+        lo >= 0.0 && hi < 0.62,
+        "alpha_p out of bounds: [{lo}, {hi}]"
+    );
+    // the particle velocity is zero on every patch: a closed volume for the particles
+    let err = (total(&a1.internal, &geo.cell_volumes) - total(&a0.internal, &geo.cell_volumes))
+        .abs()
+        / total(&a0.internal, &geo.cell_volumes);
+    println!("particle volume: relative change {err:e}");
+    assert!(err < 1e-8, "particle volume changed by {err:e}");
+    let p = read_vol_field::<f64>(&dir.join("0.004"), "p", &mesh).unwrap();
+    let mean_on = |name: &str| {
+        let pi = mesh.patches.iter().position(|p| p.name == name).unwrap();
+        let v = &p.boundary[pi].value.as_ref().unwrap();
+        v.iter().sum::<f64>() / v.len() as f64
+    };
+    let dp = mean_on("inlet") - mean_on("outlet");
+    println!("p(inlet) - p(outlet) = {dp} Pa");
+    assert!(dp > 0.0 && dp.is_finite());
+    let _ = std::fs::remove_dir_all(&dir);
+}
