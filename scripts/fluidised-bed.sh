@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# twoPhaseEulerFoam's laminar fluidisedBed tutorial (OpenFOAM 1912), run unmodified by
+# granfoam and by twoPhaseEulerFoam, then compared: time-averaged pressure drop and bed
+# height (converters/fluidised_bed_compare.py). Issue 5 / SPEC V3.
+#
+#   scripts/fluidised-bed.sh [--end T] [--work DIR] [--golden] [--skip-openfoam]
+#
+# --end T      endTime of both runs (default: the tutorial's 2 s)
+# --golden     write the twoPhaseEulerFoam figures to tests/reference/golden/fluidised-bed/
+# --skip-openfoam  reuse DIR/openfoam from an earlier run
+# Prints both codes' wall and CPU times and their ratio.
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+end=2; work=/tmp/granfoam-fluidised-bed; golden=0; skip_of=0
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --end) end="$2"; shift 2 ;;
+    --work) work="$2"; shift 2 ;;
+    --golden) golden=1; shift ;;
+    --skip-openfoam) skip_of=1; shift ;;
+    *) echo "unknown option $1" >&2; exit 2 ;;
+  esac
+done
+tut=/usr/share/doc/openfoam-examples/examples/multiphase/twoPhaseEulerFoam/laminar/fluidisedBed
+[ -d "$tut" ] || { echo "OpenFOAM tutorials missing: run scripts/install-openfoam.sh" >&2; exit 1; }
+source "$root/scripts/openfoam-env.sh"
+gf="$root/target/release/granfoam"
+[ -x "$gf" ] || (cd "$root" && cargo build --release)
+mkdir -p "$work"
+prep() {
+  rm -rf "$1"; cp -r "$tut" "$1"
+  (cd "$1" && blockMesh > log.blockMesh 2>&1)
+  sed -i "s/^endTime .*/endTime         $end;/" "$1/system/controlDict"
+}
+timed() { # dir label command...
+  local d="$1" l="$2"; shift 2
+  local t0 t1; t0=$(date +%s.%N)
+  ( cd "$d" && /usr/bin/time -f "%U %S" -o time.cpu "$@" > "log.$l" 2>&1 )
+  t1=$(date +%s.%N)
+  echo "$(echo "$t1 - $t0" | bc) $(awk '{print $1+$2}' "$d/time.cpu")" > "$d/time.txt"
+}
+if [ "$skip_of" = 0 ]; then
+  prep "$work/openfoam"
+  echo "twoPhaseEulerFoam to t = $end ..."
+  timed "$work/openfoam" twoPhaseEulerFoam twoPhaseEulerFoam
+fi
+prep "$work/granfoam"
+echo "granfoam to t = $end ..."
+timed "$work/granfoam" granfoam "$gf" run -case .
+read -r wof cof < "$work/openfoam/time.txt"
+read -r wgf cgf < "$work/granfoam/time.txt"
+echo "wall: granfoam $wgf s, twoPhaseEulerFoam $wof s, ratio twoPhaseEulerFoam/granfoam $(echo "scale=3; $wof / $wgf" | bc)"
+echo "cpu:  granfoam $cgf s, twoPhaseEulerFoam $cof s, ratio twoPhaseEulerFoam/granfoam $(echo "scale=3; $cof / $cgf" | bc)"
+py="$root/converters/.venv/bin/python"; [ -x "$py" ] || py=python3
+args=("$work/granfoam" "$work/openfoam" --from "$(echo "$end / 2" | bc -l)")
+[ "$golden" = 1 ] && args+=(--golden "$root/tests/reference/golden/fluidised-bed")
+"$py" "$root/converters/fluidised_bed_compare.py" "${args[@]}"
