@@ -43,18 +43,45 @@ fn total(alpha: &[f64], vol: &[f64]) -> f64 {
 
 #[test]
 fn drum_v1_sliding_wall_short() {
+    // coarse conformal drum: 16² core, 8-cell ring, 64 x 4 crown (768 cells)
+    drum_v1_short(false);
+}
+
+#[test]
+fn drum_v1_rotor_stator_short() {
+    // coarse non-conformal drum: 16² core, 8-cell ring, 80 x 4 rotating crown, cyclicAMI
+    // pair re-matched every step (80 vs 64 faces)
+    drum_v1_short(true);
+}
+
+fn drum_v1_short(rotor_stator: bool) {
     let src = common::repo().join("foam-cases/drum-numerical");
-    let dir = tmp("drum-v1");
+    let dir = tmp(if rotor_stator {
+        "drum-v1-rs"
+    } else {
+        "drum-v1-sw"
+    });
     for d in ["system", "constant", "0"] {
         common::copy_dir(&src.join(d), &dir.join(d));
     }
-    // coarse conformal drum: 16² core, 8-cell ring, 64 x 4 crown (768 cells)
-    let p = DrumParams {
-        n_core: 16,
-        n_ring: 8,
-        n_crown_tangential: 64,
-        n_crown_radial: 4,
-        ..DrumParams::conformal()
+    let p = if rotor_stator {
+        common::copy_dir(&src.join("rotorStator/0"), &dir.join("0"));
+        common::copy_dir(&src.join("rotorStator/constant"), &dir.join("constant"));
+        DrumParams {
+            n_core: 16,
+            n_ring: 8,
+            n_crown_tangential: 80,
+            n_crown_radial: 4,
+            ..DrumParams::default()
+        }
+    } else {
+        DrumParams {
+            n_core: 16,
+            n_ring: 8,
+            n_crown_tangential: 64,
+            n_crown_radial: 4,
+            ..DrumParams::conformal()
+        }
     };
     let mesh = drum_mesh(&p).unwrap();
     write_poly_mesh(&dir, &mesh, granfoam::io::foam::Format::Ascii).unwrap();
@@ -64,7 +91,12 @@ fn drum_v1_sliding_wall_short() {
     set_entry(&cd, "writeFormat", "ascii");
     let t = run(&dir);
     assert!((t - 0.1).abs() < 1e-9);
-    let mesh = read_poly_mesh(&dir).unwrap();
+    let mut mesh = read_poly_mesh(&dir).unwrap();
+    if rotor_stator {
+        // the rotated points of the written time (cell volumes do not change)
+        mesh.points =
+            granfoam::mesh::io::read_points_file(&dir.join("0.1/polyMesh/points")).unwrap();
+    }
     let geo = granfoam::mesh::Geometry::new(&mesh);
     let a0 = read_vol_field::<f64>(&dir.join("0"), "alpha.particles", &mesh).unwrap();
     let a1 = read_vol_field::<f64>(&dir.join("0.1"), "alpha.particles", &mesh).unwrap();

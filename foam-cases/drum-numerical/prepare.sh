@@ -3,6 +3,9 @@
 #   foam-cases/drum-numerical/prepare.sh DIR [slidingWall] [endTime]
 # slidingWall (the default): the conformal drum mesh (granfoam mesh drum --conformal), the
 # wall turning at 1.21 rad/s (rotatingWallVelocity on both phases).
+# rotorStator: the non-conformal drum mesh (granfoam mesh drum): crown of 1280 cells turning
+# at 1.21 rad/s (constant/dynamicMeshDict) inside a static core of 3840, cyclicAMI pair
+# AMI1/AMI2 on r = 0.09 m; the wall moves with the crown (movingWallVelocity).
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 dir="$1"; variant="${2:-slidingWall}"; end="${3:-}"
@@ -11,7 +14,11 @@ rm -rf "$dir"; mkdir -p "$dir"
 cp -r "$here/0" "$here/constant" "$here/system" "$dir/"
 case "$variant" in
   slidingWall) "$gf" mesh drum --conformal -case "$dir" >/dev/null ;;
-  *) echo "unknown variant '$variant' (valid: slidingWall)" >&2; exit 2 ;;
+  rotorStator)
+    "$gf" mesh drum -case "$dir" >/dev/null
+    cp "$here/rotorStator/0/"* "$dir/0/"
+    cp "$here/rotorStator/constant/dynamicMeshDict" "$dir/constant/" ;;
+  *) echo "unknown variant '$variant' (valid: slidingWall, rotorStator)" >&2; exit 2 ;;
 esac
 if [ -n "$end" ]; then
   sed -i "s/^endTime .*/endTime         $end;/" "$dir/system/controlDict"

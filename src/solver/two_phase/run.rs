@@ -8,6 +8,7 @@ use crate::case::control::{StartFrom, WriteControl};
 use crate::case::{list_times, time_name, ControlDict};
 use crate::io::foam::{FoamError, Item};
 use crate::mesh::read_poly_mesh;
+use crate::motion::MovingMesh;
 use crate::solver::log::RunLog;
 use crate::solver::piso::{courant, g6};
 use std::path::Path;
@@ -18,12 +19,6 @@ use std::sync::Arc;
 pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamError> {
     let cd = ControlDict::read(case)?;
     let setup = TwoPhaseSetup::read(case)?;
-    if matches!(setup.motion, crate::motion::MotionSpec::Rotating(_)) {
-        return Err(FoamError::content(
-            case.join("constant/dynamicMeshDict").display().to_string(),
-            "rotating meshes are not supported by the two-fluid solver yet: use rotatingWallVelocity (sliding wall) or constant/MRFProperties",
-        ));
-    }
     let times = list_times(case);
     let start = match cd.start_from {
         StartFrom::LatestTime => times.last().cloned(),
@@ -59,7 +54,26 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
             ));
         }
     }
-    let tc = TwoPhaseCase::new(setup, mesh)?;
+    let mut moving = MovingMesh::new(mesh.clone(), &setup.motion, start.value)?;
+    let mut tc = match &mut moving {
+        Some(mm) => {
+            let m = std::mem::take(&mut mm.stitched.mesh);
+            let g = std::mem::take(&mut mm.stitched.geo);
+            TwoPhaseCase::with_geometry(setup, m, g)?
+        }
+        None => TwoPhaseCase::new(setup, mesh)?,
+    };
+    if moving.as_ref().is_some_and(|m| m.rotating()) && !tc.mrf.is_empty() {
+        return Err(FoamError::content(
+            "constant/MRFProperties",
+            "MRF zones on a rotating mesh are not supported: use either constant/dynamicMeshDict (rotor/stator) or constant/MRFProperties",
+        ));
+    }
+    if let Some(mm) = &moving {
+        for r in &mm.stitched.reports {
+            log.line(&r.to_string());
+        }
+    }
     let mut st = tc.read_state(&case.join(&start.name))?;
     log.line(&format!(
         "granfoam twoPhaseEulerFoam, case {}\nStarting time loop at {}\n",
@@ -71,15 +85,16 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
     let mut step = 0usize;
     let mut next_write = start.value + cd.write_interval;
     let max_alpha_co = tc.setup.time.max_alpha_co;
-    let co_of = |st: &TwoPhaseState, dt: f64| -> (f64, f64) {
-        let a = courant(&tc.mesh, &tc.geo, &st.phi[0], dt).1;
-        let b = courant(&tc.mesh, &tc.geo, &st.phi[1], dt).1;
+    // Courant numbers of the fluxes relative to the mesh
+    let co_of = |tc: &TwoPhaseCase, st: &TwoPhaseState, dt: f64| -> (f64, f64) {
+        let a = courant(&tc.mesh, &tc.geo, &tc.relative(&st.phi[0]), dt).1;
+        let b = courant(&tc.mesh, &tc.geo, &tc.relative(&st.phi[1]), dt).1;
         let al = courant(&tc.mesh, &tc.geo, &st.alpha_phi, dt).1;
         (a.max(b), al)
     };
     while t < cd.end_time - 1e-9 * dt {
         if cd.adjust_time_step {
-            let (co, aco) = co_of(&st, dt);
+            let (co, aco) = co_of(&tc, &st, dt);
             let small = 1e-15;
             let mut fact = cd.max_co / (co + small);
             if let Some(m) = max_alpha_co {
@@ -100,19 +115,34 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
                 }
             }
         }
+        if let Some(mm) = &moving {
+            // the seed's restriction: the rotor may not move more than one interface cell
+            let lim = mm.max_dt(t);
+            if dt > lim {
+                log.line(&format!(
+                    "deltaT {} reduced to {} by the interface restriction omega R dt <= ds",
+                    g6(dt),
+                    g6(lim)
+                ));
+                dt = lim;
+            }
+        }
         if t + dt > cd.end_time {
             dt = cd.end_time - t;
         }
         t += dt;
         step += 1;
         let tn = time_name(t, cd.time_precision);
-        let (co, aco) = co_of(&st, dt);
+        let (co, aco) = co_of(&tc, &st, dt);
         log.line(&format!(
             "Courant Number max: {}  alpha Courant max: {}\ndeltaT = {}\nTime = {tn}\n",
             g6(co),
             g6(aco),
             g6(dt)
         ));
+        if let Some(mm) = &mut moving {
+            move_mesh(mm, &mut tc, &mut st, t, &mut log)?;
+        }
         tc.step(&mut st, t, dt, &mut log)?;
         let eps = 1e-9 * dt.max(cd.delta_t);
         let write = match cd.write_control {
@@ -129,7 +159,7 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
         } || t >= cd.end_time - eps;
         let interrupted = stop.load(Ordering::SeqCst);
         if write || interrupted {
-            write_state(case, &tn, &tc, &st, &cd)?;
+            write_state(case, &tn, &tc, &st, &cd, moving.as_ref())?;
         }
         log.end_step(t, start.value, cd.end_time, step);
         if interrupted {
@@ -148,6 +178,7 @@ pub fn write_state(
     tc: &TwoPhaseCase,
     st: &TwoPhaseState,
     cd: &ControlDict,
+    moving: Option<&MovingMesh>,
 ) -> Result<(), FoamError> {
     let fmt = cd.write_format;
     let names = [&tc.setup.phases[0].name, &tc.setup.phases[1].name];
@@ -179,17 +210,111 @@ pub fn write_state(
                 .collect(),
         );
         for k in 0..2 {
+            let (phi, m) = match moving {
+                Some(mm) => {
+                    let mut b = vec![];
+                    mm.stitched.flux_to_base(&st.phi[k], &mut b);
+                    (std::borrow::Cow::Owned(b), &mm.base)
+                }
+                None => (std::borrow::Cow::Borrowed(&st.phi[k][..]), &tc.mesh),
+            };
             crate::fields::surface::write_surface_scalar(
                 dir,
                 &format!("phi.{}", names[k]),
-                &st.phi[k],
+                &phi,
                 dims.clone(),
-                &tc.mesh,
+                m,
                 fmt,
                 time_name,
             )?;
         }
+        if let Some(mm) = moving.filter(|mm| mm.rotating()) {
+            let pm = dir.join("polyMesh");
+            std::fs::create_dir_all(&pm).map_err(|e| {
+                FoamError::content(pm.display().to_string(), format!("cannot create: {e}"))
+            })?;
+            crate::mesh::io::write_points(&pm, &mm.points, cd.write_format)
+                .map_err(|e| FoamError::content(pm.display().to_string(), e.to_string()))?;
+        }
         Ok(())
     })?;
+    Ok(())
+}
+
+/// Rotate the rotor to `t`, re-stitch the interface, and carry the fluxes over through the
+/// base faces (the phase fluxes with the conservative re-matching that keeps each cell's
+/// net flux; the particle-pressure coefficient as a per-area value).
+fn move_mesh(
+    mm: &mut MovingMesh,
+    tc: &mut TwoPhaseCase,
+    st: &mut TwoPhaseState,
+    t: f64,
+    log: &mut RunLog,
+) -> Result<(), FoamError> {
+    if !mm.rotating() {
+        return Ok(());
+    }
+    if mm.zone().is_some_and(|z| z.angle(t) == z.angle(mm.time)) {
+        mm.move_to(t)?;
+        tc.mesh_phi = None;
+        return Ok(());
+    }
+    let to_base = |mm: &MovingMesh, phi: &[f64]| {
+        let mut b = vec![];
+        mm.stitched.flux_to_base(phi, &mut b);
+        b
+    };
+    let phi_b = [to_base(mm, &st.phi[0]), to_base(mm, &st.phi[1])];
+    let star_b = to_base(mm, &st.phi_star);
+    let dps_s: Vec<f64> = st
+        .dps
+        .iter()
+        .zip(&tc.geo.face_areas)
+        .map(|(d, s)| d * s.norm())
+        .collect();
+    let dps_b = to_base(mm, &dps_s);
+    mm.stitched.mesh = std::mem::take(&mut tc.mesh);
+    mm.move_to(t)?;
+    for k in 0..2 {
+        let mut out = vec![];
+        mm.stitched.flux_from_base_conservative(&phi_b[k], &mut out);
+        st.phi[k] = out;
+    }
+    let mut out = vec![];
+    mm.stitched.flux_from_base_conservative(&star_b, &mut out);
+    st.phi_star = out;
+    let mut out = vec![];
+    mm.stitched.flux_from_base(&dps_b, &mut out);
+    st.dps = out
+        .iter()
+        .zip(&mm.stitched.geo.face_areas)
+        .map(|(d, s)| {
+            let m = s.norm();
+            if m > 0.0 {
+                d / m
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    st.alpha_phi.resize(st.phi[0].len(), 0.0);
+    for r in &mm.stitched.reports {
+        log.line(&r.to_string());
+    }
+    tc.mesh = std::mem::take(&mut mm.stitched.mesh);
+    tc.geo = std::mem::take(&mut mm.stitched.geo);
+    tc.addr = Arc::new(crate::matrix::LduAddressing::from_mesh(&tc.mesh));
+    tc.mesh_phi = Some(mm.mesh_phi.clone());
+    tc.update_gh();
+    // movingWallVelocity: the wall moves with the mesh (both phases)
+    for (pi, p) in mm.base.patches.iter().enumerate() {
+        for k in 0..2 {
+            if st.u[k].bcs[pi].type_name() == "movingWallVelocity" {
+                for (j, f) in p.range().enumerate() {
+                    st.u[k].boundary[pi][j] = mm.face_velocity[f];
+                }
+            }
+        }
+    }
     Ok(())
 }

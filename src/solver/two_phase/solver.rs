@@ -82,6 +82,10 @@ pub struct TwoPhaseCase {
     pub momentum_predictor: bool,
     /// MRF zones.
     pub mrf: Vec<crate::solver::mrf::MrfZone>,
+    /// Mesh fluxes (swept volume / Δt) of the step on a rotating mesh: convection and the α
+    /// equation use the flux relative to the mesh, φ − φ_mesh (ALE); mixture continuity
+    /// keeps the absolute fluxes (the rigid rotation changes no volume).
+    pub mesh_phi: Option<Vec<f64>>,
 }
 
 /// The fields of a run.
@@ -151,6 +155,15 @@ impl TwoPhaseCase {
     /// Read the case's dictionaries on `mesh`.
     pub fn new(setup: TwoPhaseSetup, mesh: PolyMesh) -> Result<Self, FoamError> {
         let geo = Geometry::new(&mesh);
+        Self::with_geometry(setup, mesh, geo)
+    }
+
+    /// As [`TwoPhaseCase::new`] with the geometry given (a stitched mesh's).
+    pub fn with_geometry(
+        setup: TwoPhaseSetup,
+        mesh: PolyMesh,
+        geo: Geometry,
+    ) -> Result<Self, FoamError> {
         let addr = Arc::new(LduAddressing::from_mesh(&mesh));
         let schemes = FvSchemes::read(&setup.case)?;
         let solution = FvSolution::read(&setup.case)?;
@@ -176,7 +189,23 @@ impl TwoPhaseCase {
             ghf,
             momentum_predictor,
             mrf,
+            mesh_phi: None,
         })
+    }
+
+    /// The flux relative to the mesh (φ − φ_mesh on a rotating mesh).
+    pub fn relative(&self, phi: &[f64]) -> Vec<f64> {
+        match &self.mesh_phi {
+            Some(m) => phi.iter().zip(m).map(|(a, b)| a - b).collect(),
+            None => phi.to_vec(),
+        }
+    }
+
+    /// g·x at cell and face centres (again after the mesh moved).
+    pub fn update_gh(&mut self) {
+        let g = self.setup.g;
+        self.gh = self.geo.cell_centres.iter().map(|x| g.dot(x)).collect();
+        self.ghf = self.geo.face_centres.iter().map(|x| g.dot(x)).collect();
     }
 
     /// Index of the dispersed phase.
@@ -597,9 +626,11 @@ impl TwoPhaseCase {
                 log.line(&format!("PIMPLE: iteration {}", outer + 1));
             }
             for k in 0..2 {
-                crate::fields::bc::hooks::set_flux(&mut st.u[k], mesh, &st.phi[k]);
+                let rel = self.relative(&st.phi[k]);
+                crate::fields::bc::hooks::set_flux(&mut st.u[k], mesh, &rel);
             }
-            crate::fields::bc::hooks::set_flux(&mut st.alpha, mesh, &st.phi[d]);
+            let rel_d = self.relative(&st.phi[d]);
+            crate::fields::bc::hooks::set_flux(&mut st.alpha, mesh, &rel_d);
             // 1. α
             self.solve_alpha(st, dt, log)?;
             alpha_phi_sum.copy_from_slice(&st.alpha_phi);
@@ -659,7 +690,7 @@ impl TwoPhaseCase {
                     st.alpha_phi.iter().map(|x| x * ph.rho).collect()
                 } else {
                     let af = face_scalar(mesh, geo, &st.alpha.internal, Some(&st.alpha));
-                    st.phi[k]
+                    self.relative(&st.phi[k])
                         .iter()
                         .zip(&af)
                         .map(|(p, a)| p * (1.0 - a) * ph.rho)
@@ -916,12 +947,14 @@ impl TwoPhaseCase {
             m.ldu.diag[cell] = geo.cell_volumes[cell] / dt;
             m.source[cell] = old[cell] * geo.cell_volumes[cell] / dt;
         }
+        // ALE: the α flux is relative to the mesh
+        let phi_conv = self.relative(&st.phi_star);
         m.add_scaled(
             &fvm::div(
                 &self.addr,
                 mesh,
                 geo,
-                &st.phi_star,
+                &phi_conv,
                 &st.alpha,
                 ConvectionScheme::Upwind,
             ),
@@ -955,7 +988,7 @@ impl TwoPhaseCase {
         let lap_flux = lap.flux(&st.alpha, mesh);
         for f in 0..mesh.n_faces() {
             let up = if f < ni {
-                if st.phi_star[f] >= 0.0 {
+                if phi_conv[f] >= 0.0 {
                     st.alpha.internal[mesh.owner[f] as usize]
                 } else {
                     st.alpha.internal[mesh.neighbour[f] as usize]
@@ -963,7 +996,7 @@ impl TwoPhaseCase {
             } else {
                 af_boundary(mesh, &st.alpha, f)
             };
-            st.alpha_phi[f] = up * st.phi_star[f] - lap_flux[f];
+            st.alpha_phi[f] = up * phi_conv[f] - lap_flux[f];
         }
         Ok(())
     }
