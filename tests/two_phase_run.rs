@@ -44,25 +44,38 @@ fn total(alpha: &[f64], vol: &[f64]) -> f64 {
 #[test]
 fn drum_v1_sliding_wall_short() {
     // coarse conformal drum: 16² core, 8-cell ring, 64 x 4 crown (768 cells)
-    drum_v1_short(false);
+    drum_v1_short(Variant::SlidingWall);
+}
+
+#[test]
+fn drum_v1_mrf_short() {
+    // the same coarse conformal drum, its crown an MRF zone (constant/MRFProperties)
+    drum_v1_short(Variant::Mrf);
 }
 
 #[test]
 fn drum_v1_rotor_stator_short() {
     // coarse non-conformal drum: 16² core, 8-cell ring, 80 x 4 rotating crown, cyclicAMI
     // pair re-matched every step (80 vs 64 faces)
-    drum_v1_short(true);
+    drum_v1_short(Variant::RotorStator);
 }
 
-fn drum_v1_short(rotor_stator: bool) {
+#[derive(PartialEq, Clone, Copy, Debug)]
+enum Variant {
+    SlidingWall,
+    RotorStator,
+    Mrf,
+}
+
+fn drum_v1_short(variant: Variant) {
+    let rotor_stator = variant == Variant::RotorStator;
     let src = common::repo().join("foam-cases/drum-numerical");
-    let dir = tmp(if rotor_stator {
-        "drum-v1-rs"
-    } else {
-        "drum-v1-sw"
-    });
+    let dir = tmp(&format!("drum-v1-{variant:?}"));
     for d in ["system", "constant", "0"] {
         common::copy_dir(&src.join(d), &dir.join(d));
+    }
+    if variant == Variant::Mrf {
+        common::copy_dir(&src.join("mrf/constant"), &dir.join("constant"));
     }
     let p = if rotor_stator {
         common::copy_dir(&src.join("rotorStator/0"), &dir.join("0"));

@@ -6,6 +6,8 @@
 # rotorStator: the non-conformal drum mesh (granfoam mesh drum): crown of 1280 cells turning
 # at 1.21 rad/s (constant/dynamicMeshDict) inside a static core of 3840, cyclicAMI pair
 # AMI1/AMI2 on r = 0.09 m; the wall moves with the crown (movingWallVelocity).
+# mrf: the conformal mesh with the crown (cellZone rotor) as an MRF zone at 1.21 rad/s
+# (constant/MRFProperties); the wall is in the zone and turns with it.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 dir="$1"; variant="${2:-slidingWall}"; end="${3:-}"
@@ -18,7 +20,10 @@ case "$variant" in
     "$gf" mesh drum -case "$dir" >/dev/null
     cp "$here/rotorStator/0/"* "$dir/0/"
     cp "$here/rotorStator/constant/dynamicMeshDict" "$dir/constant/" ;;
-  *) echo "unknown variant '$variant' (valid: slidingWall, rotorStator)" >&2; exit 2 ;;
+  mrf)
+    "$gf" mesh drum --conformal -case "$dir" >/dev/null
+    cp "$here/mrf/constant/MRFProperties" "$dir/constant/" ;;
+  *) echo "unknown variant '$variant' (valid: slidingWall, rotorStator, mrf)" >&2; exit 2 ;;
 esac
 if [ -n "$end" ]; then
   sed -i "s/^endTime .*/endTime         $end;/" "$dir/system/controlDict"

@@ -75,6 +75,15 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
         }
     }
     let mut st = tc.read_state(&case.join(&start.name))?;
+    tc.update_mrf_frame_flux(start.value);
+    for z in &tc.mrf {
+        log.line(&format!(
+            "MRF zone {} on cellZone {} ({} cells)",
+            z.name,
+            z.cell_zone,
+            z.n_cells()
+        ));
+    }
     log.line(&format!(
         "granfoam twoPhaseEulerFoam, case {}\nStarting time loop at {}\n",
         case.display(),
@@ -143,6 +152,7 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
         if let Some(mm) = &mut moving {
             move_mesh(mm, &mut tc, &mut st, t, &mut log)?;
         }
+        tc.update_mrf_frame_flux(t);
         tc.step(&mut st, t, dt, &mut log)?;
         let eps = 1e-9 * dt.max(cd.delta_t);
         let write = match cd.write_control {

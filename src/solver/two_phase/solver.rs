@@ -208,6 +208,20 @@ impl TwoPhaseCase {
         self.ghf = self.geo.face_centres.iter().map(|x| g.dot(x)).collect();
     }
 
+    /// MRF: the frame flux (Ω × (x − x0))·S of the zones' faces as the "mesh flux", so that
+    /// convection and the α equation see the flux relative to the rotating frame and
+    /// continuity the absolute one (OpenFOAM's MRF.makeRelative); `None` without zones.
+    pub fn update_mrf_frame_flux(&mut self, t: f64) {
+        if self.mrf.is_empty() {
+            return;
+        }
+        let mut r = vec![0.0; self.mesh.n_faces()];
+        for z in &self.mrf {
+            z.make_relative(&mut r, &self.mesh, &self.geo, t);
+        }
+        self.mesh_phi = Some(r.iter().map(|x| -x).collect());
+    }
+
     /// Index of the dispersed phase.
     pub fn d(&self) -> usize {
         self.setup.dispersed
@@ -637,6 +651,9 @@ impl TwoPhaseCase {
             self.update_coupled_bcs(st)?;
             for k in 0..2 {
                 st.u[k].correct_bcs(mesh, geo);
+                for z in &self.mrf {
+                    z.correct_boundary_velocity(&mut st.u[k], mesh, geo, t);
+                }
             }
             self.update_coupled_bcs(st)?;
             // 2. properties
