@@ -275,6 +275,16 @@ fn move_mesh(
         b
     };
     let phi_b = [to_base(mm, &st.phi[0]), to_base(mm, &st.phi[1])];
+    // the old-time flux defect φ − S·U_f of each phase in the configuration it belongs to
+    let defect_b: Vec<Vec<f64>> = (0..2)
+        .map(|k| {
+            let fixed = super::solver::fixed_faces(&tc.mesh, &st.u[k]);
+            let fu =
+                super::solver::flux_cells(&tc.mesh, &tc.geo, &st.u[k].internal, &st.u[k], &fixed);
+            let d: Vec<f64> = st.phi[k].iter().zip(&fu).map(|(a, b)| a - b).collect();
+            to_base(mm, &d)
+        })
+        .collect();
     let star_b = to_base(mm, &st.phi_star);
     let dps_s: Vec<f64> = st
         .dps
@@ -290,6 +300,12 @@ fn move_mesh(
         mm.stitched.flux_from_base_conservative(&phi_b[k], &mut out);
         st.phi[k] = out;
     }
+    let from_base = |mm: &MovingMesh, b: &[f64]| {
+        let mut out = vec![];
+        mm.stitched.flux_from_base(b, &mut out);
+        out
+    };
+    st.ddt_defect = Some([from_base(mm, &defect_b[0]), from_base(mm, &defect_b[1])]);
     let mut out = vec![];
     mm.stitched.flux_from_base_conservative(&star_b, &mut out);
     st.phi_star = out;

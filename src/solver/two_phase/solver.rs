@@ -104,6 +104,10 @@ pub struct TwoPhaseState {
     pub phi: [Vec<f64>; 2],
     /// Old-time fluxes.
     pub phi_old: [Vec<f64>; 2],
+    /// On a rotating mesh: the old-time flux defect φ⁰ − S·U⁰_f of each phase, evaluated in
+    /// the old configuration and carried to the new faces; the ddt part of the face flux is
+    /// then S·U⁰_f (new faces) + this defect (on a static mesh: φ⁰ itself).
+    pub ddt_defect: Option<[Vec<f64>; 2]>,
     /// The particle flux of the last pressure correction without its particle-pressure
     /// part (the α equation's convecting flux).
     pub phi_star: Vec<f64>,
@@ -269,6 +273,7 @@ impl TwoPhaseCase {
         Ok(TwoPhaseState {
             phi_star: phi[d].clone(),
             phi_old: phi.clone(),
+            ddt_defect: None,
             phi,
             alpha,
             u,
@@ -475,7 +480,7 @@ pub fn reconstruct(mesh: &PolyMesh, geo: &Geometry, phi: &[f64]) -> Vec<Vec3> {
 
 /// Face flux S·(x)_f of a cell vector field: linear inside; on patches the owner's value,
 /// or the value of `boundary` where given (fixed velocities).
-fn flux_cells(
+pub fn flux_cells(
     mesh: &PolyMesh,
     geo: &Geometry,
     x: &[Vec3],
@@ -521,7 +526,7 @@ fn face_scalar(mesh: &PolyMesh, geo: &Geometry, x: &[f64], b: Option<&GeoField<f
 
 /// The mask of faces where the velocity of `u` is fixed (fixes_value and not assignable as
 /// a whole: inletOutlet-type conditions are left to the pressure equation).
-fn fixed_faces(mesh: &PolyMesh, u: &GeoField<Vec3>) -> Vec<bool> {
+pub fn fixed_faces(mesh: &PolyMesh, u: &GeoField<Vec3>) -> Vec<bool> {
     let mut m = vec![false; mesh.n_faces()];
     for (pi, p) in mesh.patches.iter().enumerate() {
         let b = &u.bcs[pi];
@@ -1096,6 +1101,14 @@ impl TwoPhaseCase {
             } else {
                 vec![]
             };
+            // the old-time flux of the ddt part (see TwoPhaseState::ddt_defect)
+            let phi_old_k: std::borrow::Cow<[f64]> = match &st.ddt_defect {
+                Some(def) => {
+                    let u0 = flux_cells(mesh, geo, st.u[k].old_values(), &st.u[k], &fixed[k]);
+                    std::borrow::Cow::Owned(u0.iter().zip(&def[k]).map(|(a, b)| a + b).collect())
+                }
+                None => std::borrow::Cow::Borrowed(&st.phi_old[k][..]),
+            };
             for f in 0..nf {
                 if fixed[k][f] {
                     big_b[k][f] = ph[f];
@@ -1106,7 +1119,7 @@ impl TwoPhaseCase {
                 let buoy = ar_f[f]
                     * ((rho[k] - rho_m_f[f]) * self.setup.g.dot(&geo.face_areas[f])
                         - self.ghf[f] * sn(rho_m, &rho_m_b, f) * mag_s[f]);
-                big_b[k][f] = ph[f] + rddt_f[f] * st.phi_old[k][f] + buoy;
+                big_b[k][f] = ph[f] + rddt_f[f] * phi_old_k[f] + buoy;
                 if k == d {
                     let ga = sn(&st.alpha.internal, &a_d_b, f) * mag_s[f];
                     ps_part[f] = rp_f[f] * ga;
