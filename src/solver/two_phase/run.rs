@@ -40,12 +40,6 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
         log.line(&l);
     }
     // what the coupled solver does not model yet is said, not skipped silently
-    if let Some(cvm) = setup.virtual_mass {
-        log.line(&format!(
-            "warning: virtualMass constantCoefficient Cvm = {} is read but not yet included in the momentum equations",
-            g6(cvm)
-        ));
-    }
     for ph in &setup.phases {
         if let super::setup::PhaseTurbulence::GasRas(m) = &ph.turbulence {
             log.line(&format!(

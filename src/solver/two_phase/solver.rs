@@ -694,13 +694,32 @@ impl TwoPhaseCase {
                 mu_cells[c][cell] = alpha_k(c, cell).max(0.0) * ph_c.mu;
             }
             let mut ddt_coeff: [Vec<f64>; 2] = [vec![0.0; ncells], vec![0.0; ncells]];
+            // virtual mass (constantCoefficient): F_vm = Cvm ρ_c α_d (DU_c/Dt − DU_d/Dt) on
+            // the particles and its opposite on the gas; each phase's own acceleration
+            // implicit in time (Vm/Δt on the ddt coefficient), its convective part and the
+            // partner's acceleration explicit
+            let vm: Vec<f64> = match self.setup.virtual_mass {
+                Some(cvm) => (0..ncells)
+                    .map(|cell| cvm * rho[c] * st.alpha.internal[cell].clamp(0.0, 1.0))
+                    .collect(),
+                None => vec![0.0; ncells],
+            };
+            let conv_acc = |u: &[Vec3], g: &[[f64; 9]], cell: usize| -> Vec3 {
+                let v = u[cell];
+                let t = &g[cell];
+                Vec3::new(
+                    v.x * t[0] + v.y * t[3] + v.z * t[6],
+                    v.x * t[1] + v.y * t[4] + v.z * t[7],
+                    v.x * t[2] + v.y * t[5] + v.z * t[8],
+                )
+            };
             let mut eqns: Vec<FvMatrix<Vec3>> = Vec::with_capacity(2);
             for k in 0..2 {
                 let ph = &self.setup.phases[k];
                 let res = ph.residual_alpha;
                 for cell in 0..ncells {
                     let a = alpha_k(k, cell).max(0.0);
-                    ddt_coeff[k][cell] = (a + (res - a).max(0.0)) * ph.rho / dt;
+                    ddt_coeff[k][cell] = (a + (res - a).max(0.0)) * ph.rho / dt + vm[cell] / dt;
                 }
                 let mut m: FvMatrix<Vec3> = FvMatrix::new(self.addr.clone(), mesh);
                 for cell in 0..ncells {
@@ -745,6 +764,18 @@ impl TwoPhaseCase {
                 let ex =
                     div_explicit_stress(mesh, geo, &st.u[k], g, gb, &mu_cells[k], &lambda_cells[k]);
                 m.add_volume_source(&ex, geo);
+                if self.setup.virtual_mass.is_some() {
+                    let o = 1 - k;
+                    let (gk, go) = if k == d { (&g_d, &g_c) } else { (&g_c, &g_d) };
+                    let src: Vec<Vec3> = (0..ncells)
+                        .map(|cell| {
+                            let acc_o = (st.u[o].internal[cell] - st.u[o].old_values()[cell]) / dt
+                                + conv_acc(&st.u[o].internal, go, cell);
+                            (acc_o - conv_acc(&st.u[k].internal, gk, cell)) * vm[cell]
+                        })
+                        .collect();
+                    m.add_volume_source(&src, geo);
+                }
                 for z in &self.mrf {
                     let scaled: Vec<Vec3> = st.u[k].internal.to_vec();
                     let mut mz: FvMatrix<Vec3> = FvMatrix::new(self.addr.clone(), mesh);
