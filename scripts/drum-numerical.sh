@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# V1 numerical drum (SPEC §6, the seed's section 3; issues 5 and 6): the variants of
+# foam-cases/drum-numerical run by granfoam to endTime, then alpha_p and the particles'
+# tangential velocity along the x axis at t = 30 s (121 points, centre to wall) compared
+# between the methods (relative L2), with each run's wall time and its ratio to the seed's
+# table 3 (730 s rotor/stator, 590 s sliding wall, 40 s on two cores).
+#
+#   scripts/drum-numerical.sh [--end T] [--sample-time T] [--work DIR] [--variants "slidingWall rotorStator mrf"]
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+end=40; ts=30; work=/tmp/granfoam-drum-numerical; variants="slidingWall rotorStator mrf"
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --end) end="$2"; shift 2 ;;
+    --sample-time) ts="$2"; shift 2 ;;
+    --work) work="$2"; shift 2 ;;
+    --variants) variants="$2"; shift 2 ;;
+    *) echo "unknown option $1" >&2; exit 2 ;;
+  esac
+done
+gf="$root/target/release/granfoam"
+[ -x "$gf" ] || (cd "$root" && cargo build --release)
+mkdir -p "$work"
+for v in $variants; do
+  d="$work/$v"
+  "$root/foam-cases/drum-numerical/prepare.sh" "$d" "$v" "$end" > /dev/null
+  t0=$(date +%s.%N)
+  (cd "$d" && "$gf" run -case . > log.granfoam 2>&1)
+  t1=$(date +%s.%N)
+  w=$(echo "$t1 - $t0" | bc)
+  echo "$w" > "$d/wall.txt"
+  ref=730; [ "$v" = slidingWall ] && ref=590
+  echo "$v: $end s physical in $w s wall; seed table 3 ($ref s) / granfoam = $(echo "scale=2; $ref * $end / 40 / $w" | bc)"
+  grep 'alpha.particles min' "$d/log.granfoam" | tail -1
+  "$gf" sample --case "$d" --time "$ts" -f alpha.particles -f U.particles \
+    --start "0 0 0.005" --end "0.1199 0 0.005" --points 121 -o "$d/profile.csv"
+done
+py="$root/converters/.venv/bin/python"; [ -x "$py" ] || py=python3
+"$py" - "$work" $variants <<'PY'
+import csv, math, sys
+work, vs = sys.argv[1], sys.argv[2:]
+def load(v):
+    with open(f"{work}/{v}/profile.csv") as f:
+        r = list(csv.DictReader(f))
+    return [float(x["alpha.particles"]) for x in r], [float(x["U.particles_1"]) for x in r]
+p = {v: load(v) for v in vs}
+def l2(a, b):
+    return math.sqrt(sum((x - y) ** 2 for x, y in zip(a, b)) / sum(y * y for y in b))
+for i, a in enumerate(vs):
+    for b in vs[i + 1:]:
+        print(f"{a} vs {b}: relative L2 alpha_p {100 * l2(p[a][0], p[b][0]):.3f} %, u_theta {100 * l2(p[a][1], p[b][1]):.3f} %")
+PY
