@@ -48,6 +48,13 @@ fn drum_v1_sliding_wall_short() {
 }
 
 #[test]
+fn drum_v1_johnson_jackson_walls_short() {
+    // the sliding wall with Johnson–Jackson partial slip of the particles (specularity
+    // 0.6, relative to the turning wall) and the Johnson–Jackson Θ flux (e_w 0.9)
+    drum_v1_short(Variant::SlidingWallJohnsonJackson);
+}
+
+#[test]
 fn drum_v1_mrf_short() {
     // the same coarse conformal drum, its crown an MRF zone (constant/MRFProperties)
     drum_v1_short(Variant::Mrf);
@@ -63,6 +70,7 @@ fn drum_v1_rotor_stator_short() {
 #[derive(PartialEq, Clone, Copy, Debug)]
 enum Variant {
     SlidingWall,
+    SlidingWallJohnsonJackson,
     RotorStator,
     Mrf,
 }
@@ -98,6 +106,23 @@ fn drum_v1_short(variant: Variant) {
     };
     let mesh = drum_mesh(&p).unwrap();
     write_poly_mesh(&dir, &mesh, granfoam::io::foam::Format::Ascii).unwrap();
+    if variant == Variant::SlidingWallJohnsonJackson {
+        let up = dir.join("0/U.particles");
+        let text = std::fs::read_to_string(&up).unwrap();
+        let text = text.replace(
+            "type            rotatingWallVelocity;",
+            "type            JohnsonJacksonParticleSlip;\n        specularityCoefficient 0.6;",
+        );
+        std::fs::write(&up, text).unwrap();
+        let th = dir.join("0/Theta.particles");
+        let text = std::fs::read_to_string(&th).unwrap();
+        let re = regex::Regex::new(r"(?s)wall\s*\{[^}]*\}").unwrap();
+        let text = re.replace(
+            &text,
+            "wall { type JohnsonJacksonParticleTheta; specularityCoefficient 0.6; restitutionCoefficient 0.9; value uniform 1e-4; }",
+        );
+        std::fs::write(&th, text.as_ref()).unwrap();
+    }
     let cd = dir.join("system/controlDict");
     set_entry(&cd, "endTime", "0.1");
     set_entry(&cd, "writeInterval", "0.1");

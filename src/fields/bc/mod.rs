@@ -147,6 +147,8 @@ pub const VALID_TYPES: &[&str] = &[
     "uniformFixedValue",
     "interstitialInletVelocity",
     "prghPressure",
+    "JohnsonJacksonParticleSlip",
+    "JohnsonJacksonParticleTheta",
 ];
 
 /// `n` copies of the all-ones value.

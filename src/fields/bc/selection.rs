@@ -28,6 +28,8 @@ pub const TYPES: &[&str] = &[
     "uniformFixedValue",
     "interstitialInletVelocity",
     "prghPressure",
+    "JohnsonJacksonParticleSlip",
+    "JohnsonJacksonParticleTheta",
 ];
 
 fn boxed<T: FieldValue>(
@@ -183,6 +185,55 @@ fn build<T: FieldValue>(e: &EntryCtx<T>, ctx: &PatchCtx) -> Result<Selected<T>, 
             let pv = e.req_field("p")?;
             let v = pf.value.clone().unwrap_or(pv);
             boxed::<T>(super::fixed_value::FixedValue::new("prghPressure"), v)
+        }
+        "JohnsonJacksonParticleSlip" => {
+            // partial slip of the particles (Johnson & Jackson 1987): the two-fluid solver
+            // sets the values from α, g0, Θ and μ of the wall cells each iteration
+            if !is_vector {
+                return Err(e.vector_only());
+            }
+            let phi =
+                e.pf.dict
+                    .scalar("specularityCoefficient")
+                    .ok_or_else(|| e.missing("specularityCoefficient", "a number in [0, 1]"))?;
+            if !(0.0..=1.0).contains(&phi) {
+                return Err(e.error(
+                    "specularityCoefficient",
+                    format!("specularityCoefficient {phi} is outside [0, 1]"),
+                ));
+            }
+            if e.pf.dict.contains("omega") {
+                e.req_vector("origin")?;
+                e.req_vector("axis")?;
+                function1(e, "omega", 1)?;
+            }
+            boxed::<T>(
+                super::fixed_value::FixedValue::new("JohnsonJacksonParticleSlip"),
+                value_or_zero(),
+            )
+        }
+        "JohnsonJacksonParticleTheta" => {
+            // the Θ flux of Johnson & Jackson (1987): slip production minus collisional
+            // dissipation at the wall; the two-fluid solver sets the gradient
+            if T::N != 1 {
+                return Err(e.error(
+                    "type",
+                    "type JohnsonJacksonParticleTheta applies to Theta (a scalar field) only",
+                ));
+            }
+            for key in ["specularityCoefficient", "restitutionCoefficient"] {
+                let v =
+                    e.pf.dict
+                        .scalar(key)
+                        .ok_or_else(|| e.missing(key, "a number in [0, 1]"))?;
+                if !(0.0..=1.0).contains(&v) {
+                    return Err(e.error(key, format!("{key} {v} is outside [0, 1]")));
+                }
+            }
+            boxed::<T>(
+                FixedGradient::new::<T>("JohnsonJacksonParticleTheta", &vec![T::default(); n]),
+                value_or_zero(),
+            )
         }
         other => Err(e.error("type", format!("type {other} is not built here"))),
     }

@@ -325,6 +325,7 @@ fn move_mesh(
     tc.geo = std::mem::take(&mut mm.stitched.geo);
     tc.addr = Arc::new(crate::matrix::LduAddressing::from_mesh(&tc.mesh));
     tc.mesh_phi = Some(mm.mesh_phi.clone());
+    tc.wall_velocity = Some(mm.face_velocity.clone());
     tc.update_gh();
     // movingWallVelocity: the wall moves with the mesh (both phases)
     for (pi, p) in mm.base.patches.iter().enumerate() {

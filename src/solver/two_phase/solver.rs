@@ -86,6 +86,8 @@ pub struct TwoPhaseCase {
     /// equation use the flux relative to the mesh, φ − φ_mesh (ALE); mixture continuity
     /// keeps the absolute fluxes (the rigid rotation changes no volume).
     pub mesh_phi: Option<Vec<f64>>,
+    /// Face velocities of a moving mesh (the wall velocity of moving walls).
+    pub wall_velocity: Option<Vec<Vec3>>,
 }
 
 /// The fields of a run.
@@ -194,6 +196,7 @@ impl TwoPhaseCase {
             momentum_predictor,
             mrf,
             mesh_phi: None,
+            wall_velocity: None,
         })
     }
 
@@ -612,6 +615,134 @@ impl TwoPhaseCase {
         Ok(())
     }
 
+    /// The granular wall conditions of Johnson & Jackson (1987), as OpenFOAM's
+    /// JohnsonJacksonParticleSlip / JohnsonJacksonParticleTheta, evaluated from the wall
+    /// cells' α, g0(α), Θ and μ (lagged one iteration):
+    ///
+    /// * slip: U_b = U_w + (1 − f) (I − n n)(U_P − U_w), f = c/(c + Δ),
+    ///   c = π φ' α g0 √(3Θ) ρ_s/(6 μ α_max) (φ' the specularity coefficient, Δ the
+    ///   boundary delta coefficient, U_w = 0, or Ω × (x − x0) with the optional granfoam
+    ///   keywords origin/axis/omega of a turning wall, or the mesh velocity of a moving wall);
+    /// * Θ: κ ∂Θ/∂n = π √3 φ' α ρ_s g0 √Θ |u_s|²/(6 α_max) − √3 π (1 − e_w²) α ρ_s g0 Θ^{3/2}/(4 α_max),
+    ///   u_s = U_P − U_b the slip velocity.
+    fn update_granular_wall_bcs(
+        &self,
+        st: &mut TwoPhaseState,
+        props: &ParticleProps,
+        t: f64,
+        wall_velocity: Option<&[Vec3]>,
+    ) -> Result<(), FoamError> {
+        let d = self.d();
+        let ph = &self.setup.phases[d];
+        let PhaseTurbulence::Particles(ParticleStress::KineticTheory(kt)) = &ph.turbulence else {
+            return Ok(());
+        };
+        let mesh = &self.mesh;
+        let geo = &self.geo;
+        let sqrt3 = 3f64.sqrt();
+        let pi = std::f64::consts::PI;
+        for (pi_, p) in mesh.patches.iter().enumerate() {
+            let is_slip = st.u[d].bcs[pi_].type_name() == "JohnsonJacksonParticleSlip";
+            let is_theta = st
+                .theta
+                .as_ref()
+                .is_some_and(|th| th.bcs[pi_].type_name() == "JohnsonJacksonParticleTheta");
+            if !is_slip && !is_theta {
+                continue;
+            }
+            let mut uw = vec![Vec3::zeros(); p.size];
+            if is_slip {
+                let pf = &st.u[d].source.boundary[pi_];
+                if pf.dict.contains("omega") {
+                    let num = |k: &str| {
+                        pf.dict
+                            .stream(k)
+                            .and_then(crate::fields::bc::function1::numbers)
+                            .filter(|v| v.len() == 3)
+                            .map(|v| Vec3::new(v[0], v[1], v[2]))
+                            .unwrap_or_else(Vec3::zeros)
+                    };
+                    let (o, ax) = (num("origin"), num("axis"));
+                    let om = crate::fields::bc::function1::Function1::parse(
+                        pf.dict.stream("omega").unwrap_or(&[]),
+                        1,
+                    )
+                    .map_err(|m| FoamError::content(pf.dict.location("omega"), m))?
+                    .value(t)[0];
+                    let w = ax.normalize() * om;
+                    for (j, f) in p.range().enumerate() {
+                        uw[j] = w.cross(&(geo.face_centres[f] - o));
+                    }
+                } else if let Some(v) = wall_velocity {
+                    for (j, f) in p.range().enumerate() {
+                        uw[j] = v[f];
+                    }
+                }
+            }
+            let theta_cells: Option<Vec<f64>> = st.theta.as_ref().map(|th| th.internal.clone());
+            let spec_u = st.u[d].source.boundary[pi_]
+                .dict
+                .scalar("specularityCoefficient");
+            let mut new_u = vec![Vec3::zeros(); p.size];
+            let mut grad_t = vec![0.0; p.size];
+            for (j, f) in p.range().enumerate() {
+                let c = mesh.owner[f] as usize;
+                let a = st.alpha.internal[c].max(0.0);
+                let g0 = kt.g0(a);
+                let th = theta_cells.as_ref().map(|x| x[c].max(0.0)).unwrap_or(0.0);
+                let n = geo.face_areas[f].normalize();
+                let up = st.u[d].internal[c];
+                if is_slip {
+                    let phi_s = spec_u.unwrap_or(0.0);
+                    let mu = props.mu[c].max(1e-300);
+                    let cc = pi * phi_s * a * g0 * (3.0 * th).sqrt() * ph.rho
+                        / (6.0 * mu * kt.alpha_max);
+                    let delta = geo.delta_coeffs[f];
+                    let frac = if cc + delta > 0.0 {
+                        cc / (cc + delta)
+                    } else {
+                        1.0
+                    };
+                    let rel = up - uw[j];
+                    let tang = rel - n * n.dot(&rel);
+                    new_u[j] = uw[j] + tang * (1.0 - frac);
+                }
+                if is_theta {
+                    let pf = &st.theta.as_ref().expect("checked").source.boundary[pi_];
+                    let phi_s = pf.dict.scalar("specularityCoefficient").unwrap_or(0.0);
+                    let ew = pf.dict.scalar("restitutionCoefficient").unwrap_or(1.0);
+                    let ub = if is_slip {
+                        new_u[j]
+                    } else {
+                        st.u[d].boundary[pi_][j]
+                    };
+                    let us2 = (up - ub).norm_squared();
+                    let prod = pi * sqrt3 * phi_s * a * ph.rho * g0 * th.sqrt() * us2
+                        / (6.0 * kt.alpha_max);
+                    let diss = sqrt3 * pi * (1.0 - ew * ew) * a * ph.rho * g0 * th * th.sqrt()
+                        / (4.0 * kt.alpha_max);
+                    let kappa = kt.kappa(a, th, ph.rho, ph.diameter).max(1e-300);
+                    grad_t[j] = (prod - diss) / kappa;
+                }
+            }
+            if is_slip {
+                st.u[d].boundary[pi_] = new_u;
+            }
+            if is_theta {
+                if let Some(th) = st.theta.as_mut() {
+                    th.bcs[pi_].set_gradient(&grad_t);
+                    let ctx = crate::fields::bc::PatchCtx {
+                        mesh,
+                        geo,
+                        patch: pi_,
+                    };
+                    th.bcs[pi_].evaluate(&ctx, &th.internal, &mut th.boundary[pi_]);
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// One time step from t − Δt to t.
     pub fn step(
         &self,
@@ -664,6 +795,7 @@ impl TwoPhaseCase {
             // 2. properties
             let (g_d, gb_d) = fvc::tensor::grad_vector(mesh, geo, &st.u[d]);
             let props = self.particle_props(st, &g_d);
+            self.update_granular_wall_bcs(st, &props, t, self.wall_velocity.as_deref())?;
             let ph_d = &self.setup.phases[d];
             let ph_c = &self.setup.phases[c];
             for cell in 0..ncells {
