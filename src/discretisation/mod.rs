@@ -5,7 +5,7 @@
 //! | `ddtSchemes`           | `Euler`, `backward`, `steadyState` |
 //! | `divSchemes`           | `[bounded] Gauss linear / upwind / linearUpwind <grad> / limitedLinear <k> / vanLeer` |
 //! | `laplacianSchemes`     | `Gauss linear corrected / uncorrected / orthogonal / limited [corrected] <ψ>` |
-//! | `gradSchemes`          | `Gauss linear`, `leastSquares`, `cellLimited <scheme> <k>` |
+//! | `gradSchemes`          | `Gauss linear`, `leastSquares`, `leastSquares faceCentred`, `leastSquares quadratic`, `cellLimited <scheme> <k>` |
 //! | `interpolationSchemes` | `linear` |
 //! | `snGradSchemes`        | `corrected`, `uncorrected`, `orthogonal`, `limited [corrected] <ψ>` |
 //!
