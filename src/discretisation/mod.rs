@@ -4,10 +4,13 @@
 //! |------------------------|--------------------|
 //! | `ddtSchemes`           | `Euler`, `backward`, `steadyState` |
 //! | `divSchemes`           | `[bounded] Gauss linear / upwind / linearUpwind <grad> / limitedLinear <k> / vanLeer` |
-//! | `laplacianSchemes`     | `Gauss linear corrected / uncorrected / orthogonal / limited [corrected] <ψ>` |
+//! | `laplacianSchemes`     | `Gauss linear corrected / uncorrected / orthogonal / limited [corrected] <ψ> / boundaryCorrected / skewCorrected` |
 //! | `gradSchemes`          | `Gauss linear`, `leastSquares`, `leastSquares faceCentred`, `leastSquares quadratic`, `cellLimited <scheme> <k>` |
 //! | `interpolationSchemes` | `linear` |
-//! | `snGradSchemes`        | `corrected`, `uncorrected`, `orthogonal`, `limited [corrected] <ψ>` |
+//! | `snGradSchemes`        | `corrected`, `uncorrected`, `orthogonal`, `limited [corrected] <ψ>`, `boundaryCorrected`, `skewCorrected` |
+//!
+//! `<grad>` names a gradSchemes entry (e.g. `grad(T)`). Entries marked (granfoam) below are
+//! not OpenFOAM's; every OpenFOAM entry gives OpenFOAM's result.
 //!
 //! The time schemes (matrices in [`crate::fvm`]):
 //!
@@ -19,7 +22,22 @@
 //! The surface-normal gradient (laplacian and snGrad):
 //! (∂ψ/∂n)_f = Δ⊥_f (ψ_N − ψ_P) + λ_f k_f·(∇ψ)_f with Δ⊥ = 1/max(n·d, 0.05|d|),
 //! k = n − Δ⊥ d and λ = 1 (corrected), 0 (uncorrected; `orthogonal` also uses Δ = 1/|d|) or
-//! min(1, ψ/(1 − ψ) |Δ⊥ (ψ_N − ψ_P)| / |k·(∇ψ)_f|) (limited ψ).
+//! min(1, ψ/(1 − ψ) |Δ⊥ (ψ_N − ψ_P)| / |k·(∇ψ)_f|) (limited ψ); on patches the condition's
+//! gic ψ_P + gbc (fixedValue: Δ (ψ_b − ψ_P) with Δ = 1/(n·(C_f − C_P)), OpenFOAM's
+//! patch-normal delta). Two extensions (granfoam) for skewed meshes, terms in
+//! [`crate::fvc::skew`]:
+//!
+//! * `boundaryCorrected`: `corrected`, plus on the faces of value-fixing patches the boundary
+//!   non-orthogonal correction gic t_f·(∇ψ)_P, t_f = d − n (n·d), d = C_f − C_P; for
+//!   fixedValue (∂ψ/∂n)_b = (ψ_b − ψ_P − (∇ψ)_P·(d − n (n·d)))/(n·d), exact for linear ψ
+//!   (OpenFOAM's is first order in the solution once cell centres are off their boundary
+//!   faces' normals). Needs a gradient that is consistent at boundary cells: `leastSquares
+//!   faceCentred` or `leastSquares quadratic` (OpenFOAM's `leastSquares` is not);
+//! * `skewCorrected`: `boundaryCorrected`, plus the skewness terms Δ⊥ m_f·((∇ψ)_N − (∇ψ)_P) +
+//!   k·(H_f s_f) inside (m_f = C_f − ½ (C_P + C_N), s_f = C_f − C_i, H the Hessian of the cell
+//!   gradient) and n·(H_P d) + ½ gic dᵀ H_P d on value-fixing patches: exact for quadratic ψ
+//!   with exact cell gradients. Second order on tetrahedra and polyhedra with the
+//!   second-order `leastSquares quadratic` gradient.
 
 pub mod convection;
 pub mod grad;
@@ -52,6 +70,29 @@ pub enum LaplacianScheme {
     Orthogonal,
     /// Correction limited by ψ (0 = uncorrected, 1 = corrected).
     Limited(f64),
+    /// `corrected`, plus the non-orthogonal correction of value-fixing boundary faces
+    /// (granfoam).
+    BoundaryCorrected,
+    /// `boundaryCorrected`, plus the skewness (Hessian) terms inside and on value-fixing
+    /// boundary faces (granfoam).
+    SkewCorrected,
+}
+
+impl LaplacianScheme {
+    /// True when the scheme has an explicit (gradient) correction.
+    pub fn needs_grad(&self) -> bool {
+        !matches!(
+            self,
+            LaplacianScheme::Uncorrected | LaplacianScheme::Orthogonal
+        )
+    }
+    /// True when fixed-value boundary faces are corrected.
+    pub fn corrects_boundary(&self) -> bool {
+        matches!(
+            self,
+            LaplacianScheme::BoundaryCorrected | LaplacianScheme::SkewCorrected
+        )
+    }
 }
 
 /// snGradSchemes entries are the laplacian's surface-normal gradient schemes.
@@ -191,6 +232,8 @@ fn parse_sn_grad(w: &[String]) -> Result<LaplacianScheme, String> {
         Some("corrected") if w.len() == 1 => Ok(LaplacianScheme::Corrected),
         Some("uncorrected") if w.len() == 1 => Ok(LaplacianScheme::Uncorrected),
         Some("orthogonal") if w.len() == 1 => Ok(LaplacianScheme::Orthogonal),
+        Some("boundaryCorrected") if w.len() == 1 => Ok(LaplacianScheme::BoundaryCorrected),
+        Some("skewCorrected") if w.len() == 1 => Ok(LaplacianScheme::SkewCorrected),
         Some("limited") => {
             // `limited <psi>` or `limited corrected <psi>` (the OpenFOAM ≥ v1712 form)
             let num = match (at(1), at(2)) {
@@ -208,7 +251,8 @@ fn parse_sn_grad(w: &[String]) -> Result<LaplacianScheme, String> {
     }
 }
 
-const VALID_SN_GRAD: &str = "corrected, uncorrected, orthogonal, limited [corrected] <psi>";
+const VALID_SN_GRAD: &str = "corrected, uncorrected, orthogonal, limited [corrected] <psi>, \
+     boundaryCorrected, skewCorrected";
 
 /// laplacianSchemes entry for `term`.
 pub fn laplacian_scheme(s: &FvSchemes, term: &str) -> Result<LaplacianScheme, FoamError> {
@@ -219,7 +263,8 @@ pub fn laplacian_scheme(s: &FvSchemes, term: &str) -> Result<LaplacianScheme, Fo
             "laplacianSchemes",
             term,
             &w.join(" "),
-            "Gauss linear corrected|uncorrected|orthogonal|limited [corrected] <psi>",
+            "Gauss linear corrected|uncorrected|orthogonal|limited [corrected] <psi>|\
+             boundaryCorrected|skewCorrected",
         ));
     }
     if w.get(1).map(|x| x.as_str()) != Some("linear") {

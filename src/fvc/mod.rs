@@ -6,12 +6,14 @@
 //! * `interpolate`: φ_f = w φ_P + (1 − w) φ_N inside, boundary value (or cell value) on patches.
 //!
 //! * `sn_grad`: (∂ψ/∂n)_f = Δ⊥_f (ψ_N − ψ_P) + λ_f k_f·(∇ψ)_f inside (λ per snGrad scheme, see
-//!   [`crate::discretisation`]), gic ψ_P + gbc on patches.
+//!   [`crate::discretisation`]), gic ψ_P + gbc on patches; `boundaryCorrected` and
+//!   `skewCorrected` add the boundary and skewness terms of [`skew`](mod@skew).
 //!
 //! Empty patches take no part (their faces contribute nothing). Gradient schemes (Gauss
 //! linear, leastSquares, cellLimited) are in [`grad`](mod@grad).
 
 pub mod grad;
+pub mod skew;
 
 pub mod tensor;
 
@@ -36,7 +38,8 @@ pub fn grad_with(
 }
 
 /// Surface-normal gradient of a scalar field on every face (0 on empty patches), with the
-/// non-orthogonal correction of `scheme` using the `grad` gradient.
+/// non-orthogonal (and, for `boundaryCorrected`/`skewCorrected`, boundary and skewness)
+/// correction of `scheme` using the `grad` gradient.
 pub fn sn_grad(
     mesh: &PolyMesh,
     geo: &Geometry,
@@ -46,15 +49,19 @@ pub fn sn_grad(
 ) -> Vec<f64> {
     let ni = mesh.n_internal_faces();
     let mut out = vec![0.0; mesh.n_faces()];
-    let g = match scheme {
-        SnGradScheme::Corrected | SnGradScheme::Limited(_) => Some(grad_with(mesh, geo, psi, grad)),
-        _ => None,
+    let skew = (scheme == SnGradScheme::SkewCorrected).then(|| skew::SkewGeometry::new(mesh, geo));
+    let (g, hess) = if skew.is_some() {
+        let (g, h) = grad::grad_hessian_components(mesh, geo, psi, grad);
+        (g.into_iter().next(), h.into_iter().next())
+    } else {
+        (
+            scheme.needs_grad().then(|| grad_with(mesh, geo, psi, grad)),
+            None,
+        )
     };
     for (f, o) in out.iter_mut().enumerate().take(ni) {
-        let (p, n) = (
-            psi.internal[mesh.owner[f] as usize],
-            psi.internal[mesh.neighbour[f] as usize],
-        );
+        let (po, pn) = (mesh.owner[f] as usize, mesh.neighbour[f] as usize);
+        let (p, n) = (psi.internal[po], psi.internal[pn]);
         let dc = match scheme {
             SnGradScheme::Orthogonal => geo.delta_coeffs[f],
             _ => geo.non_orth_delta_coeffs[f],
@@ -62,13 +69,18 @@ pub fn sn_grad(
         let orth = dc * (n - p);
         let corr = g.as_ref().map_or(0.0, |g| {
             let w = geo.weights[f];
-            let gf = w * g[mesh.owner[f] as usize] + (1.0 - w) * g[mesh.neighbour[f] as usize];
-            geo.non_orth_correction[f].dot(&gf)
+            let gf = w * g[po] + (1.0 - w) * g[pn];
+            let mut c = geo.non_orth_correction[f].dot(&gf);
+            if let (Some(sk), Some(h)) = (&skew, &hess) {
+                c += sk.internal_term(geo, f, po, pn, g, h);
+            }
+            c
         });
         *o = orth + limit_correction(scheme, orth, corr);
     }
     for (pi, p) in mesh.patches.iter().enumerate() {
-        if psi.bcs[pi].is_empty() {
+        let bc = psi.bcs[pi].as_ref();
+        if bc.is_empty() {
             continue;
         }
         let ctx = PatchCtx {
@@ -76,10 +88,16 @@ pub fn sn_grad(
             geo,
             patch: pi,
         };
-        let gic = psi.bcs[pi].gradient_internal_coeffs(&ctx);
-        let gbc = psi.bcs[pi].gradient_boundary_coeffs(&ctx, &psi.boundary[pi]);
+        let gic = bc.gradient_internal_coeffs(&ctx);
+        let gbc = bc.gradient_boundary_coeffs(&ctx, &psi.boundary[pi]);
+        let corrected = scheme.corrects_boundary() && skew::corrected_patch(bc);
         for (j, f) in p.range().enumerate() {
-            out[f] = gic[j] * psi.internal[mesh.owner[f] as usize] + gbc[j];
+            let c = mesh.owner[f] as usize;
+            out[f] = gic[j] * psi.internal[c] + gbc[j];
+            if let (true, Some(g)) = (corrected, &g) {
+                let h = hess.as_ref().map(|h| &h[c]);
+                out[f] += skew::boundary_term(mesh, geo, f, gic[j], &g[c], h);
+            }
         }
     }
     out
@@ -90,7 +108,9 @@ pub fn sn_grad(
 #[inline]
 pub fn limit_correction(scheme: SnGradScheme, orth: f64, corr: f64) -> f64 {
     match scheme {
-        SnGradScheme::Corrected => corr,
+        SnGradScheme::Corrected | SnGradScheme::BoundaryCorrected | SnGradScheme::SkewCorrected => {
+            corr
+        }
         SnGradScheme::Limited(psi) => {
             if psi >= 1.0 {
                 corr

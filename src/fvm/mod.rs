@@ -12,7 +12,10 @@
 //! * `bounded`: additionally d_P −= Σ_f ±F_f (minus `Sp(div(F))`);
 //! * `laplacian(Γ_f, ψ)` (Gauss linear, snGrad scheme): Σ_f Γ_f |S_f| (Δ⊥_f (ψ_N − ψ_P) +
 //!   λ_f k_f·(∇ψ)_f) → u_f = l_f = Γ_f |S_f| Δ⊥_f, d = −Σ, the k_f term explicit in the
-//!   source; boundary ic = Γ_b |S_b| gic, bc = −Γ_b |S_b| gbc;
+//!   source; boundary ic = Γ_b |S_b| gic, bc = −Γ_b |S_b| gbc; `boundaryCorrected` and
+//!   `skewCorrected` add their explicit terms c ([`crate::fvc::skew`]) as Γ|S| c to the
+//!   source (s_P −= Γ|S| c inside and on value-fixing patches, s_N += Γ|S| c inside) and to
+//!   the face-flux correction;
 //! * `sp(a, ψ)`: V a ψ → d += V a; `su(b)`: V b → s −= V b; `su_sp(a, ψ)`: implicit where
 //!   a > 0, explicit (a ψ⁰ in the source) where a < 0.
 
@@ -24,6 +27,7 @@ use crate::fields::{FieldValue, GeoField};
 use crate::fvc;
 use crate::matrix::{FvMatrix, LduAddressing};
 use crate::mesh::{Geometry, PolyMesh, Vec3};
+use nalgebra::Matrix3;
 use std::sync::Arc;
 
 /// Euler implicit time derivative.
@@ -254,7 +258,7 @@ pub fn laplacian<T: FieldValue>(
     } else {
         None
     };
-    laplacian_impl(addr, mesh, geo, gamma, psi, scheme, grads.as_deref())
+    laplacian_impl(addr, mesh, geo, gamma, psi, scheme, grads.as_deref(), None)
 }
 
 /// Diffusion with face diffusivity `gamma`, the non-orthogonal correction (corrected,
@@ -268,16 +272,20 @@ pub fn laplacian_with<T: FieldValue>(
     scheme: LaplacianScheme,
     grad: GradScheme,
 ) -> FvMatrix<T> {
-    let g = match scheme {
-        LaplacianScheme::Corrected | LaplacianScheme::Limited(_) => {
-            Some(fvc::grad::grad_components(mesh, geo, psi, grad))
-        }
-        _ => None,
-    };
+    if scheme == LaplacianScheme::SkewCorrected {
+        let (g, h) = fvc::grad::grad_hessian_components(mesh, geo, psi, grad);
+        let refs: Vec<&[Vec3]> = g.iter().map(|x| x.as_slice()).collect();
+        return laplacian_impl(addr, mesh, geo, gamma, psi, scheme, Some(&refs), Some(&h));
+    }
+    let g = scheme
+        .needs_grad()
+        .then(|| fvc::grad::grad_components(mesh, geo, psi, grad));
     let refs: Option<Vec<&[Vec3]>> = g.as_ref().map(|g| g.iter().map(|x| x.as_slice()).collect());
-    laplacian_impl(addr, mesh, geo, gamma, psi, scheme, refs.as_deref())
+    laplacian_impl(addr, mesh, geo, gamma, psi, scheme, refs.as_deref(), None)
 }
 
+/// `hessians` (skewCorrected; computed from `grads` when None) per component.
+#[allow(clippy::too_many_arguments)]
 fn laplacian_impl<T: FieldValue>(
     addr: &Arc<LduAddressing>,
     mesh: &PolyMesh,
@@ -286,6 +294,7 @@ fn laplacian_impl<T: FieldValue>(
     psi: &GeoField<T>,
     scheme: LaplacianScheme,
     grads: Option<&[&[Vec3]]>,
+    hessians: Option<&[Vec<Matrix3<f64>>]>,
 ) -> FvMatrix<T> {
     let mut m: FvMatrix<T> = FvMatrix::new(addr.clone(), mesh);
     let ni = mesh.n_internal_faces();
@@ -301,8 +310,24 @@ fn laplacian_impl<T: FieldValue>(
         m.ldu.diag[mesh.owner[f] as usize] -= c;
         m.ldu.diag[mesh.neighbour[f] as usize] -= c;
     }
-    if let (LaplacianScheme::Corrected | LaplacianScheme::Limited(_), Some(g)) = (scheme, grads) {
+    if let (true, Some(g)) = (scheme.needs_grad(), grads) {
         let mut corr = vec![0.0; if T::N == 1 { mesh.n_faces() } else { 0 }];
+        // skewCorrected: skew geometry and the Hessian of each component's gradient
+        let skew = (scheme == LaplacianScheme::SkewCorrected)
+            .then(|| fvc::skew::SkewGeometry::new(mesh, geo));
+        let computed: Vec<Vec<Matrix3<f64>>>;
+        let hess: Option<&[Vec<Matrix3<f64>>]> = match (&skew, hessians) {
+            (None, _) => None,
+            (Some(_), Some(h)) => Some(h),
+            (Some(_), None) => {
+                computed = g
+                    .iter()
+                    .take(T::N)
+                    .map(|gk| fvc::grad::hessian(mesh, geo, gk))
+                    .collect();
+                Some(&computed)
+            }
+        };
         for f in 0..ni {
             let o = mesh.owner[f] as usize;
             let n = mesh.neighbour[f] as usize;
@@ -313,6 +338,9 @@ fn laplacian_impl<T: FieldValue>(
             for (k, gk) in g.iter().enumerate().take(T::N) {
                 let gf = w * gk[o] + (1.0 - w) * gk[n];
                 let mut c = gm * geo.non_orth_correction[f].dot(&gf);
+                if let (Some(sk), Some(h)) = (&skew, hess) {
+                    c += gm * sk.internal_term(geo, f, o, n, gk, &h[k]);
+                }
                 if let LaplacianScheme::Limited(_) = scheme {
                     let orth = gm
                         * geo.non_orth_delta_coeffs[f]
@@ -327,6 +355,22 @@ fn laplacian_impl<T: FieldValue>(
             }
             m.source[o] = so;
             m.source[n] = sn;
+        }
+        if scheme.corrects_boundary() {
+            for_corrected_boundary_faces(mesh, geo, psi, |f, gic| {
+                let o = mesh.owner[f] as usize;
+                let gm = gamma[f] * mag_sf(f);
+                let mut so = m.source[o];
+                for (k, gk) in g.iter().enumerate().take(T::N) {
+                    let h = hess.map(|h| &h[k][o]);
+                    let c = gm * fvc::skew::boundary_term(mesh, geo, f, gic.cmpt(k), &gk[o], h);
+                    if T::N == 1 {
+                        corr[f] = c;
+                    }
+                    so.set_cmpt(k, so.cmpt(k) - c);
+                }
+                m.source[o] = so;
+            });
         }
         if T::N == 1 {
             m.face_flux_correction = Some(corr);
@@ -346,6 +390,32 @@ fn laplacian_impl<T: FieldValue>(
         |f| gamma[f] * mag_sf(f),
     );
     m
+}
+
+/// Calls `f(face, gic)` for every face of the patches that take the boundary correction
+/// ([`fvc::skew::corrected_patch`]), with the condition's gradient coefficient gic (−Δ for
+/// fixedValue).
+fn for_corrected_boundary_faces<T: FieldValue>(
+    mesh: &PolyMesh,
+    geo: &Geometry,
+    psi: &GeoField<T>,
+    mut f: impl FnMut(usize, T),
+) {
+    for (pi, p) in mesh.patches.iter().enumerate() {
+        let bc = psi.bcs[pi].as_ref();
+        if !fvc::skew::corrected_patch(bc) {
+            continue;
+        }
+        let ctx = PatchCtx {
+            mesh,
+            geo,
+            patch: pi,
+        };
+        let gic = bc.gradient_internal_coeffs(&ctx);
+        for (j, face) in p.range().enumerate() {
+            f(face, gic[j]);
+        }
+    }
 }
 
 /// Boundary coefficients of an operator whose patch terms are s_f·(a ⊙ ψ_P) and −s_f·b
