@@ -3,6 +3,10 @@
 //! correction c_f (ψ_f += c_f, deferred):
 //!
 //! * `linear`:        λ_f = w_f (the linear weight), c_f = 0;
+//! * `skewCorrected linear [grad(ψ)]`: λ_f = w_f, c_f = s_f·(w_f (∇ψ)_P + (1 − w_f) (∇ψ)_N)
+//!   with s_f = C_f − C_i the intersection skew vector ([`crate::fvc::skew`]), ∇ψ Gauss
+//!   linear (OpenFOAM's `skewCorrected linear`) or, when a gradSchemes entry is named after
+//!   `linear` (granfoam), that gradient: ψ_f is then ψ(C_f) to second order on skewed meshes;
 //! * `upwind`:        λ_f = pos0(F_f), c_f = 0;
 //! * `linearUpwind grad(ψ)`: λ_f = pos0(F_f), c_f = (C_f − C_C)·(∇ψ)_C with C the upwind cell and
 //!   ∇ψ from the named gradSchemes entry (OpenFOAM's deferred correction);
@@ -23,6 +27,8 @@ pub enum ConvectionScheme {
     Linear,
     /// Upwind.
     Upwind,
+    /// Linear plus the explicit skewness correction s_f·(∇ψ)_f with the given gradient.
+    SkewCorrectedLinear(GradScheme),
     /// Upwind plus the explicit second-order correction with the given gradient.
     LinearUpwind(GradScheme),
     /// TVD limitedLinear with coefficient k in [0, 1]; the limiter's gradient.
@@ -85,7 +91,7 @@ impl ConvectionScheme {
     #[inline]
     pub fn weight(&self, w: f64, phi: f64) -> f64 {
         match self {
-            ConvectionScheme::Linear => w,
+            ConvectionScheme::Linear | ConvectionScheme::SkewCorrectedLinear(_) => w,
             _ => pos0(phi),
         }
     }
@@ -100,7 +106,7 @@ impl ConvectionScheme {
     #[inline]
     pub fn limiter(&self, r: f64) -> f64 {
         match *self {
-            ConvectionScheme::Linear => 1.0,
+            ConvectionScheme::Linear | ConvectionScheme::SkewCorrectedLinear(_) => 1.0,
             ConvectionScheme::Upwind | ConvectionScheme::LinearUpwind(_) => 0.0,
             ConvectionScheme::LimitedLinear { k, .. } => {
                 let two_by_k = 2.0 / k.max(f64::EPSILON);
@@ -121,7 +127,7 @@ impl ConvectionScheme {
     /// The gradient of the explicit correction (linearUpwind), if any.
     pub fn correction_grad(&self) -> Option<GradScheme> {
         match *self {
-            ConvectionScheme::LinearUpwind(g) => Some(g),
+            ConvectionScheme::LinearUpwind(g) | ConvectionScheme::SkewCorrectedLinear(g) => Some(g),
             _ => None,
         }
     }
@@ -139,5 +145,5 @@ impl ConvectionScheme {
 
 /// Valid interpolation names after `Gauss`, for error messages.
 pub const VALID_CONVECTION: &str =
-    "Gauss linear, Gauss upwind, Gauss linearUpwind <gradScheme>, Gauss limitedLinear <k>, \
-     Gauss vanLeer, bounded Gauss <…>";
+    "Gauss linear, Gauss skewCorrected linear [<gradScheme>], Gauss upwind, \
+     Gauss linearUpwind <gradScheme>, Gauss limitedLinear <k>, Gauss vanLeer, bounded Gauss <…>";

@@ -3,10 +3,10 @@
 //! | section                | entries understood |
 //! |------------------------|--------------------|
 //! | `ddtSchemes`           | `Euler`, `backward`, `steadyState` |
-//! | `divSchemes`           | `[bounded] Gauss linear / upwind / linearUpwind <grad> / limitedLinear <k> / vanLeer` |
+//! | `divSchemes`           | `[bounded] Gauss linear / skewCorrected linear [<grad>] / upwind / linearUpwind <grad> / limitedLinear <k> / vanLeer` |
 //! | `laplacianSchemes`     | `Gauss linear corrected / uncorrected / orthogonal / limited [corrected] <ψ> / boundaryCorrected / skewCorrected` |
 //! | `gradSchemes`          | `Gauss linear`, `leastSquares`, `leastSquares faceCentred`, `leastSquares quadratic`, `cellLimited <scheme> <k>` |
-//! | `interpolationSchemes` | `linear` |
+//! | `interpolationSchemes` | `linear`, `skewCorrected linear [<grad>]` |
 //! | `snGradSchemes`        | `corrected`, `uncorrected`, `orthogonal`, `limited [corrected] <ψ>`, `boundaryCorrected`, `skewCorrected` |
 //!
 //! `<grad>` names a gradSchemes entry (e.g. `grad(T)`). Entries marked (granfoam) below are
@@ -103,6 +103,9 @@ pub type SnGradScheme = LaplacianScheme;
 pub enum InterpolationScheme {
     /// ψ_f = w ψ_P + (1 − w) ψ_N.
     Linear,
+    /// ψ_f = w ψ_P + (1 − w) ψ_N + s_f·(∇ψ)_f, the correction gradient by the scheme
+    /// (`skewCorrected linear`: Gauss linear, as OpenFOAM).
+    SkewCorrectedLinear(GradScheme),
 }
 
 fn words(items: &[Item]) -> Vec<String> {
@@ -191,6 +194,12 @@ pub fn div_scheme(s: &FvSchemes, term: &str) -> Result<DivScheme, FoamError> {
     let unsupported = |got: &str| bad(s, "divSchemes", term, got, convection::VALID_CONVECTION);
     let scheme = match (name, n_args) {
         ("linear", 0) => ConvectionScheme::Linear,
+        ("skewCorrected", 1) if arg == Some("linear") => {
+            ConvectionScheme::SkewCorrectedLinear(GradScheme::GAUSS_LINEAR)
+        }
+        ("skewCorrected", 2) if arg == Some("linear") => {
+            ConvectionScheme::SkewCorrectedLinear(grad_scheme(s, &w[3])?)
+        }
         ("upwind", 0) => ConvectionScheme::Upwind,
         ("linearUpwind", 1) => ConvectionScheme::LinearUpwind(grad_scheme(s, arg.unwrap_or(""))?),
         ("limitedLinear", 1) => {
@@ -285,12 +294,27 @@ pub fn sn_grad_scheme(s: &FvSchemes, term: &str) -> Result<SnGradScheme, FoamErr
     parse_sn_grad(&w).map_err(|got| bad(s, "snGradSchemes", term, &got, VALID_SN_GRAD))
 }
 
+const VALID_INTERPOLATION: &str = "linear, skewCorrected linear [<gradSchemes entry>]";
+
 /// interpolationSchemes entry for `term`.
 pub fn interpolation_scheme(s: &FvSchemes, term: &str) -> Result<InterpolationScheme, FoamError> {
     let w = words(&s.scheme("interpolationSchemes", term)?);
-    match (w.first().map(|x| x.as_str()), w.len()) {
-        (Some("linear"), 1) => Ok(InterpolationScheme::Linear),
-        _ => Err(bad(s, "interpolationSchemes", term, &w.join(" "), "linear")),
+    let at = |i: usize| w.get(i).map(|x| x.as_str());
+    match (at(0), at(1), w.len()) {
+        (Some("linear"), _, 1) => Ok(InterpolationScheme::Linear),
+        (Some("skewCorrected"), Some("linear"), 2) => Ok(InterpolationScheme::SkewCorrectedLinear(
+            GradScheme::GAUSS_LINEAR,
+        )),
+        (Some("skewCorrected"), Some("linear"), 3) => Ok(InterpolationScheme::SkewCorrectedLinear(
+            grad_scheme(s, &w[2])?,
+        )),
+        _ => Err(bad(
+            s,
+            "interpolationSchemes",
+            term,
+            &w.join(" "),
+            VALID_INTERPOLATION,
+        )),
     }
 }
 
@@ -306,14 +330,18 @@ mod tests {
     }
 
     const TEXT: &str = "ddtSchemes { default backward; }
-gradSchemes { default Gauss linear; grad(U) cellLimited leastSquares 0.5; grad(T) leastSquares; }
+gradSchemes { default Gauss linear; grad(U) cellLimited leastSquares 0.5; grad(T) leastSquares;
+  grad(q) leastSquares quadratic; grad(c) leastSquares faceCentred; grad(e) leastSquares cubic; }
 divSchemes { default none; div(phi,U) bounded Gauss linearUpwind grad(U);
   div(phi,T) Gauss limitedLinear 1; div(phi,k) Gauss vanLeer; div(phi,e) Gauss upwind;
-  div(phi,f) Gauss cubic; div(phi,g) Gauss limitedLinear 2; }
+  div(phi,f) Gauss cubic; div(phi,g) Gauss limitedLinear 2; div(phi,s) Gauss skewCorrected linear;
+  div(phi,q) Gauss skewCorrected linear grad(q); div(phi,r) Gauss skewCorrected upwind; }
 laplacianSchemes { default Gauss linear limited corrected 0.33; lap(a) Gauss linear limited 0.5;
-  lap(b) Gauss linear skewed; }
-interpolationSchemes { default linear; }
-snGradSchemes { default corrected; sn(a) limited 0.5; }
+  lap(b) Gauss linear skewed; lap(c) Gauss linear boundaryCorrected;
+  lap(d) Gauss linear skewCorrected; }
+interpolationSchemes { default linear; interpolate(s) skewCorrected linear;
+  interpolate(q) skewCorrected linear grad(q); interpolate(r) skewCorrected; }
+snGradSchemes { default corrected; sn(a) limited 0.5; sn(c) boundaryCorrected; sn(d) skewCorrected; }
 ";
 
     #[test]
@@ -367,6 +395,55 @@ snGradSchemes { default corrected; sn(a) limited 0.5; }
     }
 
     #[test]
+    fn selects_skew_schemes() {
+        let s = schemes(TEXT);
+        assert_eq!(
+            convection_scheme(&s, "div(phi,s)").unwrap(),
+            ConvectionScheme::SkewCorrectedLinear(GradScheme::GAUSS_LINEAR)
+        );
+        assert_eq!(
+            convection_scheme(&s, "div(phi,q)").unwrap(),
+            ConvectionScheme::SkewCorrectedLinear(GradScheme::LEAST_SQUARES_QUADRATIC)
+        );
+        assert_eq!(
+            laplacian_scheme(&s, "lap(c)").unwrap(),
+            LaplacianScheme::BoundaryCorrected
+        );
+        assert_eq!(
+            laplacian_scheme(&s, "lap(d)").unwrap(),
+            LaplacianScheme::SkewCorrected
+        );
+        assert_eq!(
+            sn_grad_scheme(&s, "sn(c)").unwrap(),
+            LaplacianScheme::BoundaryCorrected
+        );
+        assert_eq!(
+            sn_grad_scheme(&s, "sn(d)").unwrap(),
+            LaplacianScheme::SkewCorrected
+        );
+        assert_eq!(
+            interpolation_scheme(&s, "interpolate(s)").unwrap(),
+            InterpolationScheme::SkewCorrectedLinear(GradScheme::GAUSS_LINEAR)
+        );
+        assert_eq!(
+            interpolation_scheme(&s, "interpolate(q)").unwrap(),
+            InterpolationScheme::SkewCorrectedLinear(GradScheme::LEAST_SQUARES_QUADRATIC)
+        );
+        assert_eq!(
+            grad_scheme(&s, "grad(c)").unwrap(),
+            GradScheme::LEAST_SQUARES_FACE_CENTRED
+        );
+        assert_eq!(
+            grad_scheme(&s, "grad(q)").unwrap(),
+            GradScheme::LEAST_SQUARES_QUADRATIC
+        );
+        // OpenFOAM's defaults are unchanged
+        assert!(!LaplacianScheme::Corrected.corrects_boundary());
+        assert!(LaplacianScheme::Corrected.needs_grad());
+        assert!(!LaplacianScheme::Uncorrected.needs_grad());
+    }
+
+    #[test]
     fn errors_name_location_and_valid_names() {
         let s = schemes(TEXT);
         for (e, want) in [
@@ -374,16 +451,38 @@ snGradSchemes { default corrected; sn(a) limited 0.5; }
             (convection_scheme(&s, "div(phi,g)").unwrap_err(), "k <= 1"),
             (convection_scheme(&s, "div(phi,h)").unwrap_err(), "default"),
             (laplacian_scheme(&s, "lap(b)").unwrap_err(), "skewed"),
+            (
+                convection_scheme(&s, "div(phi,r)").unwrap_err(),
+                "skewCorrected upwind",
+            ),
+            (
+                interpolation_scheme(&s, "interpolate(r)").unwrap_err(),
+                "skewCorrected",
+            ),
+            (grad_scheme(&s, "grad(e)").unwrap_err(), "cubic"),
         ] {
             let m = e.to_string();
             assert!(m.contains(want), "{m}");
             assert!(m.contains("fvSchemes:") || m.contains("default"), "{m}");
         }
         let m = convection_scheme(&s, "div(phi,f)").unwrap_err().to_string();
-        assert!(m.contains("fvSchemes:5"), "{m}");
+        assert!(m.contains("fvSchemes:6"), "{m}");
         assert!(m.contains("valid:") && m.contains("Gauss linear"), "{m}");
         let bad_grad = schemes("gradSchemes { default fourth; }");
         let m = grad_scheme(&bad_grad, "grad(p)").unwrap_err().to_string();
         assert!(m.contains("fourth") && m.contains("leastSquares"), "{m}");
+        assert!(m.contains("leastSquares quadratic"), "{m}");
+        // the new names are listed
+        let m = laplacian_scheme(&s, "lap(b)").unwrap_err().to_string();
+        assert!(
+            m.contains("boundaryCorrected") && m.contains("skewCorrected"),
+            "{m}"
+        );
+        let m = convection_scheme(&s, "div(phi,f)").unwrap_err().to_string();
+        assert!(m.contains("skewCorrected linear"), "{m}");
+        let m = interpolation_scheme(&s, "interpolate(r)")
+            .unwrap_err()
+            .to_string();
+        assert!(m.contains("skewCorrected linear"), "{m}");
     }
 }

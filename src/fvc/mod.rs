@@ -7,7 +7,10 @@
 //!
 //! * `sn_grad`: (∂ψ/∂n)_f = Δ⊥_f (ψ_N − ψ_P) + λ_f k_f·(∇ψ)_f inside (λ per snGrad scheme, see
 //!   [`crate::discretisation`]), gic ψ_P + gbc on patches; `boundaryCorrected` and
-//!   `skewCorrected` add the boundary and skewness terms of [`skew`](mod@skew).
+//!   `skewCorrected` add the boundary and skewness terms of [`skew`](mod@skew);
+//! * `interpolate_with`: `linear`, or `skewCorrected linear`: ψ_f = w ψ_P + (1 − w) ψ_N +
+//!   s_f·(w (∇ψ)_P + (1 − w) (∇ψ)_N) inside (s_f the intersection skew vector), boundary
+//!   values on patches.
 //!
 //! Empty patches take no part (their faces contribute nothing). Gradient schemes (Gauss
 //! linear, leastSquares, cellLimited) are in [`grad`](mod@grad).
@@ -17,7 +20,7 @@ pub mod skew;
 
 pub mod tensor;
 
-use crate::discretisation::{GradScheme, SnGradScheme};
+use crate::discretisation::{GradScheme, InterpolationScheme, SnGradScheme};
 use crate::fields::bc::PatchCtx;
 use crate::fields::{FieldValue, GeoField};
 use crate::mesh::{Geometry, PolyMesh, Vec3};
@@ -187,6 +190,27 @@ pub fn flux_of(
         }
     }
     phi
+}
+
+/// Face values of a scalar field by an interpolationSchemes scheme: inside, linear or
+/// skew-corrected linear (correction gradient by its gradSchemes scheme); on patches the
+/// boundary values (0 on empty patches).
+pub fn interpolate_with(
+    mesh: &PolyMesh,
+    geo: &Geometry,
+    psi: &GeoField<f64>,
+    scheme: InterpolationScheme,
+) -> Vec<f64> {
+    let mut out = psi.face_values(mesh, geo);
+    if let InterpolationScheme::SkewCorrectedLinear(gs) = scheme {
+        let g = grad_with(mesh, geo, psi, gs);
+        for (f, s) in skew::skew_vectors(mesh, geo).iter().enumerate() {
+            let w = geo.weights[f];
+            out[f] +=
+                s.dot(&(w * g[mesh.owner[f] as usize] + (1.0 - w) * g[mesh.neighbour[f] as usize]));
+        }
+    }
+    out
 }
 
 /// Linear interpolation of a cell scalar to all faces (cell value on boundary faces).

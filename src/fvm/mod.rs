@@ -7,8 +7,8 @@
 //!   (Euler when ψ⁰⁰ is not available, as OpenFOAM's first backward step);
 //! * `div(F, ψ)` (Gauss, owner weight λ_f of the convection scheme): Σ_f F_f ψ_f with
 //!   ψ_f = λ ψ_P + (1−λ) ψ_N + c_f → l_f = −λ F_f, u_f = (1−λ) F_f, d = −Σ(l, u);
-//!   boundary ic = F_b vic, bc = −F_b vbc; the explicit correction F_f c_f (linearUpwind)
-//!   goes to the source (s_P −= F c, s_N += F c);
+//!   boundary ic = F_b vic, bc = −F_b vbc; the explicit correction F_f c_f (linearUpwind,
+//!   skewCorrected linear) goes to the source (s_P −= F c, s_N += F c);
 //! * `bounded`: additionally d_P −= Σ_f ±F_f (minus `Sp(div(F))`);
 //! * `laplacian(Γ_f, ψ)` (Gauss linear, snGrad scheme): Σ_f Γ_f |S_f| (Δ⊥_f (ψ_N − ψ_P) +
 //!   λ_f k_f·(∇ψ)_f) → u_f = l_f = Γ_f |S_f| Δ⊥_f, d = −Σ, the k_f term explicit in the
@@ -166,6 +166,18 @@ pub fn convection_correction<T: FieldValue>(
     let ni = mesh.n_internal_faces();
     let mut out = vec![T::default(); ni];
     let mut comps = vec![0.0; T::N];
+    if let ConvectionScheme::SkewCorrectedLinear(_) = scheme {
+        let skew = fvc::skew::skew_vectors(mesh, geo);
+        for (f, o) in out.iter_mut().enumerate() {
+            let (p, n) = (mesh.owner[f] as usize, mesh.neighbour[f] as usize);
+            let w = geo.weights[f];
+            for (k, x) in comps.iter_mut().enumerate() {
+                *x = skew[f].dot(&(w * g[k][p] + (1.0 - w) * g[k][n]));
+            }
+            *o = T::from_components(&comps);
+        }
+        return Some(out);
+    }
     for (f, o) in out.iter_mut().enumerate() {
         let c = if phi[f] > 0.0 {
             mesh.owner[f] as usize
