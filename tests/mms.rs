@@ -1,28 +1,45 @@
-//! Order of accuracy by manufactured solutions on distorted 3-D meshes of the unit box:
+//! Order of accuracy by manufactured solutions on distorted 3-D meshes of the unit box.
 //!
-//! * hex: n³ hexahedra, interior points moved by a uniform random offset of up to ±α h per
-//!   component (fixed seed);
-//! * tet: the same point sets, each hexahedron split into 6 tetrahedra (Kuhn split about
-//!   the diagonal 0–6, conforming between hexahedra);
-//! * poly: pairs of those tetrahedra merged into 5-point, 6-face `CellShape::Poly` cells (3
-//!   per hexahedron: the tets of one hex sharing a face with the diagonal).
+//! Mesh families ([`Family`]), the same (n+1)³ lattice at every level n:
 //!
-//! Exact field ψ = sin(a x + p) cos(b y + q) exp(c z), fixedValue ψ(C_f) on every boundary
-//! face, sources evaluated at the cell centres, errors ‖ψ_h − ψ(C_P)‖ in the volume-weighted
-//! L2 norm, h = N^(−1/3), order = log(e₁/e₂)/log(h₁/h₂):
+//! * `Smooth`: x' = x + a sin(πx) cos(2πy) cos(2πz) and cyclic permutations (a = 0.04):
+//!   mesh lines meet the boundary at right angles, the interior is non-orthogonal;
+//! * `Oblique`: x' = x + a sin(πx) sin(2π(y + z) + 0.3) and cyclic permutations: boundary
+//!   points slide along the boundary, mesh lines cross it obliquely (boundary cells are
+//!   non-orthogonal to their patch faces);
+//! * `Random`: interior points moved by independent uniform offsets of up to ±0.1 h per
+//!   component, drawn afresh per level (fixed seed). Not a smooth family (the distortion does
+//!   not vanish under refinement in a consistent way); kept as a robustness case.
 //!
-//! * Poisson: −∇²ψ = f with `Gauss linear corrected` (non-orthogonal correction iterated to
-//!   convergence, Gauss linear or leastSquares gradient);
-//! * steady convection–diffusion: ∇·(u ψ) − Γ ∇²ψ = f with a divergence-free
-//!   u = (1 + y/2, 0.6 + 0.4 z, 0.4 + 0.3 x), Γ = 0.5, face flux S_f·u(C_f), for the
-//!   convection schemes linear, upwind, linearUpwind, limitedLinear 1, vanLeer
-//!   (deferred corrections and limiters iterated to convergence).
+//! Cell kinds ([`Kind`]), built from the lattice the same way at every level: hexahedra; 6
+//! tetrahedra per hexahedron (Kuhn split about the diagonal 0–6, conforming); 3 polyhedra per
+//! hexahedron (pairs of those tetrahedra merged: square pyramids with apex at corner 0 and a
+//! base split into two coplanar triangles, `CellShape::Poly`, 6 faces).
 //!
-//! Acceptance: order ≥ 1.8 for the corrected laplacian and for linear convection, ≥ 0.9 for
-//! upwind (between the two finest levels). These are NOT met yet (see the `ignore` reasons):
-//! skewness (the midpoint of P–N is not the face centre, and boundary cells use OpenFOAM's
-//! patch-normal delta) limits the tet and poly meshes to first order, and the random hex
-//! meshes give 1.76–1.80. Tables: `cargo test --release --test mms -- --ignored --nocapture`.
+//! Exact field ψ = sin(2x + 0.4) cos(1.5y + 0.3) exp(0.7z); fixedValue ψ(C_f) on every
+//! boundary face (face centres); sources evaluated at the cell centres (the volume centroids,
+//! so the cell integral of the source is exact to O(h²) on every cell shape); errors
+//! ψ_h − ψ(C_P) in the volume-weighted L2 norm (also split into cells with a boundary face
+//! and the others), h = N^(−1/3), order = log(e₁/e₂)/log(h₁/h₂) between the two finest levels.
+//! Problems ([`Problem`]), explicit parts (non-orthogonal and skew corrections, deferred
+//! convection corrections) iterated to convergence:
+//!
+//! * Poisson −∇²ψ = f;
+//! * steady convection–diffusion ∇·(u ψ) − Γ ∇²ψ = f with a divergence-free
+//!   u = (1 + y/2, 0.6 + 0.4 z, 0.4 + 0.3 x), Γ = 0.5, face flux S_f·u(C_f).
+//!
+//! Acceptance ([`acceptance`]): order ≥ 1.8 for the laplacian and for central convection,
+//! ≥ 0.9 for upwind, with the granfoam schemes for skewed meshes: laplacian
+//! `Gauss linear skewCorrected` with gradient `leastSquares quadratic`, convection
+//! `Gauss skewCorrected linear grad(psi)` (same gradient). OpenFOAM's schemes (`corrected`,
+//! patch-normal boundary delta, plain `linear`) are reported alongside ([`reference`]): they
+//! are first order once the distortion reaches the boundary or cells are skewed.
+//!
+//! Tests: `mms_hex`, `mms_tet`, `mms_poly` (levels 4 and 8, debug-fast) assert the 1.8
+//! orders; upwind is pre-asymptotic on those levels (0.77–0.87) and is asserted, with
+//! everything else, by the release study `mms_fine_release` (`cargo test --release --test
+//! mms -- --ignored --nocapture`). `gradients_exact` and `sn_grad_exactness` check the
+//! exactness properties the orders rest on.
 
 use granfoam::discretisation::{ConvectionScheme, GradScheme, LaplacianScheme};
 use granfoam::fields::{GeoField, VolField};
@@ -86,56 +103,74 @@ enum Kind {
     Poly,
 }
 
-/// Smoothly distorted (n+1)³ lattice of the unit box (a smooth mesh family: the same
-/// mapping at every resolution), x' = x + A sin(πx) cos(2πy) cos(2πz) and cyclic
-/// permutations: boundary points stay on their faces and mesh lines meet the boundary at
-/// right angles, while the interior is non-orthogonal and skewed.
-fn lattice_smooth(n: usize, a: f64) -> Vec<Vec3> {
+/// Mesh family of the unit box.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Family {
+    /// Interior points moved by independent uniform random offsets of up to ±α h per
+    /// component (a fresh draw per level: not a smooth family).
+    Random(f64),
+    /// Smooth mapping, mesh lines orthogonal to the boundary ([`smooth_orthogonal`]).
+    Smooth(f64),
+    /// Smooth mapping, boundary points sliding along the boundary so that mesh lines meet
+    /// it at an angle ([`smooth_oblique`]).
+    Oblique(f64),
+}
+
+/// x' = x + a sin(πx) cos(2πy) cos(2πz) and cyclic permutations: boundary points stay on
+/// their faces and mesh lines meet the boundary at right angles.
+fn smooth_orthogonal(p: Vec3, a: f64) -> Vec3 {
     use std::f64::consts::PI;
-    let h = 1.0 / n as f64;
-    let mut pts = Vec::with_capacity((n + 1).pow(3));
-    for k in 0..=n {
-        for j in 0..=n {
-            for i in 0..=n {
-                let (x, y, z) = (i as f64 * h, j as f64 * h, k as f64 * h);
-                pts.push(Vec3::new(
-                    x + a * (PI * x).sin() * (2.0 * PI * y).cos() * (2.0 * PI * z).cos(),
-                    y + a * (PI * y).sin() * (2.0 * PI * z).cos() * (2.0 * PI * x).cos(),
-                    z + a * (PI * z).sin() * (2.0 * PI * x).cos() * (2.0 * PI * y).cos(),
-                ));
-            }
-        }
-    }
-    pts
+    let (x, y, z) = (p.x, p.y, p.z);
+    Vec3::new(
+        x + a * (PI * x).sin() * (2.0 * PI * y).cos() * (2.0 * PI * z).cos(),
+        y + a * (PI * y).sin() * (2.0 * PI * z).cos() * (2.0 * PI * x).cos(),
+        z + a * (PI * z).sin() * (2.0 * PI * x).cos() * (2.0 * PI * y).cos(),
+    )
 }
 
-/// Perturbed (n+1)³ lattice of the unit box; a negative `alpha` selects the smooth
-/// distortion of amplitude −alpha instead ([`lattice_smooth`]).
-fn lattice(n: usize, alpha: f64, seed: u64) -> Vec<Vec3> {
-    if alpha < 0.0 {
-        return lattice_smooth(n, -alpha);
-    }
+/// x' = x + a sin(πx) sin(2π(y + z) + 0.3) and cyclic permutations: each coordinate keeps
+/// its own boundary planes, but ∂x'/∂y ≠ 0 on y = 0, so mesh lines cross the boundary
+/// obliquely (boundary cells are non-orthogonal to their patch faces).
+fn smooth_oblique(p: Vec3, a: f64) -> Vec3 {
+    use std::f64::consts::PI;
+    let (x, y, z) = (p.x, p.y, p.z);
+    Vec3::new(
+        x + a * (PI * x).sin() * (2.0 * PI * (y + z) + 0.3).sin(),
+        y + a * (PI * y).sin() * (2.0 * PI * (z + x) + 0.3).sin(),
+        z + a * (PI * z).sin() * (2.0 * PI * (x + y) + 0.3).sin(),
+    )
+}
+
+/// The (n+1)³ lattice points of a family.
+fn lattice(n: usize, family: Family) -> Vec<Vec3> {
     let h = 1.0 / n as f64;
-    let mut rng = Rng(seed ^ (n as u64).wrapping_mul(0x1234_5678_9ABC));
+    let mut rng = Rng(20_191_212 ^ (n as u64).wrapping_mul(0x1234_5678_9ABC));
     let mut pts = Vec::with_capacity((n + 1).pow(3));
     for k in 0..=n {
         for j in 0..=n {
             for i in 0..=n {
-                let mut p = Vec3::new(i as f64 * h, j as f64 * h, k as f64 * h);
-                let interior = [i, j, k].iter().all(|&c| c > 0 && c < n);
+                let p = Vec3::new(i as f64 * h, j as f64 * h, k as f64 * h);
                 let d = Vec3::new(rng.next(), rng.next(), rng.next());
-                if interior {
-                    p += (d * 2.0 - Vec3::new(1.0, 1.0, 1.0)) * (alpha * h);
-                }
-                pts.push(p);
+                pts.push(match family {
+                    Family::Random(alpha) => {
+                        let interior = [i, j, k].iter().all(|&c| c > 0 && c < n);
+                        if interior {
+                            p + (d * 2.0 - Vec3::new(1.0, 1.0, 1.0)) * (alpha * h)
+                        } else {
+                            p
+                        }
+                    }
+                    Family::Smooth(a) => smooth_orthogonal(p, a),
+                    Family::Oblique(a) => smooth_oblique(p, a),
+                });
             }
         }
     }
     pts
 }
 
-fn make_mesh(kind: Kind, n: usize, alpha: f64) -> PolyMesh {
-    let points = lattice(n, alpha, 20_191_212);
+fn make_mesh(kind: Kind, n: usize, family: Family) -> PolyMesh {
+    let points = lattice(n, family);
     let id = |i: usize, j: usize, k: usize| ((k * (n + 1) + j) * (n + 1) + i) as u32;
     let mut cells = Vec::new();
     for k in 0..n {
@@ -225,18 +260,57 @@ fn quality(mesh: &PolyMesh, geo: &Geometry) -> (f64, f64) {
 
 // ---------------------------------------------------------------- problems
 
+/// One discretised problem.
+#[derive(Clone, Copy, Debug)]
+enum Problem {
+    /// −∇²ψ = f.
+    Poisson {
+        lap: LaplacianScheme,
+        grad: GradScheme,
+    },
+    /// ∇·(u ψ) − Γ ∇²ψ = f.
+    ConvDiff {
+        conv: ConvectionScheme,
+        lap: LaplacianScheme,
+        grad: GradScheme,
+        gamma: f64,
+    },
+}
+
+/// Errors of one solution: volume-weighted L2 over all cells, over the cells with a
+/// boundary face, over the others.
+#[derive(Clone, Copy, Debug, Default)]
+struct Errors {
+    all: f64,
+    boundary: f64,
+    interior: f64,
+}
+
+/// Outer (deferred-correction) iterations allowed.
+const MAX_OUTER: usize = 300;
+
 struct Case {
     mesh: PolyMesh,
     geo: Geometry,
     addr: Arc<LduAddressing>,
+    on_boundary: Vec<bool>,
 }
 
 impl Case {
-    fn new(kind: Kind, n: usize, alpha: f64) -> Self {
-        let mesh = make_mesh(kind, n, alpha);
+    fn new(kind: Kind, n: usize, family: Family) -> Self {
+        let mesh = make_mesh(kind, n, family);
         let geo = Geometry::new(&mesh);
         let addr = Arc::new(LduAddressing::from_mesh(&mesh));
-        Case { mesh, geo, addr }
+        let mut on_boundary = vec![false; mesh.n_cells];
+        for f in mesh.n_internal_faces()..mesh.n_faces() {
+            on_boundary[mesh.owner[f] as usize] = true;
+        }
+        Case {
+            mesh,
+            geo,
+            addr,
+            on_boundary,
+        }
     }
 
     /// ψ = 0 inside, fixedValue ψ(C_f) on the boundary.
@@ -255,23 +329,28 @@ boundaryField { walls { type fixedValue; value uniform 0; } }";
         psi
     }
 
-    fn error(&self, psi: &GeoField<f64>) -> f64 {
-        let mut e2 = 0.0;
-        let mut vt = 0.0;
+    fn errors(&self, psi: &GeoField<f64>) -> Errors {
+        let (mut e2, mut vt) = ([0.0; 2], [0.0; 2]);
         for c in 0..self.mesh.n_cells {
             let v = self.geo.cell_volumes[c];
             let d = psi.internal[c] - psi_exact(&self.geo.cell_centres[c]);
-            e2 += v * d * d;
-            vt += v;
+            let b = self.on_boundary[c] as usize;
+            e2[b] += v * d * d;
+            vt[b] += v;
         }
-        (e2 / vt).sqrt()
+        Errors {
+            all: ((e2[0] + e2[1]) / (vt[0] + vt[1])).sqrt(),
+            boundary: (e2[1] / vt[1]).sqrt(),
+            interior: (e2[0] / vt[0].max(1e-300)).sqrt(),
+        }
     }
 
     fn h(&self) -> f64 {
         (self.mesh.n_cells as f64).powf(-1.0 / 3.0)
     }
 
-    /// Solve `build(psi) x = b` to convergence of the explicit parts (outer iterations).
+    /// Solve `build(psi) x = b` to convergence of the explicit parts (outer iterations);
+    /// the number of iterations, 0 when they did not converge.
     fn solve(
         &self,
         psi: &mut GeoField<f64>,
@@ -302,7 +381,7 @@ boundaryField { walls { type fixedValue; value uniform 0; } }";
             ))
         };
         let scale = psi.boundary[0].iter().fold(0.0f64, |a, b| a.max(b.abs()));
-        for it in 1..=200 {
+        for it in 1..=MAX_OUTER {
             let m = build(psi);
             let (a, b) = m.component_system(0, &self.mesh);
             let before = psi.internal.clone();
@@ -317,225 +396,442 @@ boundaryField { walls { type fixedValue; value uniform 0; } }";
                 return it;
             }
         }
-        200
+        0
     }
 
-    /// Poisson −∇²ψ = f with the corrected laplacian and `grad` for the correction.
-    fn poisson(&self, grad: GradScheme) -> f64 {
-        let mut psi = self.field();
-        let gamma = vec![1.0; self.mesh.n_faces()];
-        let lap: Vec<f64> = self.geo.cell_centres.iter().map(lap_exact).collect();
-        self.solve(&mut psi, true, |p| {
-            let mut m = fvm::laplacian_with(
-                &self.addr,
-                &self.mesh,
-                &self.geo,
-                &gamma,
-                p,
-                LaplacianScheme::Corrected,
+    /// The problem's matrix for the current `p` (including the source).
+    fn matrix(&self, problem: Problem, p: &GeoField<f64>) -> FvMatrix<f64> {
+        match problem {
+            Problem::Poisson { lap, grad } => {
+                let gamma = vec![1.0; self.mesh.n_faces()];
+                let src: Vec<f64> = self.geo.cell_centres.iter().map(lap_exact).collect();
+                let mut m =
+                    fvm::laplacian_with(&self.addr, &self.mesh, &self.geo, &gamma, p, lap, grad);
+                m.add_volume_source(&src, &self.geo); // laplacian(ψ) == ∇²ψ
+                m
+            }
+            Problem::ConvDiff {
+                conv,
+                lap,
                 grad,
-            );
-            m.add_volume_source(&lap, &self.geo); // laplacian(ψ) == ∇²ψ
-            m
-        });
-        self.error(&psi)
+                gamma: diffusivity,
+            } => {
+                let gamma = vec![diffusivity; self.mesh.n_faces()];
+                let phi: Vec<f64> = (0..self.mesh.n_faces())
+                    .map(|f| velocity(&self.geo.face_centres[f]).dot(&self.geo.face_areas[f]))
+                    .collect();
+                let src: Vec<f64> = self
+                    .geo
+                    .cell_centres
+                    .iter()
+                    .map(|x| velocity(x).dot(&grad_exact(x)) - diffusivity * lap_exact(x))
+                    .collect();
+                let mut m = fvm::div(&self.addr, &self.mesh, &self.geo, &phi, p, conv);
+                m.add_scaled(
+                    &fvm::laplacian_with(&self.addr, &self.mesh, &self.geo, &gamma, p, lap, grad),
+                    -1.0,
+                );
+                m.add_volume_source(&src, &self.geo);
+                m
+            }
+        }
     }
 
-    /// Steady convection–diffusion with `scheme`.
-    fn convection_diffusion(&self, scheme: ConvectionScheme) -> f64 {
+    fn run(&self, problem: Problem) -> Errors {
         let mut psi = self.field();
-        let gamma = vec![GAMMA; self.mesh.n_faces()];
-        let phi: Vec<f64> = (0..self.mesh.n_faces())
-            .map(|f| velocity(&self.geo.face_centres[f]).dot(&self.geo.face_areas[f]))
-            .collect();
-        let src: Vec<f64> = self
-            .geo
-            .cell_centres
-            .iter()
-            .map(|x| velocity(x).dot(&grad_exact(x)) - GAMMA * lap_exact(x))
-            .collect();
-        self.solve(&mut psi, false, |p| {
-            let mut m = fvm::div(&self.addr, &self.mesh, &self.geo, &phi, p, scheme);
-            m.add_scaled(
-                &fvm::laplacian_with(
-                    &self.addr,
-                    &self.mesh,
-                    &self.geo,
-                    &gamma,
-                    p,
-                    LaplacianScheme::Corrected,
-                    GradScheme::LEAST_SQUARES,
-                ),
-                -1.0,
-            );
-            m.add_volume_source(&src, &self.geo);
-            m
-        });
-        self.error(&psi)
+        let symmetric = matches!(problem, Problem::Poisson { .. });
+        if self.solve(&mut psi, symmetric, |p| self.matrix(problem, p)) == 0 {
+            println!("  outer iterations did not converge: {problem:?}");
+            let nan = f64::NAN;
+            return Errors {
+                all: nan,
+                boundary: nan,
+                interior: nan,
+            };
+        }
+        self.errors(&psi)
     }
 }
 
 // ---------------------------------------------------------------- study
 
-const SCHEMES: [(&str, ConvectionScheme); 5] = [
-    ("linear", ConvectionScheme::Linear),
-    ("upwind", ConvectionScheme::Upwind),
-    (
-        "linearUpwind",
-        ConvectionScheme::LinearUpwind(GradScheme::GAUSS_LINEAR),
-    ),
-    (
-        "limitedLinear 1",
-        ConvectionScheme::LimitedLinear {
-            k: 1.0,
-            grad: GradScheme::GAUSS_LINEAR,
-        },
-    ),
-    (
-        "vanLeer",
-        ConvectionScheme::VanLeer {
-            grad: GradScheme::GAUSS_LINEAR,
-        },
-    ),
-];
+/// A named problem with its required order (None: reported only).
+type Row = (&'static str, Problem, Option<f64>);
 
-/// Problem names in table order.
-fn problems() -> Vec<String> {
-    let mut v = vec![
-        "laplacian corrected (Gauss grad)".to_string(),
-        "laplacian corrected (leastSquares grad)".to_string(),
-    ];
-    v.extend(SCHEMES.iter().map(|(n, _)| format!("conv-diff {n}")));
-    v
+const OF_LAPLACIAN: LaplacianScheme = LaplacianScheme::Corrected;
+const SKEW_LAPLACIAN: LaplacianScheme = LaplacianScheme::SkewCorrected;
+const QUADRATIC: GradScheme = GradScheme::LEAST_SQUARES_QUADRATIC;
+
+/// The acceptance problems: the skew-corrected schemes with the second-order gradient.
+fn acceptance() -> Vec<Row> {
+    let conv = |c| Problem::ConvDiff {
+        conv: c,
+        lap: SKEW_LAPLACIAN,
+        grad: QUADRATIC,
+        gamma: GAMMA,
+    };
+    vec![
+        (
+            "laplacian skewCorrected, leastSquares quadratic",
+            Problem::Poisson {
+                lap: SKEW_LAPLACIAN,
+                grad: QUADRATIC,
+            },
+            Some(1.8),
+        ),
+        (
+            "conv-diff skewCorrected linear (+ laplacian as above)",
+            conv(ConvectionScheme::SkewCorrectedLinear(QUADRATIC)),
+            Some(1.8),
+        ),
+        (
+            "conv-diff upwind (+ laplacian as above)",
+            conv(ConvectionScheme::Upwind),
+            Some(0.9),
+        ),
+    ]
 }
 
-/// Errors of every problem on every level of one mesh kind, printed as a table; returns
-/// the orders between the two finest levels, per problem.
-fn study(kind: Kind, levels: &[usize], alpha: f64) -> Vec<(String, f64)> {
-    let names = problems();
-    let mut rows: Vec<(f64, Vec<f64>)> = Vec::new();
+/// Reported only: OpenFOAM's schemes (corrected laplacian, plain linear interpolation), the
+/// boundary correction alone, plain linear convection with the skew-corrected laplacian.
+fn reference() -> Vec<Row> {
+    let of_conv = |c| Problem::ConvDiff {
+        conv: c,
+        lap: OF_LAPLACIAN,
+        grad: GradScheme::LEAST_SQUARES,
+        gamma: GAMMA,
+    };
+    let conv = |c| Problem::ConvDiff {
+        conv: c,
+        lap: SKEW_LAPLACIAN,
+        grad: QUADRATIC,
+        gamma: GAMMA,
+    };
+    vec![
+        (
+            "OpenFOAM: laplacian corrected, Gauss linear",
+            Problem::Poisson {
+                lap: OF_LAPLACIAN,
+                grad: GradScheme::GAUSS_LINEAR,
+            },
+            None,
+        ),
+        (
+            "OpenFOAM: laplacian corrected, leastSquares",
+            Problem::Poisson {
+                lap: OF_LAPLACIAN,
+                grad: GradScheme::LEAST_SQUARES,
+            },
+            None,
+        ),
+        (
+            "OpenFOAM: conv-diff linear (lap. corrected, lsq)",
+            of_conv(ConvectionScheme::Linear),
+            None,
+        ),
+        (
+            "OpenFOAM: conv-diff upwind (lap. corrected, lsq)",
+            of_conv(ConvectionScheme::Upwind),
+            None,
+        ),
+        (
+            "laplacian boundaryCorrected, lsq faceCentred",
+            Problem::Poisson {
+                lap: LaplacianScheme::BoundaryCorrected,
+                grad: GradScheme::LEAST_SQUARES_FACE_CENTRED,
+            },
+            None,
+        ),
+        (
+            "conv-diff linear (lap. skewCorrected)",
+            conv(ConvectionScheme::Linear),
+            None,
+        ),
+    ]
+}
+
+/// Reported only: the other convection schemes with the skew-corrected laplacian.
+fn other_schemes() -> Vec<Row> {
+    let conv = |c| Problem::ConvDiff {
+        conv: c,
+        lap: SKEW_LAPLACIAN,
+        grad: QUADRATIC,
+        gamma: GAMMA,
+    };
+    vec![
+        (
+            "conv-diff linearUpwind quadratic (lap. skewCorrected)",
+            conv(ConvectionScheme::LinearUpwind(QUADRATIC)),
+            None,
+        ),
+        (
+            "conv-diff limitedLinear 1 (lap. skewCorrected)",
+            conv(ConvectionScheme::LimitedLinear {
+                k: 1.0,
+                grad: GradScheme::GAUSS_LINEAR,
+            }),
+            None,
+        ),
+        (
+            "conv-diff vanLeer (lap. skewCorrected)",
+            conv(ConvectionScheme::VanLeer {
+                grad: GradScheme::GAUSS_LINEAR,
+            }),
+            None,
+        ),
+    ]
+}
+
+fn order(e0: f64, e1: f64, h0: f64, h1: f64) -> f64 {
+    (e0 / e1).ln() / (h0 / h1).ln()
+}
+
+/// Errors of `rows` on every level, printed as a table (all cells, cells with a boundary
+/// face, the others); returns the orders between the two finest levels.
+fn study(
+    kind: Kind,
+    family: Family,
+    levels: &[usize],
+    rows: &[Row],
+) -> Vec<(String, f64, Option<f64>)> {
+    let mut table: Vec<(f64, usize, Vec<Errors>)> = Vec::new();
     for &n in levels {
-        let case = Case::new(kind, n, alpha);
+        let t = std::time::Instant::now();
+        let case = Case::new(kind, n, family);
         let (no, vmin) = quality(&case.mesh, &case.geo);
         assert!(vmin > 0.0, "{kind:?} n={n}: inverted cell");
+        let errs = rows.iter().map(|(_, p, _)| case.run(*p)).collect();
         println!(
-            "{kind:?} n={n}: {} cells, max non-orthogonality {no:.1} deg",
-            case.mesh.n_cells
+            "{kind:?} {family:?} n={n}: {} cells, max non-orthogonality {no:.1} deg ({:.1} s)",
+            case.mesh.n_cells,
+            t.elapsed().as_secs_f64()
         );
-        let mut errs = vec![
-            case.poisson(GradScheme::GAUSS_LINEAR),
-            case.poisson(GradScheme::LEAST_SQUARES),
-        ];
-        for (_, s) in SCHEMES {
-            errs.push(case.convection_diffusion(s));
-        }
-        rows.push((case.h(), errs));
+        table.push((case.h(), case.mesh.n_cells, errs));
     }
-    println!("\n{kind:?} mesh (alpha = {alpha})");
+    println!("\n{kind:?} mesh, {family:?}");
     println!(
-        "{:<42} {:>7} {:>10} {:>12} {:>7}",
-        "problem", "cells", "h", "L2 error", "order"
+        "{:<56} {:>6} {:>10} {:>5} {:>10} {:>5} {:>10} {:>5}",
+        "problem", "cells", "L2", "order", "L2 bnd", "order", "L2 int", "order"
     );
     let mut finest = Vec::new();
-    for (pi, name) in names.iter().enumerate() {
-        for (li, (h, e)) in rows.iter().enumerate() {
-            let order = if li == 0 {
-                f64::NAN
-            } else {
-                let (h0, e0) = (&rows[li - 1].0, rows[li - 1].1[pi]);
-                (e0 / e[pi]).ln() / (h0 / h).ln()
+    for (pi, (name, _, need)) in rows.iter().enumerate() {
+        for (li, (h, nc, e)) in table.iter().enumerate() {
+            let o = |f: fn(&Errors) -> f64| {
+                if li == 0 {
+                    f64::NAN
+                } else {
+                    let (h0, _, e0) = &table[li - 1];
+                    order(f(&e0[pi]), f(&e[pi]), *h0, *h)
+                }
             };
+            let (oa, ob, oi) = (o(|e| e.all), o(|e| e.boundary), o(|e| e.interior));
             println!(
-                "{:<42} {:>7} {:>10.5} {:>12.4e} {:>7.2}",
-                name,
-                (h.powi(-3)).round(),
-                h,
-                e[pi],
-                order
+                "{:<56} {:>6} {:>10.4e} {:>5.2} {:>10.4e} {:>5.2} {:>10.4e} {:>5.2}",
+                name, nc, e[pi].all, oa, e[pi].boundary, ob, e[pi].interior, oi
             );
-            if li == rows.len() - 1 {
-                finest.push((name.clone(), order));
+            if li == table.len() - 1 {
+                finest.push((name.to_string(), oa, *need));
             }
         }
     }
     finest
 }
 
-fn check(kind: Kind, orders: &[(String, f64)]) {
-    let mut failures = Vec::new();
-    for (name, order) in orders {
-        let need = if name.starts_with("laplacian") || name == "conv-diff linear" {
-            Some(1.8)
-        } else if name == "conv-diff upwind" {
-            Some(0.9)
-        } else {
-            None
-        };
-        if let Some(need) = need {
-            if order.is_nan() || *order < need {
-                failures.push(format!("{kind:?} {name}: order {order:.2} < {need}"));
+/// Orders below their requirement, as messages.
+fn failures(kind: Kind, family: Family, orders: &[(String, f64, Option<f64>)]) -> Vec<String> {
+    orders
+        .iter()
+        .filter_map(|(name, order, need)| {
+            let need = (*need)?;
+            (order.is_nan() || *order < need)
+                .then(|| format!("{kind:?} {family:?} {name}: order {order:.2} < {need}"))
+        })
+        .collect()
+}
+
+/// Study every (kind, family, levels) with `rows` and assert the required orders.
+fn run_studies(cases: &[(Kind, Family, &[usize])], rows: &[Row]) {
+    let mut fails = Vec::new();
+    for &(kind, family, levels) in cases {
+        let o = study(kind, family, levels, rows);
+        fails.extend(failures(kind, family, &o));
+    }
+    assert!(fails.is_empty(), "{}", fails.join("\n"));
+}
+
+const SMOOTH: Family = Family::Smooth(0.04);
+const OBLIQUE: Family = Family::Oblique(0.04);
+const RANDOM: Family = Family::Random(0.1);
+
+/// The acceptance rows without upwind, whose coarse levels are pre-asymptotic (0.77-0.87
+/// between n = 4 and 8): upwind is asserted by [`mms_fine_release`].
+fn acceptance_ci() -> Vec<Row> {
+    acceptance()
+        .into_iter()
+        .filter(|(_, p, _)| {
+            !matches!(
+                p,
+                Problem::ConvDiff {
+                    conv: ConvectionScheme::Upwind,
+                    ..
+                }
+            )
+        })
+        .collect()
+}
+
+/// Hexahedra whose distortion reaches the boundary (OpenFOAM's patch-normal delta alone is
+/// first order there), n = 4, 8.
+#[test]
+fn mms_hex() {
+    run_studies(&[(Kind::Hex, OBLIQUE, &[4, 8])], &acceptance_ci());
+}
+
+/// Tetrahedra, n = 4, 8.
+#[test]
+fn mms_tet() {
+    run_studies(&[(Kind::Tet, OBLIQUE, &[4, 8])], &acceptance_ci());
+}
+
+/// Polyhedra (square pyramids), n = 4, 8.
+#[test]
+fn mms_poly() {
+    run_studies(&[(Kind::Poly, SMOOTH, &[4, 8])], &acceptance_ci());
+}
+
+/// Gradients: `faceCentred` and `quadratic` least squares are exact for linear fields,
+/// `quadratic` also for quadratic fields in every cell with an accepted fit (interior cells
+/// always); OpenFOAM's `leastSquares` is not exact at boundary cells of tetrahedra.
+#[test]
+fn gradients_exact() {
+    let lin = |x: &Vec3| 1.0 + 2.0 * x.x - x.y + 0.5 * x.z;
+    let quad = |x: &Vec3| lin(x) + x.x * x.x + 2.0 * x.y * x.z - 0.5 * x.z * x.z;
+    let dquad = |x: &Vec3| Vec3::new(2.0 + 2.0 * x.x, -1.0 + 2.0 * x.z, 0.5 + 2.0 * x.y - x.z);
+    for kind in [Kind::Hex, Kind::Tet, Kind::Poly] {
+        let c = Case::new(kind, 3, OBLIQUE);
+        let with = |f: &dyn Fn(&Vec3) -> f64| {
+            let mut psi = c.field();
+            for i in 0..c.mesh.n_cells {
+                psi.internal[i] = f(&c.geo.cell_centres[i]);
             }
+            let p = &c.mesh.patches[0];
+            psi.boundary[0] = p.range().map(|fc| f(&c.geo.face_centres[fc])).collect();
+            psi
+        };
+        let max_err =
+            |psi: &GeoField<f64>, g: GradScheme, exact: &dyn Fn(&Vec3) -> Vec3, interior: bool| {
+                let gr = granfoam::fvc::grad_with(&c.mesh, &c.geo, psi, g);
+                (0..c.mesh.n_cells)
+                    .filter(|&i| !interior || !c.on_boundary[i])
+                    .map(|i| (gr[i] - exact(&c.geo.cell_centres[i])).norm())
+                    .fold(0.0f64, f64::max)
+            };
+        let glin = |_: &Vec3| Vec3::new(2.0, -1.0, 0.5);
+        let psi = with(&lin);
+        for g in [GradScheme::LEAST_SQUARES_FACE_CENTRED, QUADRATIC] {
+            let e = max_err(&psi, g, &glin, false);
+            assert!(
+                e < 1e-9,
+                "{kind:?} {g:?}: linear field, gradient error {e:e}"
+            );
+        }
+        let e = max_err(&with(&quad), QUADRATIC, &dquad, true);
+        assert!(
+            e < 1e-8,
+            "{kind:?}: quadratic field, interior gradient error {e:e}"
+        );
+        if kind == Kind::Tet {
+            let e = max_err(&psi, GradScheme::LEAST_SQUARES, &glin, false);
+            assert!(
+                e > 1e-3,
+                "{kind:?}: OpenFOAM's leastSquares exact at the boundary? {e:e}"
+            );
         }
     }
-    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
-const ALPHA: f64 = 0.1;
-
-/// Known failure (measured): orders 1.76–1.80 for the corrected laplacian and linear
-/// convection on the randomly perturbed hexahedra, upwind 0.83–0.91 (pre-asymptotic).
+/// On tetrahedra, for a linear field: the `boundaryCorrected` and `skewCorrected` snGrad are
+/// exact on every face (OpenFOAM's `corrected` is not on boundary faces), and the
+/// skew-corrected linear interpolation and convection face values are ψ(C_f) (plain
+/// `linear` is not).
 #[test]
-#[ignore = "known failure: orders just below 1.8 on randomly perturbed hexahedra"]
-fn mms_hex() {
-    let o = study(Kind::Hex, &[8, 16, 32], ALPHA);
-    check(Kind::Hex, &o);
-}
-
-/// Known failure: first order (Gauss-gradient correction: not converging) on the skewed
-/// tetrahedra — see the module notes.
-#[test]
-#[ignore = "known failure: OpenFOAM-style schemes are first order on skewed tets"]
-fn mms_tet() {
-    let o = study(Kind::Tet, &[4, 8, 16], ALPHA);
-    check(Kind::Tet, &o);
-}
-
-/// Known failure: first order on the skewed polyhedra — see the module notes.
-#[test]
-#[ignore = "known failure: OpenFOAM-style schemes are first order on skewed polyhedra"]
-fn mms_poly() {
-    let o = study(Kind::Poly, &[4, 8, 16], ALPHA);
-    check(Kind::Poly, &o);
-}
-
-/// Smoothly distorted meshes (the usual MMS family): run in release with
-/// `cargo test --release --test mms smooth -- --ignored --nocapture`.
-#[test]
-#[ignore]
-fn mms_smooth_release() {
-    let results: Vec<_> = [
-        (Kind::Hex, [8, 16, 32]),
-        (Kind::Tet, [4, 8, 16]),
-        (Kind::Poly, [4, 8, 16]),
-    ]
-    .into_iter()
-    .map(|(kind, levels)| (kind, study(kind, &levels, -0.04)))
-    .collect();
-    for (kind, o) in &results {
-        check(*kind, o);
+fn skew_schemes_exact_for_linear_fields() {
+    use granfoam::fvc::sn_grad;
+    let lin = |x: &Vec3| 1.0 + 2.0 * x.x - x.y + 0.5 * x.z;
+    let glin = Vec3::new(2.0, -1.0, 0.5);
+    let c = Case::new(Kind::Tet, 3, OBLIQUE);
+    let mut psi = c.field();
+    for i in 0..c.mesh.n_cells {
+        psi.internal[i] = lin(&c.geo.cell_centres[i]);
     }
+    let p = &c.mesh.patches[0];
+    psi.boundary[0] = p.range().map(|f| lin(&c.geo.face_centres[f])).collect();
+    let max_err = |scheme: LaplacianScheme, g: GradScheme| {
+        let sg = sn_grad(&c.mesh, &c.geo, &psi, scheme, g);
+        (0..c.mesh.n_faces())
+            .map(|f| {
+                let n = c.geo.face_areas[f] / c.geo.face_areas[f].norm();
+                (sg[f] - n.dot(&glin)).abs()
+            })
+            .fold(0.0f64, f64::max)
+    };
+    for scheme in [LaplacianScheme::BoundaryCorrected, SKEW_LAPLACIAN] {
+        for g in [GradScheme::LEAST_SQUARES_FACE_CENTRED, QUADRATIC] {
+            let e = max_err(scheme, g);
+            assert!(
+                e < 1e-9,
+                "{scheme:?} {g:?}: linear field, snGrad error {e:e}"
+            );
+        }
+    }
+    let e = max_err(
+        LaplacianScheme::Corrected,
+        GradScheme::LEAST_SQUARES_FACE_CENTRED,
+    );
+    assert!(
+        e > 1e-2,
+        "OpenFOAM's corrected exact on boundary faces? {e:e}"
+    );
 }
 
-/// Finer levels; run in release: `cargo test --release --test mms -- --ignored --nocapture`.
+/// Everything (acceptance and reference problems) on the fine levels, release only:
+/// `cargo test --release --test mms -- --ignored --nocapture` (about 40 minutes). The
+/// `Random` hexahedra are perturbed independently per level (not a smooth family: kept as a
+/// robustness case); all other families are smooth mappings of the same lattices.
 #[test]
-#[ignore]
+#[ignore = "fine study: about 40 minutes in release"]
 fn mms_fine_release() {
-    for (kind, levels) in [
-        (Kind::Hex, [16, 32, 64]),
-        (Kind::Tet, [8, 16, 32]),
-        (Kind::Poly, [8, 16, 32]),
-    ] {
-        let o = study(kind, &levels, ALPHA);
-        check(kind, &o);
-    }
+    let mut rows = acceptance();
+    rows.extend(reference());
+    run_studies(
+        &[
+            (Kind::Hex, RANDOM, &[16, 32, 64]),
+            (Kind::Hex, SMOOTH, &[16, 32, 64]),
+            (Kind::Hex, OBLIQUE, &[16, 32, 64]),
+            (Kind::Tet, SMOOTH, &[8, 16, 32]),
+            (Kind::Tet, OBLIQUE, &[8, 16, 32]),
+            (Kind::Poly, SMOOTH, &[8, 16, 32]),
+            (Kind::Poly, OBLIQUE, &[8, 16, 32]),
+        ],
+        &rows,
+    );
+}
+
+/// The other convection schemes (no requirement: a report; fails only if an outer iteration
+/// does not converge), release only.
+#[test]
+#[ignore = "report, minutes in release"]
+fn mms_other_schemes_release() {
+    let rows: Vec<Row> = other_schemes()
+        .into_iter()
+        .map(|(n, p, _)| (n, p, Some(0.0)))
+        .collect();
+    run_studies(
+        &[
+            (Kind::Hex, OBLIQUE, &[8, 16, 32]),
+            (Kind::Tet, OBLIQUE, &[4, 8, 16]),
+            (Kind::Poly, SMOOTH, &[4, 8, 16]),
+        ],
+        &rows,
+    );
 }
