@@ -26,22 +26,36 @@
 //!
 //! * Poisson −∇²ψ = f;
 //! * steady convection–diffusion ∇·(u ψ) − Γ ∇²ψ = f with a divergence-free
-//!   u = (1 + y/2, 0.6 + 0.4 z, 0.4 + 0.3 x), Γ = 0.5, face flux S_f·u(C_f).
+//!   u = (1 + y/2, 0.6 + 0.4 z, 0.4 + 0.3 x), Γ = 0.5, face flux S_f·u(C_f);
+//! * steady pure convection ∇·(u ψ) = f, same u, inletOutlet boundaries (ψ(C_f) where the
+//!   flux enters, zero gradient where it leaves).
 //!
-//! Acceptance ([`acceptance`]): order ≥ 1.8 for the laplacian and for central convection,
-//! ≥ 0.9 for upwind, with the granfoam schemes for skewed meshes: laplacian
-//! `Gauss linear skewCorrected` with gradient `leastSquares quadratic`, convection
-//! `Gauss skewCorrected linear grad(psi)` (same gradient). OpenFOAM's schemes (`corrected`,
-//! patch-normal boundary delta, plain `linear`) are reported alongside ([`reference`]): they
-//! are first order once the distortion reaches the boundary or cells are skewed.
+//! Acceptance ([`acceptance`], asserted on hexahedra, tetrahedra and polyhedra), with these
+//! scheme keywords (the granfoam extensions for skewed meshes, see README "Schemes"):
 //!
-//! Tests: `mms_hex`, `mms_tet`, `mms_poly` (levels 4 and 8, debug-fast) assert the 1.8
-//! orders; upwind is pre-asymptotic on those levels (0.77–0.87) and is asserted, with
-//! everything else, by the release study `mms_fine_release` (`cargo test --release --test
-//! mms -- --ignored --nocapture`). `gradients_exact` and `sn_grad_exactness` check the
-//! exactness properties the orders rest on.
+//! | requirement | problem | fvSchemes entries |
+//! |---|---|---|
+//! | laplacian ≥ 1.8 | Poisson | `laplacianSchemes Gauss linear skewCorrected`, `gradSchemes leastSquares quadratic` |
+//! | linear convection ≥ 1.8 | convection–diffusion | `divSchemes Gauss skewCorrected linear grad(psi)`, `grad(psi) leastSquares quadratic`, laplacian as above |
+//! | upwind ≥ 0.9 | pure convection | `divSchemes Gauss upwind` |
+//!
+//! Upwind in convection–diffusion (laplacian as above) is asserted ≥ 0.9 on the fine levels
+//! only ([`upwind_conv_diff`]: its coarse levels are pre-asymptotic). OpenFOAM's schemes
+//! (`corrected` with `Gauss linear` or `leastSquares`, plain `linear`), `boundaryCorrected`
+//! with `leastSquares faceCentred`, and plain `linear` convection with the skew-corrected
+//! laplacian are reported alongside ([`reference`]): they are first order on tetrahedra and
+//! polyhedra (skewness), and OpenFOAM's drop towards first order on hexahedra whose
+//! distortion reaches the boundary (its patch-normal boundary delta).
+//!
+//! Tests: `mms_hex`, `mms_tet`, `mms_poly` (coarse levels, part of `cargo test`) assert the
+//! acceptance orders on each mesh kind; `mms_fine_hex`, `mms_fine_tet`, `mms_fine_poly` are the
+//! fine study (three levels, release: `cargo test --release --test mms -- --ignored
+//! --nocapture`, about an hour on one core in all). `gradients_exact` and
+//! `skew_schemes_exact_for_linear_fields` check the exactness properties the orders rest on.
 
 use granfoam::discretisation::{ConvectionScheme, GradScheme, LaplacianScheme};
+use granfoam::fields::bc::hooks::set_flux;
+use granfoam::fields::bc::inlet_outlet::InletOutlet;
 use granfoam::fields::{GeoField, VolField};
 use granfoam::fvm;
 use granfoam::io::foam::parse_str;
@@ -275,6 +289,8 @@ enum Problem {
         grad: GradScheme,
         gamma: f64,
     },
+    /// ∇·(u ψ) = f (pure convection; the values on outflow faces are not used by upwind).
+    Convection { conv: ConvectionScheme },
 }
 
 /// Errors of one solution: volume-weighted L2 over all cells, over the cells with a
@@ -387,6 +403,9 @@ boundaryField { walls { type fixedValue; value uniform 0; } }";
             let before = psi.internal.clone();
             solver.solve(&a, &mut psi.internal, &b);
             psi.correct_bcs(&self.mesh, &self.geo);
+            if psi.internal.iter().any(|x| !x.is_finite()) {
+                return 0;
+            }
             let change = psi
                 .internal
                 .iter()
@@ -434,11 +453,45 @@ boundaryField { walls { type fixedValue; value uniform 0; } }";
                 m.add_volume_source(&src, &self.geo);
                 m
             }
+            Problem::Convection { conv } => {
+                let phi = self.flux();
+                // ∇·(u ψ) = u·∇ψ: u is divergence-free
+                let src: Vec<f64> = self
+                    .geo
+                    .cell_centres
+                    .iter()
+                    .map(|x| velocity(x).dot(&grad_exact(x)))
+                    .collect();
+                let mut m = fvm::div(&self.addr, &self.mesh, &self.geo, &phi, p, conv);
+                m.add_volume_source(&src, &self.geo);
+                m
+            }
         }
     }
 
-    fn run(&self, problem: Problem) -> Errors {
+    /// Face fluxes S_f·u(C_f).
+    fn flux(&self) -> Vec<f64> {
+        (0..self.mesh.n_faces())
+            .map(|f| velocity(&self.geo.face_centres[f]).dot(&self.geo.face_areas[f]))
+            .collect()
+    }
+
+    /// ψ = 0 inside, inletOutlet with inletValue ψ(C_f) on the boundary (pure convection:
+    /// the value is fixed where the flux enters, zero-gradient where it leaves).
+    fn inlet_outlet_field(&self) -> GeoField<f64> {
         let mut psi = self.field();
+        let inlet = psi.boundary[0].clone();
+        psi.bcs[0] = Box::new(InletOutlet::new(&inlet));
+        set_flux(&mut psi, &self.mesh, &self.flux());
+        psi.correct_bcs(&self.mesh, &self.geo);
+        psi
+    }
+
+    fn run(&self, problem: Problem) -> Errors {
+        let mut psi = match problem {
+            Problem::Convection { .. } => self.inlet_outlet_field(),
+            _ => self.field(),
+        };
         let symmetric = matches!(problem, Problem::Poisson { .. });
         if self.solve(&mut psi, symmetric, |p| self.matrix(problem, p)) == 0 {
             println!("  outer iterations did not converge: {problem:?}");
@@ -462,14 +515,17 @@ const OF_LAPLACIAN: LaplacianScheme = LaplacianScheme::Corrected;
 const SKEW_LAPLACIAN: LaplacianScheme = LaplacianScheme::SkewCorrected;
 const QUADRATIC: GradScheme = GradScheme::LEAST_SQUARES_QUADRATIC;
 
-/// The acceptance problems: the skew-corrected schemes with the second-order gradient.
+/// The acceptance problems and their required orders, with the scheme keywords that reach
+/// them on every mesh kind (hexahedra, tetrahedra, polyhedra):
+///
+/// * laplacian ≥ 1.8: `laplacianSchemes Gauss linear skewCorrected` (non-orthogonal,
+///   boundary non-orthogonal and skewness corrections) with `gradSchemes leastSquares
+///   quadratic` for its correction gradient;
+/// * linear convection ≥ 1.8: `divSchemes Gauss skewCorrected linear grad(psi)` with
+///   `grad(psi) leastSquares quadratic`, in ∇·(u ψ) − Γ ∇²ψ = f (laplacian as above);
+/// * upwind ≥ 0.9: `divSchemes Gauss upwind` in pure convection ∇·(u ψ) = f (inletOutlet
+///   boundaries: no diffusion, so nothing hides or pollutes the upwind error).
 fn acceptance() -> Vec<Row> {
-    let conv = |c| Problem::ConvDiff {
-        conv: c,
-        lap: SKEW_LAPLACIAN,
-        grad: QUADRATIC,
-        gamma: GAMMA,
-    };
     vec![
         (
             "laplacian skewCorrected, leastSquares quadratic",
@@ -481,15 +537,39 @@ fn acceptance() -> Vec<Row> {
         ),
         (
             "conv-diff skewCorrected linear (+ laplacian as above)",
-            conv(ConvectionScheme::SkewCorrectedLinear(QUADRATIC)),
+            conv_diff(ConvectionScheme::SkewCorrectedLinear(QUADRATIC)),
             Some(1.8),
         ),
         (
-            "conv-diff upwind (+ laplacian as above)",
-            conv(ConvectionScheme::Upwind),
+            "convection upwind (inletOutlet)",
+            Problem::Convection {
+                conv: ConvectionScheme::Upwind,
+            },
             Some(0.9),
         ),
     ]
+}
+
+/// ∇·(u ψ) − Γ ∇²ψ = f with convection `c` and the acceptance laplacian.
+fn conv_diff(c: ConvectionScheme) -> Problem {
+    Problem::ConvDiff {
+        conv: c,
+        lap: SKEW_LAPLACIAN,
+        grad: QUADRATIC,
+        gamma: GAMMA,
+    }
+}
+
+/// Upwind in convection–diffusion, asserted on the fine levels only: with Γ = 0.5 the upwind
+/// numerical diffusion |u| h/2 is a sizeable part of Γ on coarse levels and the observed
+/// order climbs to 1 from below (0.77 between n = 4 and 8 on tetrahedra, 0.88 between 8 and
+/// 16).
+fn upwind_conv_diff() -> Row {
+    (
+        "conv-diff upwind (+ laplacian as above)",
+        conv_diff(ConvectionScheme::Upwind),
+        Some(0.9),
+    )
 }
 
 /// Reported only: OpenFOAM's schemes (corrected laplacian, plain linear interpolation), the
@@ -499,12 +579,6 @@ fn reference() -> Vec<Row> {
         conv: c,
         lap: OF_LAPLACIAN,
         grad: GradScheme::LEAST_SQUARES,
-        gamma: GAMMA,
-    };
-    let conv = |c| Problem::ConvDiff {
-        conv: c,
-        lap: SKEW_LAPLACIAN,
-        grad: QUADRATIC,
         gamma: GAMMA,
     };
     vec![
@@ -544,7 +618,7 @@ fn reference() -> Vec<Row> {
         ),
         (
             "conv-diff linear (lap. skewCorrected)",
-            conv(ConvectionScheme::Linear),
+            conv_diff(ConvectionScheme::Linear),
             None,
         ),
     ]
@@ -552,21 +626,15 @@ fn reference() -> Vec<Row> {
 
 /// Reported only: the other convection schemes with the skew-corrected laplacian.
 fn other_schemes() -> Vec<Row> {
-    let conv = |c| Problem::ConvDiff {
-        conv: c,
-        lap: SKEW_LAPLACIAN,
-        grad: QUADRATIC,
-        gamma: GAMMA,
-    };
     vec![
         (
             "conv-diff linearUpwind quadratic (lap. skewCorrected)",
-            conv(ConvectionScheme::LinearUpwind(QUADRATIC)),
+            conv_diff(ConvectionScheme::LinearUpwind(QUADRATIC)),
             None,
         ),
         (
             "conv-diff limitedLinear 1 (lap. skewCorrected)",
-            conv(ConvectionScheme::LimitedLinear {
+            conv_diff(ConvectionScheme::LimitedLinear {
                 k: 1.0,
                 grad: GradScheme::GAUSS_LINEAR,
             }),
@@ -574,7 +642,7 @@ fn other_schemes() -> Vec<Row> {
         ),
         (
             "conv-diff vanLeer (lap. skewCorrected)",
-            conv(ConvectionScheme::VanLeer {
+            conv_diff(ConvectionScheme::VanLeer {
                 grad: GradScheme::GAUSS_LINEAR,
             }),
             None,
@@ -663,40 +731,38 @@ const SMOOTH: Family = Family::Smooth(0.04);
 const OBLIQUE: Family = Family::Oblique(0.04);
 const RANDOM: Family = Family::Random(0.1);
 
-/// The acceptance rows without upwind, whose coarse levels are pre-asymptotic (0.77-0.87
-/// between n = 4 and 8): upwind is asserted by [`mms_fine_release`].
-fn acceptance_ci() -> Vec<Row> {
+/// The acceptance rows that need outer iterations (laplacian, convection–diffusion) and the
+/// upwind row, apart: the upwind row is one linear solve, cheap on finer levels.
+fn split_acceptance() -> (Vec<Row>, Vec<Row>) {
     acceptance()
         .into_iter()
-        .filter(|(_, p, _)| {
-            !matches!(
-                p,
-                Problem::ConvDiff {
-                    conv: ConvectionScheme::Upwind,
-                    ..
-                }
-            )
-        })
-        .collect()
+        .partition(|(_, p, _)| !matches!(p, Problem::Convection { .. }))
 }
 
 /// Hexahedra whose distortion reaches the boundary (OpenFOAM's patch-normal delta alone is
-/// first order there), n = 4, 8.
+/// first order there): laplacian and linear convection on n = 4, 8; upwind on n = 32, 64
+/// (one linear solve per level, about 20 s of CPU in a debug build). Upwind on hexahedra
+/// climbs to first order slowly: 0.80 between n = 4 and 8, 0.85 between 8 and 16, 0.90
+/// between 16 and 32, 0.93 between 32 and 64.
 #[test]
 fn mms_hex() {
-    run_studies(&[(Kind::Hex, OBLIQUE, &[4, 8])], &acceptance_ci());
+    let (second, upwind) = split_acceptance();
+    run_studies(&[(Kind::Hex, OBLIQUE, &[4, 8])], &second);
+    run_studies(&[(Kind::Hex, OBLIQUE, &[32, 64])], &upwind);
 }
 
 /// Tetrahedra, n = 4, 8.
 #[test]
 fn mms_tet() {
-    run_studies(&[(Kind::Tet, OBLIQUE, &[4, 8])], &acceptance_ci());
+    run_studies(&[(Kind::Tet, OBLIQUE, &[4, 8])], &acceptance());
 }
 
-/// Polyhedra (square pyramids), n = 4, 8.
+/// Polyhedra (square pyramids), n = 4, 8, the `Smooth` family: on `Oblique` polyhedra the
+/// laplacian's order between n = 4 and 8 is still pre-asymptotic (1.74); `mms_fine_poly`
+/// asserts it on the fine levels.
 #[test]
 fn mms_poly() {
-    run_studies(&[(Kind::Poly, SMOOTH, &[4, 8])], &acceptance_ci());
+    run_studies(&[(Kind::Poly, SMOOTH, &[4, 8])], &acceptance());
 }
 
 /// Gradients: `faceCentred` and `quadratic` least squares are exact for linear fields,
@@ -794,26 +860,55 @@ fn skew_schemes_exact_for_linear_fields() {
     );
 }
 
-/// Everything (acceptance and reference problems) on the fine levels, release only:
-/// `cargo test --release --test mms -- --ignored --nocapture` (about 40 minutes). The
-/// `Random` hexahedra are perturbed independently per level (not a smooth family: kept as a
-/// robustness case); all other families are smooth mappings of the same lattices.
-#[test]
-#[ignore = "fine study: about 40 minutes in release"]
-fn mms_fine_release() {
+/// The fine study's rows: the acceptance problems, upwind in convection–diffusion (also
+/// asserted) and the reference problems (reported).
+fn fine_rows() -> Vec<Row> {
     let mut rows = acceptance();
+    rows.push(upwind_conv_diff());
     rows.extend(reference());
+    rows
+}
+
+/// Hexahedra on the fine levels n = 16, 32, 64, release only (`cargo test --release --test
+/// mms -- --ignored --nocapture`; about 25 minutes on one core). The `Random` hexahedra are
+/// perturbed independently per level (not a smooth family: kept as a robustness case); the
+/// other families are smooth mappings of the same lattices.
+#[test]
+#[ignore = "fine study, release: about 25 minutes"]
+fn mms_fine_hex() {
     run_studies(
         &[
             (Kind::Hex, RANDOM, &[16, 32, 64]),
             (Kind::Hex, SMOOTH, &[16, 32, 64]),
             (Kind::Hex, OBLIQUE, &[16, 32, 64]),
+        ],
+        &fine_rows(),
+    );
+}
+
+/// Tetrahedra on the fine levels n = 8, 16, 32 (up to 196 608 cells), release only.
+#[test]
+#[ignore = "fine study, release: about 20 minutes"]
+fn mms_fine_tet() {
+    run_studies(
+        &[
             (Kind::Tet, SMOOTH, &[8, 16, 32]),
             (Kind::Tet, OBLIQUE, &[8, 16, 32]),
+        ],
+        &fine_rows(),
+    );
+}
+
+/// Polyhedra on the fine levels n = 8, 16, 32 (up to 98 304 cells), release only.
+#[test]
+#[ignore = "fine study, release: about 10 minutes"]
+fn mms_fine_poly() {
+    run_studies(
+        &[
             (Kind::Poly, SMOOTH, &[8, 16, 32]),
             (Kind::Poly, OBLIQUE, &[8, 16, 32]),
         ],
-        &rows,
+        &fine_rows(),
     );
 }
 
