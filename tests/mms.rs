@@ -888,7 +888,7 @@ fn mms_fine_hex() {
 
 /// Tetrahedra on the fine levels n = 8, 16, 32 (up to 196 608 cells), release only.
 #[test]
-#[ignore = "fine study, release: about 20 minutes"]
+#[ignore = "fine study, release: about 25 minutes"]
 fn mms_fine_tet() {
     run_studies(
         &[
@@ -901,7 +901,7 @@ fn mms_fine_tet() {
 
 /// Polyhedra on the fine levels n = 8, 16, 32 (up to 98 304 cells), release only.
 #[test]
-#[ignore = "fine study, release: about 10 minutes"]
+#[ignore = "fine study, release: about 12 minutes"]
 fn mms_fine_poly() {
     run_studies(
         &[
