@@ -50,7 +50,7 @@
 //! Tests: `mms_hex`, `mms_tet`, `mms_poly` (coarse levels, part of `cargo test`) assert the
 //! acceptance orders on each mesh kind; `mms_fine_hex`, `mms_fine_tet`, `mms_fine_poly` are the
 //! fine study (three levels, release: `cargo test --release --test mms -- --ignored
-//! --nocapture`, about an hour on one core in all). `gradients_exact` and
+//! --nocapture`, about 70 minutes on one core in all). `gradients_exact` and
 //! `skew_schemes_exact_for_linear_fields` check the exactness properties the orders rest on.
 
 use granfoam::discretisation::{ConvectionScheme, GradScheme, LaplacianScheme};
@@ -870,11 +870,11 @@ fn fine_rows() -> Vec<Row> {
 }
 
 /// Hexahedra on the fine levels n = 16, 32, 64, release only (`cargo test --release --test
-/// mms -- --ignored --nocapture`; about 25 minutes on one core). The `Random` hexahedra are
-/// perturbed independently per level (not a smooth family: kept as a robustness case); the
-/// other families are smooth mappings of the same lattices.
+/// mms -- --ignored --nocapture`; about 35 minutes on one shared core). The `Random`
+/// hexahedra are perturbed independently per level (not a smooth family: kept as a
+/// robustness case); the other families are smooth mappings of the same lattices.
 #[test]
-#[ignore = "fine study, release: about 25 minutes"]
+#[ignore = "fine study, release: about 35 minutes"]
 fn mms_fine_hex() {
     run_studies(
         &[
