@@ -43,6 +43,11 @@ pub struct PisoState {
     /// The flux as carried over by the mesh motion, before `correctPhi` projected `phi`:
     /// the next step's old level for ddtCorr (see [`super::ale::correct_phi`]).
     pub phi_before_correct: Option<Vec<f64>>,
+    /// Non-orthogonal correction fluxes of the interface sub-faces, evaluated once per time
+    /// step (at the first pressure solve, from the pressure at the start of the step) and
+    /// held over the step's correctors: (time, (face, flux) list). See
+    /// [`pressure_corrector`].
+    pub interface_correction: Option<(f64, Vec<(u32, f64)>)>,
 }
 
 /// The constant inputs.
@@ -247,6 +252,7 @@ impl PisoState {
             dt_old: None,
             ddt_defect: None,
             phi_before_correct: None,
+            interface_correction: None,
         })
     }
 }
@@ -529,6 +535,7 @@ fn pressure_corrector(
         let final_inner = corr + 1 == s.n_correctors && nonorth == s.n_non_orth;
         let gp = fvc::grad(mesh, geo, &st.p);
         let mut peqn = fvm::laplacian(&s.addr, mesh, geo, &rau_f, &st.p, lap_p, Some(&gp));
+        hold_interface_correction(&mut peqn, &mut st.interface_correction, mesh, t);
         let div = fvc::div_flux(mesh, geo, &phi_hbya);
         peqn.add_volume_source(&div, geo);
         if !p_fixed {
@@ -593,6 +600,52 @@ fn pressure_corrector(
     }
     st.u.correct_bcs(mesh, geo);
     Ok(())
+}
+
+/// The non-orthogonal correction of the stitched interface's sub-faces (faces without a
+/// point list), held over a time step.
+///
+/// A sub-face joins a rotor cell and a stator cell whose centres are offset tangentially by
+/// up to half a cell, so its correction vector k = n − d/(n·d) is large and lies in the
+/// interface. The correction k·(∇p)_f is then dominated by the tangential gradient of the
+/// pressure's discretisation error at the interface, whose pattern follows the rotor/stator
+/// configuration: after each re-matching it changes by a large fraction of itself, and the
+/// non-orthogonal passes of every corrector would have to chase it (the second pass then
+/// starts about 10³ times further from convergence than with the rotor held static, so the
+/// pressure solves' iterations went up by a third). Here the sub-face corrections are
+/// evaluated at the step's first pressure solve, from the pressure of the previous step on
+/// the new configuration, and held for the rest of the step (a correction deferred by one
+/// time step, as with nNonOrthogonalCorrectors 0, on the interface only); the other faces
+/// follow fvSolution's nNonOrthogonalCorrectors. Steady states are unchanged (the held
+/// value is the converged one), and the same rule applies with the rotor moving or static.
+fn hold_interface_correction(
+    peqn: &mut FvMatrix<f64>,
+    held: &mut Option<(f64, Vec<(u32, f64)>)>,
+    mesh: &PolyMesh,
+    t: f64,
+) {
+    let Some(corr) = peqn.face_flux_correction.as_mut() else {
+        return;
+    };
+    match held {
+        Some((t_held, list)) if *t_held == t => {
+            for &(f, c) in list.iter() {
+                let f = f as usize;
+                let d = corr[f] - c;
+                // the matrix's source carries −c on the owner and +c on the neighbour
+                peqn.source[mesh.owner[f] as usize] += d;
+                peqn.source[mesh.neighbour[f] as usize] -= d;
+                corr[f] = c;
+            }
+        }
+        _ => {
+            let list: Vec<(u32, f64)> = (0..mesh.n_internal_faces())
+                .filter(|&f| mesh.face(f).is_empty())
+                .map(|f| (f as u32, corr[f]))
+                .collect();
+            *held = Some((t, list));
+        }
+    }
 }
 
 /// OpenFOAM's fvMatrix::relax(α): make the diagonal at least the sum of the off-diagonal
