@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Rotating-interface benchmark (issue 4) on the drum spin-up case (foam-cases/drum-spinup,
-# V1 mesh, Euler, dt = 0.01), the same physical time for every run, all in one invocation:
+# V1 mesh, backward as shipped, dt = 0.01), the same physical time for every run, all in one invocation:
 #
 #   granfoam moving      rotor/stator: the crown rotates (solidBody, omega 1.21), the
 #                        interface is re-matched every step

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Drum spin-up cross-check (issue 4): the V1 drum mesh (`granfoam mesh drum`), air at rest
-# (nu 1.5e-5) spun up by the wall at omega = 1.21 rad/s, Euler, dt = 0.01, to t = 30 s:
+# (nu 1.5e-5) spun up by the wall at omega = 1.21 rad/s, backward (the case's ddtSchemes, in
+# all runs), dt = 0.01, to t = 30 s:
 #
 #   1. granfoam, rotor/stator (rotating crown, cyclicAMI pair, wall movingWallVelocity)
 #   2. granfoam, sliding wall (conformal mesh, wall rotatingWallVelocity)
@@ -15,7 +16,7 @@
 #   scripts/drum-spinup.sh [--end T] [--ddt S] [--work DIR] [--threads N] [--golden] [--skip-run]
 #
 #   --end T       physical end time (default 30); the profiles are sampled at T
-#   --ddt S       time scheme of all three runs instead of the case's (Euler, backward)
+#   --ddt S       time scheme of all runs instead of the case's backward (e.g. Euler)
 #   --work DIR    where the cases go (default ${TMPDIR:-/tmp}/granfoam-drum-spinup); kept
 #   --threads N   RAYON_NUM_THREADS for granfoam (default 1: pimpleFoam runs serial)
 #   --pimple-correctphi  also run pimpleFoam with correctPhi yes (its default for a moving
