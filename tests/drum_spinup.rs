@@ -1,5 +1,5 @@
 //! Drum spin-up (issue 4), shortened: the case of `foam-cases/drum-spinup` (V1 drum mesh of
-//! `granfoam mesh drum`, air at rest spun up by the wall at ω = 1.21 rad/s, Euler, Δt = 0.01)
+//! `granfoam mesh drum`, air at rest spun up by the wall at ω = 1.21 rad/s, backward, Δt = 0.01)
 //! run by granfoam, u_θ sampled along the x axis (`granfoam sample`'s [`sample_line`], 121
 //! points at z = 0.005, cell values; u_θ = U·e_θ at the sampled cells' centres) and checked
 //!
@@ -10,13 +10,13 @@
 //!   t = 30 cross-check is that script's).
 //!
 //! CI: rotor/stator to t = 0.5 (50 steps; about a minute in a debug build). pimpleFoam's
-//! profile there is 7.2 % of ωR off the exact solution at the wall cell (the boundary layer,
+//! profile there is 6.8 % of ωR off the exact solution at the wall cell (the boundary layer,
 //! √(νt) = 2.7 mm, is thinner than the first crown cell, 3.75 mm), so the exact solution only
 //! bounds the error; the pimpleFoam golden is the tight check.
 //! Release (`--ignored`): rotor/stator and sliding wall to t = 3. Figures when the golden was
-//! written (t = 3): max|u − exact|/(ωR) 1.63 % granfoam, 1.61 % pimpleFoam (both at the wall
-//! cell: √(νt) = 6.7 mm spans two crown cells), granfoam vs pimpleFoam relative L2 0.026 %;
-//! sliding wall (conformal mesh, 10 crown cells) 0.52 %.
+//! written (t = 3, backward): max|u − exact|/(ωR) 1.06 % granfoam, 1.15 % pimpleFoam (both at
+//! the wall cell: √(νt) = 6.7 mm spans two crown cells), granfoam vs pimpleFoam relative L2
+//! 0.10 %; sliding wall (conformal mesh, 10 crown cells) 0.46 %.
 
 mod common;
 
@@ -130,11 +130,11 @@ fn read_golden(path: &Path) -> Vec<(f64, f64, f64)> {
 }
 
 /// The rotor/stator (`sliding`: sliding-wall) case in a fresh temporary directory, run to
-/// `end`.
+/// `end` (the directory is named by variant and end time: the tests run in parallel).
 fn make_case(sliding: bool, end: f64) -> PathBuf {
     let src = common::repo().join("foam-cases/drum-spinup");
     let dir = std::env::temp_dir().join(format!(
-        "granfoam-drum-spinup-{}-{}",
+        "granfoam-drum-spinup-{}-{end}-{}",
         if sliding { "sliding" } else { "rotor" },
         std::process::id()
     ));
@@ -285,5 +285,45 @@ fn drum_spinup_sliding_wall_t3() {
     );
     assert!(e < 0.01, "max error vs exact {e}");
     assert!(l2 < 1e-3, "moved from the committed profile: {l2}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A rotating mesh's mesh flux is written at write times (`meshPhi`, as OpenFOAM does) and
+/// read back on a restart, so that the restart's first Courant number is the mesh-relative
+/// one: the restored flux equals the swept-volume flux of the last step recomputed from the
+/// geometry (rotation from t = 0.04 to 0.05), and is not the zero flux of a mesh at rest.
+#[test]
+fn drum_mesh_flux_written_and_restored() {
+    use granfoam::motion::{read_dynamic_mesh_dict, MovingMesh};
+    let dir = make_case(false, 0.05);
+    let tdir = dir.join("0.05");
+    assert!(tdir.join("meshPhi").exists(), "0.05/meshPhi not written");
+    let base = granfoam::mesh::read_poly_mesh(&dir).unwrap();
+    let spec = read_dynamic_mesh_dict(&dir).unwrap();
+    // the restart's mesh: placed at t = 0.05, at rest until meshPhi is read
+    let mut restart = MovingMesh::new(base.clone(), &spec, 0.05).unwrap().unwrap();
+    assert!(restart.mesh_phi.iter().all(|&x| x == 0.0));
+    assert!(granfoam::solver::run::restore_mesh_flux(&tdir, &mut restart).unwrap());
+    // the same step recomputed
+    let mut cont = MovingMesh::new(base, &spec, 0.04).unwrap().unwrap();
+    cont.move_to(0.05).unwrap();
+    assert_eq!(restart.mesh_phi.len(), cont.mesh_phi.len());
+    let scale = cont.mesh_phi.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    assert!(scale > 0.0);
+    let diff = restart
+        .mesh_phi
+        .iter()
+        .zip(&cont.mesh_phi)
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    // ascii at writePrecision 12
+    assert!(
+        diff < 1e-9 * scale,
+        "restored meshPhi off by {diff} (scale {scale})"
+    );
+    // a start from the initial time has none
+    let mut fresh = MovingMesh::new(granfoam::mesh::read_poly_mesh(&dir).unwrap(), &spec, 0.0)
+        .unwrap()
+        .unwrap();
+    assert!(!granfoam::solver::run::restore_mesh_flux(&dir.join("0"), &mut fresh).unwrap());
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -354,6 +354,24 @@ impl MovingMesh {
         Ok(())
     }
 
+    /// Set the base faces' mesh fluxes of the last step (`meshPhi` read on a restart) and
+    /// map them to the stitched faces.
+    pub fn set_base_mesh_flux(&mut self, phi: Vec<f64>) -> Result<(), String> {
+        if phi.len() != self.base.n_faces() {
+            return Err(format!(
+                "{} values for the {} faces of the mesh",
+                phi.len(),
+                self.base.n_faces()
+            ));
+        }
+        self.base_mesh_phi = phi;
+        let mut mp = std::mem::take(&mut self.mesh_phi);
+        self.stitched
+            .mesh_flux_from_base(&self.base_mesh_phi, &mut mp);
+        self.mesh_phi = mp;
+        Ok(())
+    }
+
     /// The largest Δt allowed by the seed's restriction ω R_j Δt ≤ Δs_j at time `t`
     /// (∞ without rotation).
     pub fn max_dt(&self, t: f64) -> f64 {

@@ -566,7 +566,8 @@ impl Stitched {
     /// cell's mesh fluxes still sum to its volume change.
     pub fn mesh_flux_from_base(&self, phi_base: &[f64], out: &mut Vec<f64>) {
         out.clear();
-        out.resize(self.mesh.n_faces(), 0.0);
+        // the stitched faces: the base faces and the sub-faces (also while `mesh` is lent out)
+        out.resize(self.base_to_stitched.len() + self.subs.len(), 0.0);
         for (f, &s) in self.base_to_stitched.iter().enumerate() {
             out[s as usize] = if self.interface_face[f] {
                 0.0

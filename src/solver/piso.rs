@@ -790,6 +790,23 @@ pub fn write_state(
             time_name,
         )?;
         if let Some(mm) = moving.filter(|mm| mm.rotating()) {
+            // the mesh flux of the step that ended here (OpenFOAM writes meshPhi too): a
+            // restart's first Courant number is then the mesh-relative one
+            let dims = Item::Sqr(
+                [0, 3, -1, 0, 0, 0, 0]
+                    .iter()
+                    .map(|&x| Item::Label(x))
+                    .collect(),
+            );
+            crate::fields::surface::write_surface_scalar(
+                dir,
+                "meshPhi",
+                &mm.base_mesh_phi,
+                dims,
+                &mm.base,
+                cd.write_format,
+                time_name,
+            )?;
             let pm = dir.join("polyMesh");
             std::fs::create_dir_all(&pm).map_err(|e| {
                 FoamError::content(pm.display().to_string(), format!("cannot create: {e}"))

@@ -66,6 +66,11 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
         ));
     }
     let mut st = PisoState::read_moving(&case.join(&start.name), &setup, moving.as_ref())?;
+    if let Some(mm) = moving.as_mut() {
+        if restore_mesh_flux(&case.join(&start.name), mm)? {
+            setup.mesh_phi = Some(mm.mesh_phi.clone());
+        }
+    }
     let mut log = RunLog::new(quiet);
     let correct_phi = moving.is_some() && super::ale::correct_phi_on(&setup)?;
     if let Some(mm) = &moving {
@@ -190,6 +195,19 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
 
 /// Move the mesh to `t`, re-stitch, and carry the state's fluxes over (through the base
 /// faces: a sub-face flux is rebuilt from the fluxes of its two interface faces).
+/// On a restart of a rotating mesh: the last step's mesh flux from `<time>/meshPhi` (base
+/// faces, as [`piso::write_state`] writes it) into `mm`. Returns whether it was there (a
+/// start from the initial time has none: the mesh is at rest before the first step).
+pub fn restore_mesh_flux(dir: &Path, mm: &mut MovingMesh) -> Result<bool, FoamError> {
+    if !mm.rotating() || !crate::io::foam::file::resolve(&dir.join("meshPhi")).exists() {
+        return Ok(false);
+    }
+    let b = crate::fields::surface::read_surface_scalar(dir, "meshPhi", &mm.base)?;
+    mm.set_base_mesh_flux(b)
+        .map_err(|e| FoamError::content(dir.join("meshPhi").display().to_string(), e))?;
+    Ok(true)
+}
+
 fn move_mesh(
     mm: &mut MovingMesh,
     setup: &mut PisoSetup,
