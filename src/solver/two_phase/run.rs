@@ -299,7 +299,16 @@ fn move_mesh(
         mm.stitched.flux_from_base(b, &mut out);
         out
     };
-    st.ddt_defect = Some([from_base(mm, &defect_b[0]), from_base(mm, &defect_b[1])]);
+    // the defect is carried on the faces that keep their identity; on the re-matched
+    // sub-faces (whose base faces' defects need not agree) the ddt part is the old velocity
+    // interpolated to the new sub-face alone
+    let mut defect = [from_base(mm, &defect_b[0]), from_base(mm, &defect_b[1])];
+    for sf in &mm.stitched.subs {
+        for d in defect.iter_mut() {
+            d[sf.face as usize] = 0.0;
+        }
+    }
+    st.ddt_defect = Some(defect);
     let mut out = vec![];
     mm.stitched.flux_from_base_conservative(&star_b, &mut out);
     st.phi_star = out;

@@ -783,6 +783,7 @@ impl TwoPhaseCase {
             crate::fields::bc::hooks::set_flux(&mut st.alpha, mesh, &rel_d);
             // 1. α
             self.solve_alpha(st, dt, log)?;
+            self.check_finite(st, t)?;
             alpha_phi_sum.copy_from_slice(&st.alpha_phi);
             self.update_coupled_bcs(st)?;
             for k in 0..2 {
@@ -981,6 +982,7 @@ impl TwoPhaseCase {
                     )?;
                 }
             }
+            self.check_finite(st, t)?;
             // 4. pressure correctors
             for corr in 0..n_corr {
                 self.pressure_corrector(
@@ -1252,9 +1254,13 @@ impl TwoPhaseCase {
                 let v: Vec<f64> = (0..ncells).map(x).collect();
                 face_scalar(mesh, geo, &v, None)
             };
+            // α floored at the phase's residualAlpha as in OpenFOAM's alpharAUf: a face
+            // between a packed and an empty cell keeps the packed side's mobility (both
+            // α/A are about equal there), instead of half of it
+            let res_k = self.setup.phases[k].residual_alpha;
             let ar_f = interp_prod(&|cell| {
                 let a = st.alpha.internal[cell].clamp(0.0, 1.0);
-                ra[cell] * if k == d { a } else { 1.0 - a }
+                ra[cell] * (if k == d { a } else { 1.0 - a }).max(res_k)
             });
             // b = (K/A)_f: in [0, 1) on every face, so det > 0
             let rak_f = interp_prod(&|cell| ra[cell] * st.k_drag[cell]);
