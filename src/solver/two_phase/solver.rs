@@ -457,7 +457,16 @@ fn div_explicit_stress(
 /// fvc::reconstruct: the cell vector whose face projections best fit the face fluxes,
 /// U = (Σ_f S_f S_fᵀ/|S_f|)⁻¹ Σ_f S_f φ_f/|S_f|. Faces of empty patches enter with zero
 /// flux (they close the tensor of a 2-D cell without adding a velocity).
-pub fn reconstruct(mesh: &PolyMesh, geo: &Geometry, phi: &[f64]) -> Vec<Vec3> {
+///
+/// `skip` leaves faces out of the fit: the boundary faces where a phase's velocity is fixed,
+/// whose flux difference is the wall's reaction rather than a force on the cell (counted,
+/// they would halve the face forces' effect normal to the wall in every wall cell).
+pub fn reconstruct(
+    mesh: &PolyMesh,
+    geo: &Geometry,
+    phi: &[f64],
+    skip: Option<&[bool]>,
+) -> Vec<Vec3> {
     use nalgebra::Matrix3;
     let mut t = vec![Matrix3::<f64>::zeros(); mesh.n_cells];
     let mut r = vec![Vec3::zeros(); mesh.n_cells];
@@ -469,6 +478,9 @@ pub fn reconstruct(mesh: &PolyMesh, geo: &Geometry, phi: &[f64]) -> Vec<Vec3> {
         }
     };
     for f in 0..mesh.n_faces() {
+        if skip.is_some_and(|m| m[f]) {
+            continue;
+        }
         let s = &geo.face_areas[f];
         add(mesh.owner[f] as usize, s, phi[f]);
         if f < mesh.n_internal_faces() {
@@ -1417,7 +1429,17 @@ impl TwoPhaseCase {
         // velocities
         for k in 0..2 {
             let diff: Vec<f64> = (0..nf).map(|f| st.phi[k][f] - phi_hbya[k][f]).collect();
-            let r = reconstruct(mesh, geo, &diff);
+            // fixed-velocity boundary faces out of the fit (empty faces stay: they close
+            // the tensor of a 2-D cell with zero flux)
+            let mut skip = fixed[k].clone();
+            for (pi, p) in mesh.patches.iter().enumerate() {
+                if st.u[k].bcs[pi].is_empty() {
+                    for f in p.range() {
+                        skip[f] = false;
+                    }
+                }
+            }
+            let r = reconstruct(mesh, geo, &diff, Some(&skip));
             for cell in 0..ncells {
                 st.u[k].internal[cell] = hbya[k][cell] + r[cell];
             }
