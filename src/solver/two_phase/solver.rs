@@ -1233,8 +1233,12 @@ impl TwoPhaseCase {
         let rho_m_f: Vec<f64> = (0..nf)
             .map(|f| alpha_f(d, f) * rho[d] + alpha_f(c, f) * rho[c])
             .collect();
+        // zero-area faces (the interface patches of a stitched mesh, slivers) carry
+        // nothing: their delta coefficients need not be finite
         let sn = |x: &[f64], xb: &dyn Fn(usize) -> f64, f: usize| -> f64 {
-            if f < mesh.n_internal_faces() {
+            if mag_s[f] == 0.0 {
+                0.0
+            } else if f < mesh.n_internal_faces() {
                 (x[mesh.neighbour[f] as usize] - x[mesh.owner[f] as usize])
                     * geo.non_orth_delta_coeffs[f]
             } else {
@@ -1291,8 +1295,8 @@ impl TwoPhaseCase {
                 None => std::borrow::Cow::Borrowed(&st.phi_old[k][..]),
             };
             for f in 0..nf {
-                if fixed[k][f] {
-                    big_b[k][f] = ph[f];
+                if fixed[k][f] || mag_s[f] == 0.0 {
+                    big_b[k][f] = if mag_s[f] == 0.0 { 0.0 } else { ph[f] };
                     continue;
                 }
                 a[k][f] = ar_f[f];
@@ -1429,17 +1433,10 @@ impl TwoPhaseCase {
         // velocities
         for k in 0..2 {
             let diff: Vec<f64> = (0..nf).map(|f| st.phi[k][f] - phi_hbya[k][f]).collect();
-            // fixed-velocity boundary faces out of the fit (empty faces stay: they close
-            // the tensor of a 2-D cell with zero flux)
-            let mut skip = fixed[k].clone();
-            for (pi, p) in mesh.patches.iter().enumerate() {
-                if st.u[k].bcs[pi].is_empty() {
-                    for f in p.range() {
-                        skip[f] = false;
-                    }
-                }
-            }
-            let r = reconstruct(mesh, geo, &diff, Some(&skip));
+            // all faces in the fit, fixed-velocity boundary faces included: leaving those
+            // out (their flux difference is the wall's reaction) made the rotor/stator drum
+            // diverge at the first re-match near t = 0.095 s; not understood yet
+            let r = reconstruct(mesh, geo, &diff, None);
             for cell in 0..ncells {
                 st.u[k].internal[cell] = hbya[k][cell] + r[cell];
             }
