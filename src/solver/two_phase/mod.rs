@@ -1,7 +1,10 @@
 //! The two-fluid (Euler–Euler) solver for gas–particle flows, run on twoPhaseEulerFoam cases
-//! of OpenFOAM 1912 (SPEC §4). So far the input layer only: [`setup::TwoPhaseSetup::read`]
-//! reads the dictionaries twoPhaseEulerFoam reads, with its keywords and model names, and
-//! refuses what granfoam does not model with an error naming the file, line and keyword.
+//! of OpenFOAM 1912 (SPEC §4). [`setup::TwoPhaseSetup::read`] reads the dictionaries
+//! twoPhaseEulerFoam reads, with its keywords and model names, and refuses what granfoam does
+//! not model with an error naming the file, line and keyword; [`solver`] is the coupled step
+//! (its header gives the equations and their discretisation), [`theta`] the granular
+//! temperature equation, [`run`] the time loop (static meshes, sliding walls, MRF zones, and
+//! rotor/stator meshes re-matched every step).
 //!
 //! # What is read
 //!
