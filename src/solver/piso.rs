@@ -753,6 +753,20 @@ pub fn g6(x: f64) -> String {
     }
 }
 
+/// The rotated points of a moving mesh into `<time dir>/polyMesh/points`, as OpenFOAM
+/// writes moving meshes.
+pub fn write_moving_points(
+    dir: &Path,
+    mm: &crate::motion::MovingMesh,
+    format: crate::io::foam::Format,
+) -> Result<(), FoamError> {
+    let pm = dir.join("polyMesh");
+    std::fs::create_dir_all(&pm)
+        .map_err(|e| FoamError::content(pm.display().to_string(), format!("cannot create: {e}")))?;
+    crate::mesh::io::write_points(&pm, &mm.points, format)
+        .map_err(|e| FoamError::content(pm.display().to_string(), e.to_string()))
+}
+
 /// Write U, p and phi at `time_name` (on a moving mesh: phi on the base mesh's faces, and
 /// the current points in `<time>/polyMesh/points`, as OpenFOAM writes moving meshes).
 pub fn write_state(
@@ -807,12 +821,7 @@ pub fn write_state(
                 cd.write_format,
                 time_name,
             )?;
-            let pm = dir.join("polyMesh");
-            std::fs::create_dir_all(&pm).map_err(|e| {
-                FoamError::content(pm.display().to_string(), format!("cannot create: {e}"))
-            })?;
-            crate::mesh::io::write_points(&pm, &mm.points, cd.write_format)
-                .map_err(|e| FoamError::content(pm.display().to_string(), e.to_string()))?;
+            write_moving_points(dir, mm, cd.write_format)?;
         }
         Ok(())
     })?;

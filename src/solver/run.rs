@@ -17,6 +17,27 @@ use std::sync::Arc;
 /// Applications `run` knows.
 pub const APPLICATIONS: &[&str] = &["icoFoam", "pimpleFoam", "twoPhaseEulerFoam"];
 
+/// The time directory a run starts from (controlDict's `startFrom`).
+pub fn start_time_dir(
+    case: &Path,
+    cd: &ControlDict,
+) -> Result<crate::case::time_dirs::TimeDir, FoamError> {
+    let times = list_times(case);
+    match cd.start_from {
+        StartFrom::LatestTime => times.last().cloned(),
+        StartFrom::FirstTime => times.first().cloned(),
+        StartFrom::StartTime => {
+            crate::case::time_dirs::find_time(case, &time_name(cd.start_time, cd.time_precision))
+        }
+    }
+    .ok_or_else(|| {
+        FoamError::content(
+            cd.dict.location("startFrom"),
+            format!("no time directory to start from in {}", case.display()),
+        )
+    })
+}
+
 /// Run the case. Returns the final time.
 pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamError> {
     let cd = ControlDict::read(case)?;
@@ -34,20 +55,7 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
             ))
         }
     };
-    let times = list_times(case);
-    let start = match cd.start_from {
-        StartFrom::LatestTime => times.last().cloned(),
-        StartFrom::FirstTime => times.first().cloned(),
-        StartFrom::StartTime => {
-            crate::case::time_dirs::find_time(case, &time_name(cd.start_time, cd.time_precision))
-        }
-    }
-    .ok_or_else(|| {
-        FoamError::content(
-            cd.dict.location("startFrom"),
-            format!("no time directory to start from in {}", case.display()),
-        )
-    })?;
+    let start = start_time_dir(case, &cd)?;
     let mesh = read_poly_mesh(case)
         .map_err(|e| FoamError::content(case.display().to_string(), e.to_string()))?;
     let spec = crate::motion::read_dynamic_mesh_dict(case)?;

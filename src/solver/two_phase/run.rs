@@ -4,8 +4,8 @@
 
 use super::setup::TwoPhaseSetup;
 use super::solver::{TwoPhaseCase, TwoPhaseState};
-use crate::case::control::{StartFrom, WriteControl};
-use crate::case::{list_times, time_name, ControlDict};
+use crate::case::control::WriteControl;
+use crate::case::{time_name, ControlDict};
 use crate::io::foam::{FoamError, Item};
 use crate::mesh::read_poly_mesh;
 use crate::motion::MovingMesh;
@@ -19,20 +19,7 @@ use std::sync::Arc;
 pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamError> {
     let cd = ControlDict::read(case)?;
     let setup = TwoPhaseSetup::read(case)?;
-    let times = list_times(case);
-    let start = match cd.start_from {
-        StartFrom::LatestTime => times.last().cloned(),
-        StartFrom::FirstTime => times.first().cloned(),
-        StartFrom::StartTime => {
-            crate::case::time_dirs::find_time(case, &time_name(cd.start_time, cd.time_precision))
-        }
-    }
-    .ok_or_else(|| {
-        FoamError::content(
-            cd.dict.location("startFrom"),
-            format!("no time directory to start from in {}", case.display()),
-        )
-    })?;
+    let start = crate::solver::run::start_time_dir(case, &cd)?;
     let mesh = read_poly_mesh(case)
         .map_err(|e| FoamError::content(case.display().to_string(), e.to_string()))?;
     let mut log = RunLog::new(quiet);
@@ -233,12 +220,7 @@ pub fn write_state(
             )?;
         }
         if let Some(mm) = moving.filter(|mm| mm.rotating()) {
-            let pm = dir.join("polyMesh");
-            std::fs::create_dir_all(&pm).map_err(|e| {
-                FoamError::content(pm.display().to_string(), format!("cannot create: {e}"))
-            })?;
-            crate::mesh::io::write_points(&pm, &mm.points, cd.write_format)
-                .map_err(|e| FoamError::content(pm.display().to_string(), e.to_string()))?;
+            crate::solver::piso::write_moving_points(dir, mm, cd.write_format)?;
         }
         Ok(())
     })?;
