@@ -223,5 +223,62 @@ fn fluidised_bed_laminar_short() {
     let dp = mean_on("inlet") - mean_on("outlet");
     println!("p(inlet) - p(outlet) = {dp} Pa");
     assert!(dp > 0.0 && dp.is_finite());
+    // non-isothermal (the gas comes in at 300 K into the bed at 600 K): the gas is heated
+    // in the bottom cells, the particles' temperature hardly moves (their heat capacity per
+    // volume is 2.6e4 times the gas's), and the heated gas leaves with about twice the
+    // volume flux it came in with once the start-up transient (gas flowing back in at the
+    // outlet while the bed compresses) is over (perfectGas: rho = p/(R T); not reached in
+    // this short run, scripts/fluidised-bed.sh runs the whole tutorial)
+    let tg = read_vol_field::<f64>(&dir.join("0.004"), "T.air", &mesh).unwrap();
+    let tp = read_vol_field::<f64>(&dir.join("0.004"), "T.particles", &mesh).unwrap();
+    let (glo, ghi) = tg
+        .internal
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(l, h), &a| (l.min(a), h.max(a)));
+    // (the bed's cells: in the empty freeboard the particle temperature follows the gas's,
+    // and the outlet lets cold gas back in during the start-up transient, as in OpenFOAM)
+    let (plo, phi_) = tp
+        .internal
+        .iter()
+        .zip(&a1.internal)
+        .filter(|(_, a)| **a > 0.1)
+        .fold((f64::MAX, f64::MIN), |(l, h), (&t, _)| (l.min(t), h.max(t)));
+    println!("T.air in [{glo}, {ghi}], T.particles in the bed in [{plo}, {phi_}]");
+    assert!(
+        glo > 300.0 && glo < 590.0 && ghi <= 600.0 + 1e-9,
+        "T.air [{glo}, {ghi}]"
+    );
+    assert!(
+        plo > 599.0 && phi_ <= 600.0 + 1e-9,
+        "T.particles [{plo}, {phi_}]"
+    );
+    let phi = granfoam::fields::surface::read_surface_scalar(&dir.join("0.004"), "phi.air", &mesh)
+        .unwrap();
+    let a_air = read_vol_field::<f64>(&dir.join("0.004"), "alpha.air", &mesh).unwrap();
+    let flux_on = |name: &str| -> f64 {
+        let pi = mesh.patches.iter().position(|p| p.name == name).unwrap();
+        let p = &mesh.patches[pi];
+        p.range()
+            .map(|f| phi[f] * a_air.internal[mesh.owner[f] as usize])
+            .sum::<f64>()
+    };
+    let (qin, qout) = (-flux_on("inlet"), flux_on("outlet"));
+    println!(
+        "gas volume flux in {qin} m3/s, out {qout} m3/s, ratio {}",
+        qout / qin
+    );
+    // the superficial inflow is the tutorial's 0.25 m/s over the inlet, whatever alpha there
+    let area: f64 = {
+        let pi = mesh.patches.iter().position(|p| p.name == "inlet").unwrap();
+        mesh.patches[pi]
+            .range()
+            .map(|f| geo.face_areas[f].norm())
+            .sum()
+    };
+    assert!(
+        (qin / (0.25 * area) - 1.0).abs() < 1e-9,
+        "inflow {qin} vs {}",
+        0.25 * area
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

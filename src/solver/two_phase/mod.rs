@@ -3,17 +3,18 @@
 //! twoPhaseEulerFoam reads, with its keywords and model names, and refuses what granfoam does
 //! not model with an error naming the file, line and keyword; [`solver`] is the coupled step
 //! (its header gives the equations and their discretisation), [`theta`] the granular
-//! temperature equation, [`run`] the time loop (static meshes, sliding walls, MRF zones, and
+//! temperature equation, [`energy`] the phases' energy equations and the gas density of
+//! non-isothermal runs, [`run`] the time loop (static meshes, sliding walls, MRF zones, and
 //! rotor/stator meshes re-matched every step).
 //!
 //! # What is read
 //!
 //! | file | entries |
 //! |---|---|
-//! | constant/phaseProperties | `phases (a b)`; per phase `diameterModel constant` (`constantCoeffs { d; }`), `residualAlpha`, `alphaMax` (optional); `blending { default { type none; continuousPhase <gas>; } }`; `drag` of the (particles in gas) pair ([`crate::models::drag`]); `virtualMass` (`constantCoefficient` with `Cvm`, or `none`); `sigma`; `pMin`; `heatTransfer` (ignored: the run is isothermal); `lift`, `wallLubrication`, `turbulentDispersion` (empty or `type none`), `aspectRatio`, `phaseTransfer` (empty) |
-//! | constant/thermophysicalProperties.&lt;phase&gt; | `thermoType { transport const; equationOfState rhoConst \| perfectGas \| perfectFluid \| incompressiblePerfectGas; }`, `mixture { specie { molWeight; } equationOfState { rho \| R rho0 \| pRef; } transport { mu; } }`: a constant density, evaluated at the initial p and T where the equation of state needs them |
+//! | constant/phaseProperties | `phases (a b)`; per phase `diameterModel constant` (`constantCoeffs { d; }`), `residualAlpha`, `alphaMax` (optional); `blending { default { type none; continuousPhase <gas>; } }`; `drag` of the (particles in gas) pair ([`crate::models::drag`]); `virtualMass` (`constantCoefficient` with `Cvm`, or `none`); `sigma`; `pMin`; `heatTransfer` (`RanzMarshall` with `residualAlpha`: used in non-isothermal runs, ignored in isothermal ones); `lift`, `wallLubrication`, `turbulentDispersion` (empty or `type none`), `aspectRatio`, `phaseTransfer` (empty) |
+//! | constant/thermophysicalProperties.&lt;phase&gt; | `thermoType { transport const; equationOfState rhoConst \| perfectGas \| perfectFluid \| incompressiblePerfectGas; }`, `mixture { specie { molWeight; } equationOfState { rho \| R rho0 \| pRef; } thermodynamics { Cp; } transport { mu; Pr; } }`: isothermal runs take a constant density, evaluated at the initial p and T where the equation of state needs them; non-isothermal runs evaluate the gas's density per cell from the local p and T, and need `thermo hConst` (Cp) and Pr (κ = Cp μ/Pr) |
 //! | constant/turbulenceProperties.&lt;phase&gt; | particles: `laminar`, or `RAS` with `kineticTheory` / `phasePressure` ([`crate::models::particle_stress`]); gas: `laminar` (`Stokes`) or a `RAS` model name of OpenFOAM's phase models (recorded) |
-//! | 0/T.&lt;phase&gt;, 0/p | the initial temperatures (one for both phases: isothermal) and pressure (first time directory) |
+//! | 0/T.&lt;phase&gt;, 0/p | the initial temperatures and pressure (first time directory); both phases at one uniform temperature with no boundary bringing another one: isothermal, no energy equation; otherwise both phases' temperature equations are solved and written |
 //! | constant/g | `value (gx gy gz)` |
 //! | system/fvSolution | `PIMPLE { nOuterCorrectors nCorrectors nNonOrthogonalCorrectors nEnergyCorrectors faceMomentum pRefCell pRefValue }`, `solvers { "alpha.*" { nAlphaCorr nAlphaSubCycles cAlpha implicitPhasePressure } }` |
 //! | system/controlDict | `deltaT adjustTimeStep maxCo maxAlphaCo maxDeltaT` |
@@ -21,18 +22,21 @@
 //!
 //! # What is refused, and why
 //!
-//! granfoam's phases are incompressible and isothermal with one dispersed (particle) phase in
-//! one continuous (gas) phase (SPEC §4). So it refuses, with "not supported": diameter models
+//! granfoam has one incompressible dispersed (particle) phase in one continuous (gas) phase
+//! (SPEC §4); the gas is incompressible in isothermal runs and follows its equation of state
+//! in non-isothermal ones. So it refuses, with "not supported": diameter models
 //! other than `constant` (OpenFOAM's `isothermal`, d = d0 (p0/p)^(1/3), and `IATE`); blending
 //! other than `none` (which fixes the continuous phase); drag models of OpenFOAM that granfoam
 //! lacks (`segregated`, the Tomiyama models, ...); non-empty `lift`, `wallLubrication`,
 //! `turbulentDispersion`, `aspectRatio`, `phaseTransfer` entries for the particle–gas pair;
 //! equations of state other than the four above; transport other than `const`; LES;
-//! fvOptions sources; MRF zones together with a rotating mesh; and phases that start at
-//! different temperatures (boundary temperatures that differ are noted and ignored). Entries of the other pairs ((gas in
+//! fvOptions sources; MRF zones together with a rotating mesh; heat-transfer models other than
+//! `RanzMarshall`; and non-isothermal runs whose dispersed phase has a variable density (the
+//! bubble columns' air). Entries of the other pairs ((gas in
 //! particles), (gas and particles)) have weight 0 under `blending none` in OpenFOAM and are
 //! ignored with a note.
 
+pub mod energy;
 pub mod run;
 pub mod setup;
 pub mod solver;

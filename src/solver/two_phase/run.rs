@@ -194,6 +194,11 @@ pub fn write_state(
         if let Some(th) = &st.theta {
             write_vol_field(dir, &th.to_vol(), fmt, time_name)?;
         }
+        if let Some(th) = &st.thermal {
+            for tk in &th.t {
+                write_vol_field(dir, &tk.to_vol(), fmt, time_name)?;
+            }
+        }
         let dims = Item::Sqr(
             [0, 3, -1, 0, 0, 0, 0]
                 .iter()

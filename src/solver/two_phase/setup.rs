@@ -58,6 +58,22 @@ pub const GAS_RAS_MODELS: &[&str] = &[
     "mixtureKEpsilon",
 ];
 
+/// The heat-transfer models granfoam has (`heatTransfer` of phaseProperties).
+pub const HEAT_TRANSFER_MODELS: &[&str] = &["RanzMarshall"];
+
+/// The interphase heat transfer of a non-isothermal run: `RanzMarshall`,
+/// H = 6 max(α_d, residualAlpha) κ_c Nu / d², Nu = 2 + 0.6 Re^½ Pr^⅓ (Ranz & Marshall 1952,
+/// "Evaporation from drops", Chem. Eng. Prog. 48; OpenFOAM's `RanzMarshall` is the same).
+#[derive(Debug, Clone, PartialEq)]
+pub struct HeatTransfer {
+    /// The model (one of [`HEAT_TRANSFER_MODELS`]).
+    pub model: String,
+    /// `residualAlpha` of the entry.
+    pub residual_alpha: f64,
+    /// The entry, for the log.
+    pub location: String,
+}
+
 /// The laminar models granfoam has.
 pub const LAMINAR_MODELS: &[&str] = &["Stokes"];
 
@@ -101,6 +117,29 @@ pub enum Density {
 }
 
 impl Density {
+    /// ρ \[kg/m³\] at pressure `p` \[Pa\] and temperature `t` \[K\]; `rho_const` for
+    /// `rhoConst`.
+    pub fn rho_at(&self, rho_const: f64, p: f64, t: f64) -> f64 {
+        match self {
+            Density::RhoConst { .. } => rho_const,
+            Density::PerfectGas { mol_weight, .. } => p / (R_UNIVERSAL / mol_weight * t),
+            Density::PerfectFluid { rho0, r, .. } => rho0 + p / (r * t),
+            Density::IncompressiblePerfectGas {
+                mol_weight, p_ref, ..
+            } => p_ref / (R_UNIVERSAL / mol_weight * t),
+        }
+    }
+
+    /// The compressibility ψ = ∂ρ/∂p at constant T \[s²/m²\] (0 for rhoConst and
+    /// incompressiblePerfectGas).
+    pub fn psi(&self, t: f64) -> f64 {
+        match self {
+            Density::PerfectGas { mol_weight, .. } => 1.0 / (R_UNIVERSAL / mol_weight * t),
+            Density::PerfectFluid { r, .. } => 1.0 / (r * t),
+            _ => 0.0,
+        }
+    }
+
     /// The OpenFOAM name of the equation of state.
     pub fn name(&self) -> &'static str {
         match self {
@@ -140,6 +179,10 @@ pub struct Phase {
     pub density: Density,
     /// Dynamic viscosity `mu` of `transport const` \[Pa s\].
     pub mu: f64,
+    /// `Cp` of `thermo hConst` \[J/(kg K)\] (0 where absent in an isothermal run).
+    pub cp: f64,
+    /// Thermal conductivity κ = Cp μ / Pr of `transport const` \[W/(m K)\] (0 where μ = 0).
+    pub kappa: f64,
     /// The stress model.
     pub turbulence: PhaseTurbulence,
 }
@@ -210,8 +253,13 @@ pub struct TwoPhaseSetup {
     /// Gravity \[m/s²\].
     pub g: Vec3,
     /// The common initial temperature \[K\] (the run is isothermal), `None` when the case has
-    /// no T fields.
+    /// no T fields or is non-isothermal.
     pub temperature: Option<f64>,
+    /// The interphase heat transfer of a non-isothermal run (the phases start at different
+    /// temperatures or their boundaries bring other ones): both phases' energy equations are
+    /// solved, and a gas with a pressure- or temperature-dependent equation of state gets
+    /// its density per cell (see the solver). `None`: isothermal.
+    pub energy: Option<HeatTransfer>,
     /// PIMPLE controls.
     pub pimple: PimpleControls,
     /// α controls.
@@ -623,13 +671,16 @@ fn read_blending(pp: &Dict, phases: &[String]) -> Result<String, FoamError> {
 }
 
 /// The pair models of phaseProperties: (drag, Cvm, sigma).
+/// Drag, the virtual-mass coefficient, sigma and the heat transfer of the pair.
+type PairModels = (Drag, Option<f64>, Option<f64>, Option<HeatTransfer>);
+
 fn read_pair_models(
     pp: &Dict,
     phases: &[String],
     disp: &PhaseInput,
     cont: &PhaseInput,
     notes: &mut Vec<String>,
-) -> Result<(Drag, Option<f64>, Option<f64>), FoamError> {
+) -> Result<PairModels, FoamError> {
     let (dn, cn) = (disp.name.as_str(), cont.name.as_str());
     let active = |key: &str, notes: &mut Vec<String>| active_of(pp, key, phases, dn, cn, notes);
 
@@ -693,16 +744,20 @@ fn read_pair_models(
         }
     }
 
-    // heatTransfer: nothing to do in an isothermal run (checked later)
+    // heatTransfer: used by the energy equations of a non-isothermal run (noted as ignored
+    // in an isothermal one once the temperatures are known)
+    let mut heat_transfer = None;
     if let Some(e) = active("heatTransfer", notes)? {
-        let ty = match e.value {
-            Item::Dict(d) => d.word("type").unwrap_or_default(),
-            _ => String::new(),
-        };
-        notes.push(format!(
-            "heatTransfer {} {ty} ({}): ignored, the run is isothermal",
-            e.key, e.location
-        ));
+        let d = entry_dict(&e, "heatTransfer")?;
+        let ty = coeffs::select(d, "type", HEAT_TRANSFER_MODELS)
+            .map_err(|x| context(x, "heatTransfer"))?;
+        let ra = coeffs::req(d, "residualAlpha", coeffs::non_negative, ">= 0")
+            .map_err(|x| context(x, "heatTransfer"))?;
+        heat_transfer = Some(HeatTransfer {
+            model: ty,
+            residual_alpha: ra,
+            location: format!("heatTransfer {} ({})", e.key, e.location),
+        });
     }
 
     // models granfoam does not have: accepted empty or `type none`
@@ -744,20 +799,33 @@ fn read_pair_models(
         }
         sigma = Some(v);
     }
-    Ok((drag, cvm, sigma))
+    Ok((drag, cvm, sigma, heat_transfer))
 }
 
 // ---------------------------------------------------------------------------------------
 // per-phase files
 
-/// The common initial temperature of the phases (internalField of `T.<phase>` in the first
-/// time directory), `None` when the case has no T fields at all. An error unless both
-/// phases start at one uniform temperature.
+/// The initial temperatures of the phases (internalField of `T.<phase>` in the first time
+/// directory): `None` when the case has no T fields at all, else each phase's initial mean
+/// temperature and whether the run is isothermal (both phases at one uniform temperature
+/// and no boundary bringing another one).
+/// What [`read_temperatures`] found.
+struct InitialTemperatures {
+    /// Each phase's initial mean temperature \[K\].
+    mean: [f64; 2],
+    /// Both phases at one uniform temperature, no boundary bringing another one.
+    isothermal: bool,
+    /// The initial temperatures with their locations, for messages.
+    desc: String,
+    /// The first phase's internalField.
+    location: String,
+}
+
 fn read_temperatures(
     first_time: Option<&Path>,
     names: &[String; 2],
     notes: &mut Vec<String>,
-) -> Result<Option<f64>, FoamError> {
+) -> Result<Option<InitialTemperatures>, FoamError> {
     let Some(dir) = first_time else {
         return Ok(None);
     };
@@ -778,12 +846,19 @@ fn read_temperatures(
         }
     }
     let mut t = Vec::new();
+    let mut boundaries_differ = false;
     for (p, name) in paths.iter().zip(names) {
         let f = read_file(p)?;
         let (lo, hi) = field_range(&f.dict, "internalField")?;
-        t.push((lo, hi, f.dict.location("internalField")));
-        // boundary values that differ from the initial one: noted (they would heat or cool
-        // the phase in OpenFOAM)
+        if !(lo > 0.0 && lo.is_finite() && hi.is_finite()) {
+            return Err(FoamError::content(
+                f.dict.location("internalField"),
+                format!("the temperature must be positive (K), found {}", lo),
+            ));
+        }
+        let (mean, _) = field_mean(&f.dict, "internalField")?;
+        t.push((lo, hi, mean, f.dict.location("internalField")));
+        // boundary values that differ from the initial one heat or cool the phase
         let mut differ = Vec::new();
         if let Some(bf) = f.dict.sub_dict("boundaryField") {
             for e in &bf.entries {
@@ -800,8 +875,9 @@ fn read_temperatures(
             }
         }
         if !differ.is_empty() && lo == hi {
+            boundaries_differ = true;
             notes.push(format!(
-                "{name}: boundary temperatures of {} differ from the initial {} K ({}): ignored, the run is isothermal",
+                "{name}: boundary temperatures of {} differ from the initial {} K ({}): non-isothermal",
                 p.display(),
                 g6(lo),
                 differ.join(", ")
@@ -809,30 +885,26 @@ fn read_temperatures(
         }
     }
     let (t0, t1) = (&t[0], &t[1]);
-    if t0.0 == t0.1 && t1.0 == t1.1 && t0.0 == t1.0 {
-        if !(t0.0 > 0.0 && t0.0.is_finite()) {
-            return Err(FoamError::content(
-                t0.2.clone(),
-                format!("the temperature must be positive (K), found {}", t0.0),
-            ));
-        }
-        return Ok(Some(t0.0));
-    }
-    let show = |x: &(f64, f64, String)| {
+    let isothermal = t0.0 == t0.1 && t1.0 == t1.1 && t0.0 == t1.0 && !boundaries_differ;
+    let show = |x: &(f64, f64, f64, String)| {
         if x.0 == x.1 {
-            format!("{}: {} K", x.2, g6(x.0))
+            format!("{}: {} K", x.3, g6(x.0))
         } else {
-            format!("{}: {} to {} K", x.2, g6(x.0), g6(x.1))
+            format!("{}: {} to {} K", x.3, g6(x.0), g6(x.1))
         }
     };
-    Err(FoamError::content(
-        t0.2.clone(),
-        format!(
-            "non-isothermal two-phase runs are not supported: the initial temperatures differ ({}; {}); give both phases one uniform temperature",
-            show(t0),
-            show(t1)
-        ),
-    ))
+    let desc = format!("initial {}; {}", show(t0), show(t1));
+    if !isothermal {
+        notes.push(format!(
+            "non-isothermal ({desc}): both phases' energy equations are solved"
+        ));
+    }
+    Ok(Some(InitialTemperatures {
+        mean: [t0.2, t1.2],
+        isothermal,
+        desc,
+        location: t0.3.clone(),
+    }))
 }
 
 /// The initial pressure (first time directory's `p`), read when an equation of state needs it.
@@ -858,6 +930,7 @@ fn read_initial_p(first_time: Option<&Path>, why: &str) -> Result<(f64, String),
 }
 
 /// ρ and μ from constant/thermophysicalProperties.&lt;phase&gt;.
+#[allow(clippy::too_many_arguments)]
 fn read_thermo(
     case: &Path,
     name: &str,
@@ -865,8 +938,9 @@ fn read_thermo(
     phases_location: &str,
     first_time: Option<&Path>,
     temperature: Option<f64>,
+    energy: bool,
     notes: &mut Vec<String>,
-) -> Result<(f64, Density, f64), FoamError> {
+) -> Result<(f64, Density, f64, f64, f64), FoamError> {
     let path = case.join(format!("constant/thermophysicalProperties.{name}"));
     let f = read_required(
         &path,
@@ -998,11 +1072,56 @@ fn read_thermo(
             format!("phase '{name}': the density from equationOfState {eos} is {rho} (must be positive)"),
         ));
     }
-    notes.push(format!(
-        "{name}: rho = {} kg/m3 held constant, from {how}",
-        g6(rho)
-    ));
-    Ok((rho, density, mu))
+    // Cp (thermo hConst) and κ = Cp μ / Pr: needed by the energy equations only
+    let (cp, kappa) = if energy {
+        let th = tt.req_word("thermo")?;
+        if th != "hConst" && th != "eConst" {
+            return Err(not_supported(
+                tt.location("thermo"),
+                &format!("thermo {th} (granfoam's energy equations take a constant heat capacity: hConst)"),
+            ));
+        }
+        let td = mix.req_dict("thermodynamics")?;
+        let cp = if th == "hConst" {
+            coeffs::req(td, "Cp", coeffs::positive, "positive (J/(kg K))")?
+        } else {
+            // eConst: Cv given; Cp = Cv + R for a perfect gas, = Cv otherwise
+            let cv = coeffs::req(td, "Cv", coeffs::positive, "positive (J/(kg K))")?;
+            match &density {
+                Density::PerfectGas { mol_weight, .. }
+                | Density::IncompressiblePerfectGas { mol_weight, .. } => {
+                    cv + R_UNIVERSAL / mol_weight
+                }
+                _ => cv,
+            }
+        };
+        let pr = coeffs::req(tr, "Pr", coeffs::positive, "positive")?;
+        (cp, cp * mu / pr)
+    } else {
+        (0.0, 0.0)
+    };
+    if energy && continuous && !matches!(density, Density::RhoConst { .. }) {
+        notes.push(format!(
+            "{name}: rho from {} per cell and time step with the local p and T (initial {} kg/m3); Cp = {} J/(kg K), kappa = {} W/(m K)",
+            density.name(),
+            g6(rho),
+            g6(cp),
+            g6(kappa)
+        ));
+    } else {
+        notes.push(format!(
+            "{name}: rho = {} kg/m3 held constant, from {how}",
+            g6(rho)
+        ));
+        if energy {
+            notes.push(format!(
+                "{name}: Cp = {} J/(kg K), kappa = {} W/(m K)",
+                g6(cp),
+                g6(kappa)
+            ));
+        }
+    }
+    Ok((rho, density, mu, cp, kappa))
 }
 
 /// constant/turbulenceProperties.&lt;phase&gt;.
@@ -1243,7 +1362,7 @@ impl TwoPhaseSetup {
         let continuous = read_blending(pp, &names)?;
         let ci = if names[0] == continuous { 0 } else { 1 };
         let di = 1 - ci;
-        let (drag, virtual_mass, sigma) =
+        let (drag, virtual_mass, sigma, heat_transfer) =
             read_pair_models(pp, &names, &inputs[di], &inputs[ci], &mut notes)?;
         let p_min = pp.req_scalar("pMin")?;
 
@@ -1260,7 +1379,12 @@ impl TwoPhaseSetup {
         // initial state and densities
         let times = list_times(case);
         let first = times.first().map(|t| case.join(&t.name));
-        let temperature = read_temperatures(first.as_deref(), &names, &mut notes)?;
+        let temps = read_temperatures(first.as_deref(), &names, &mut notes)?;
+        let temperature = match &temps {
+            Some(t) if t.isothermal => Some(t.mean[0]),
+            _ => None,
+        };
+        let non_isothermal = temps.as_ref().is_some_and(|t| !t.isothermal);
         match (temperature, &first) {
             (Some(t), Some(dir)) => notes.push(format!(
                 "isothermal at T = {} K (internalField of {}/T.{} and T.{}): no energy equation",
@@ -1269,8 +1393,36 @@ impl TwoPhaseSetup {
                 names[0],
                 names[1]
             )),
+            _ if non_isothermal => {}
             _ => notes.push("isothermal: no T fields, no energy equation".into()),
         }
+        let energy = if non_isothermal {
+            match heat_transfer {
+                Some(h) => {
+                    notes.push(format!("{}: {}, residualAlpha {}", h.location, h.model, g6(h.residual_alpha)));
+                    Some(h)
+                }
+                None => {
+                    return Err(FoamError::content(
+                        pp.location("heatTransfer"),
+                        format!(
+                            "the run is non-isothermal (see the T fields) but phaseProperties gives no heatTransfer ({} in {}) entry (valid types: {})",
+                            names[di],
+                            names[ci],
+                            HEAT_TRANSFER_MODELS.join(", ")
+                        ),
+                    ))
+                }
+            }
+        } else {
+            if let Some(h) = &heat_transfer {
+                notes.push(format!(
+                    "{} {}: ignored, the run is isothermal",
+                    h.location, h.model
+                ));
+            }
+            None
+        };
         let mut thermo = Vec::new();
         for (i, n) in names.iter().enumerate() {
             thermo.push(read_thermo(
@@ -1279,11 +1431,27 @@ impl TwoPhaseSetup {
                 i == ci,
                 &phases_location,
                 first.as_deref(),
-                temperature,
+                temps.as_ref().map(|t| t.mean[i]),
+                energy.is_some(),
                 &mut notes,
             )?);
         }
 
+        // the dispersed phase is incompressible: a non-isothermal run needs its density
+        // constant
+        if let (Some(tt), Some(th)) = (&temps, thermo.get(di)) {
+            let (desc, loc) = (&tt.desc, &tt.location);
+            if !tt.isothermal && !matches!(th.1, Density::RhoConst { .. }) {
+                return Err(FoamError::content(
+                    loc.clone(),
+                    format!(
+                        "non-isothermal two-phase runs with a dispersed phase of variable density are not supported ({desc}; the dispersed phase '{}' has equationOfState {}, and granfoam's dispersed phase is incompressible: give it rhoConst, or both phases one temperature)",
+                        names[di],
+                        th.1.name()
+                    ),
+                ));
+            }
+        }
         let g = read_g(case)?;
         let sol = FvSolution::read(case)?;
         let pimple = read_pimple(&sol)?;
@@ -1311,7 +1479,7 @@ impl TwoPhaseSetup {
         let mut thermo = thermo.into_iter();
         let mut inputs = inputs.into_iter();
         let mut phase = || {
-            let (inp, t, (rho, density, mu)) = (
+            let (inp, t, (rho, density, mu, cp, kappa)) = (
                 inputs.next().expect("two"),
                 turb.next().expect("two"),
                 thermo.next().expect("two"),
@@ -1324,6 +1492,8 @@ impl TwoPhaseSetup {
                 rho,
                 density,
                 mu,
+                cp,
+                kappa,
                 turbulence: t,
             }
         };
@@ -1341,6 +1511,7 @@ impl TwoPhaseSetup {
             p_min,
             g,
             temperature,
+            energy,
             pimple,
             alpha,
             time,
@@ -1371,7 +1542,17 @@ impl TwoPhaseSetup {
         self.phases
             .iter()
             .enumerate()
-            .map(|(i, p)| p.summary(i == self.dispersed))
+            .map(|(i, p)| {
+                let line = p.summary(i == self.dispersed);
+                if self.energy.is_some() {
+                    line.replace(
+                        "at the initial state, held constant",
+                        "initially, then per cell from the local p and T",
+                    )
+                } else {
+                    line
+                }
+            })
             .collect()
     }
 

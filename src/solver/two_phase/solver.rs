@@ -1,6 +1,8 @@
 //! The coupled two-fluid step (SPEC §4; the structure of Passalacqua & Fox 2011 and of
-//! twoPhaseEulerFoam). Phases k = d (dispersed, particles) and c (continuous, gas),
-//! incompressible, α_c = 1 − α_d:
+//! twoPhaseEulerFoam). Phases k = d (dispersed, particles) and c (continuous, gas), α_c = 1 − α_d,
+//! the particles incompressible, the gas too in isothermal runs (in non-isothermal ones its
+//! density follows p and T_c per cell and mixture continuity gains the gas's compressibility,
+//! see [`super::energy`]):
 //!
 //! ```text
 //! ∂α_d/∂t + ∇·(α_d U_d) = 0
@@ -123,6 +125,8 @@ pub struct TwoPhaseState {
     pub particle_volume0: f64,
     /// Particle volume that left through the boundary since the start.
     pub particle_volume_out: f64,
+    /// Temperatures and gas density of a non-isothermal run.
+    pub thermal: Option<super::energy::Thermal>,
 }
 
 /// The per-cell particle properties of an outer iteration.
@@ -137,7 +141,11 @@ struct ParticleProps {
     lambda: Vec<f64>,
 }
 
-fn read_scalar(dir: &Path, name: &str, c: &TwoPhaseCase) -> Result<GeoField<f64>, FoamError> {
+pub(super) fn read_scalar(
+    dir: &Path,
+    name: &str,
+    c: &TwoPhaseCase,
+) -> Result<GeoField<f64>, FoamError> {
     let f = read_file(&dir.join(name))?;
     GeoField::from_vol(
         VolField::<f64>::from_file(&f, &c.mesh)?,
@@ -273,7 +281,9 @@ impl TwoPhaseCase {
             .map(|(a, v)| a * v)
             .sum();
         let nf = self.mesh.n_faces();
+        let thermal = self.read_thermal(dir, &p)?;
         Ok(TwoPhaseState {
+            thermal,
             phi_star: phi[d].clone(),
             phi_old: phi.clone(),
             ddt_defect: None,
@@ -525,7 +535,12 @@ pub fn flux_cells(
 }
 
 /// Face values: linear inside, the boundary values on patches (0 on empty ones).
-fn face_scalar(mesh: &PolyMesh, geo: &Geometry, x: &[f64], b: Option<&GeoField<f64>>) -> Vec<f64> {
+pub(super) fn face_scalar(
+    mesh: &PolyMesh,
+    geo: &Geometry,
+    x: &[f64],
+    b: Option<&GeoField<f64>>,
+) -> Vec<f64> {
     let mut out = fvc::interpolate(mesh, geo, x);
     if let Some(b) = b {
         for (pi, p) in mesh.patches.iter().enumerate() {
@@ -601,6 +616,12 @@ impl TwoPhaseCase {
             }
         }
         let rho = [self.setup.phases[0].rho, self.setup.phases[1].rho];
+        let rho_c_b = |pi: usize, j: usize| -> f64 {
+            match st.thermal.as_ref().filter(|th| th.varies) {
+                Some(th) if th.rho_c.boundary[pi].len() > j => th.rho_c.boundary[pi][j],
+                _ => rho[1 - d],
+            }
+        };
         for (pi, p) in mesh.patches.iter().enumerate() {
             if st.p_rgh.bcs[pi].type_name() != "prghPressure" {
                 continue;
@@ -620,7 +641,7 @@ impl TwoPhaseCase {
             )?;
             for (j, f) in p.range().enumerate() {
                 let ad = st.alpha.boundary[pi][j];
-                let rm = ad * rho[d] + (1.0 - ad) * rho[1 - d];
+                let rm = ad * rho[d] + (1.0 - ad) * rho_c_b(pi, j);
                 st.p_rgh.boundary[pi][j] = pv[j] - rm * self.ghf[f];
             }
         }
@@ -766,7 +787,6 @@ impl TwoPhaseCase {
         let mesh = &self.mesh;
         let geo = &self.geo;
         let (d, c) = (self.d(), self.c());
-        let rho = [self.setup.phases[0].rho, self.setup.phases[1].rho];
         let nf = mesh.n_faces();
         let ni = mesh.n_internal_faces();
         let ncells = mesh.n_cells;
@@ -777,6 +797,13 @@ impl TwoPhaseCase {
         }
         if let Some(th) = &mut st.theta {
             th.store_old();
+        }
+        if let Some(th) = &mut st.thermal {
+            for tk in th.t.iter_mut() {
+                tk.store_old();
+                crate::fields::bc::hooks::set_time(tk, t);
+            }
+            th.rho_c_old = th.rho_c.internal.clone();
         }
         st.phi_old = st.phi.clone();
         let n_outer = self.setup.pimple.n_outer.max(1);
@@ -805,6 +832,9 @@ impl TwoPhaseCase {
                 }
             }
             self.update_coupled_bcs(st)?;
+            self.update_gas_density(st);
+            let (rho_cells, rho_faces) = self.densities(st);
+            let rho = &rho_cells;
             // 2. properties
             let (g_d, gb_d) = fvc::tensor::grad_vector(mesh, geo, &st.u[d]);
             let props = self.particle_props(st, &g_d);
@@ -816,7 +846,7 @@ impl TwoPhaseCase {
                 st.k_drag[cell] = self.setup.drag.k(
                     st.alpha.internal[cell].max(0.0),
                     slip,
-                    ph_c.rho,
+                    rho_cells[c][cell],
                     ph_c.mu,
                     ph_d.diameter,
                 );
@@ -845,7 +875,7 @@ impl TwoPhaseCase {
             // partner's acceleration explicit
             let vm: Vec<f64> = match self.setup.virtual_mass {
                 Some(cvm) => (0..ncells)
-                    .map(|cell| cvm * rho[c] * st.alpha.internal[cell].clamp(0.0, 1.0))
+                    .map(|cell| cvm * rho[c][cell] * st.alpha.internal[cell].clamp(0.0, 1.0))
                     .collect(),
                 None => vec![0.0; ncells],
             };
@@ -864,7 +894,8 @@ impl TwoPhaseCase {
                 let res = ph.residual_alpha;
                 for cell in 0..ncells {
                     let a = alpha_k(k, cell).max(0.0);
-                    ddt_coeff[k][cell] = (a + (res - a).max(0.0)) * ph.rho / dt + vm[cell] / dt;
+                    ddt_coeff[k][cell] =
+                        (a + (res - a).max(0.0)) * rho[k][cell] / dt + vm[cell] / dt;
                 }
                 let mut m: FvMatrix<Vec3> = FvMatrix::new(self.addr.clone(), mesh);
                 for cell in 0..ncells {
@@ -879,7 +910,8 @@ impl TwoPhaseCase {
                     self.relative(&st.phi[k])
                         .iter()
                         .zip(&af)
-                        .map(|(p, a)| p * (1.0 - a) * ph.rho)
+                        .zip(&rho_faces[k])
+                        .map(|((p, a), r)| p * (1.0 - a) * r)
                         .collect()
                 };
                 let name = format!("div(alphaRhoPhi.{},U.{})", ph.name, ph.name);
@@ -927,7 +959,7 @@ impl TwoPhaseCase {
                     z.add_coriolis(&mut mz, &scaled, geo, t);
                     // Coriolis per unit mass: scale by α ρ
                     for cell in 0..ncells {
-                        let s = alpha_k(k, cell).max(0.0) * ph.rho;
+                        let s = alpha_k(k, cell).max(0.0) * rho[k][cell];
                         mz.ldu.diag[cell] *= s;
                         mz.source[cell] *= s;
                     }
@@ -937,7 +969,7 @@ impl TwoPhaseCase {
             }
             // momentum predictor
             let rho_m: Vec<f64> = (0..ncells)
-                .map(|cell| alpha_k(d, cell) * rho[d] + alpha_k(c, cell) * rho[c])
+                .map(|cell| alpha_k(d, cell) * rho[d][cell] + alpha_k(c, cell) * rho[c][cell])
                 .collect();
             if self.momentum_predictor {
                 let gp = fvc::grad(mesh, geo, &st.p_rgh);
@@ -945,9 +977,10 @@ impl TwoPhaseCase {
                 rho_m_field.internal = rho_m.clone();
                 for (pi, p) in mesh.patches.iter().enumerate() {
                     if rho_m_field.boundary[pi].len() == p.size {
-                        for j in 0..p.size {
+                        for (j, f) in p.range().enumerate() {
                             let a = st.alpha.boundary[pi][j];
-                            rho_m_field.boundary[pi][j] = a * rho[d] + (1.0 - a) * rho[c];
+                            rho_m_field.boundary[pi][j] =
+                                a * rho_faces[d][f] + (1.0 - a) * rho_faces[c][f];
                         }
                     }
                 }
@@ -973,7 +1006,7 @@ impl TwoPhaseCase {
                         .map(|cell| {
                             let a = alpha_k(k, cell).max(0.0);
                             let mut f = -gp[cell] * a
-                                + (self.setup.g * (rho[k] - rho_m[cell])
+                                + (self.setup.g * (rho[k][cell] - rho_m[cell])
                                     - grho[cell] * self.gh[cell])
                                     * a
                                 + st.u[o].internal[cell] * st.k_drag[cell]
@@ -995,38 +1028,37 @@ impl TwoPhaseCase {
                 }
             }
             self.check_finite(st, t)?;
+            // energy (non-isothermal runs), then the gas density from the new T
+            if st.thermal.is_some() {
+                self.solve_energy(st, &rho_cells, &rho_faces, dt, final_outer, log)?;
+                self.update_gas_density(st);
+            }
             // 4. pressure correctors
             for corr in 0..n_corr {
+                let (rho_cells, rho_faces) = self.densities(st);
                 self.pressure_corrector(
                     st,
                     &eqns,
                     &ddt_coeff,
                     &props,
                     &rho_m,
+                    &rho_cells,
+                    &rho_faces,
                     dt,
                     final_outer && corr + 1 == n_corr,
                     log,
                 )?;
+                if st.thermal.as_ref().is_some_and(|th| th.varies) {
+                    self.update_p(st, &rho_cells, &rho_faces);
+                    self.update_gas_density(st);
+                }
             }
             // 5. Θ
             self.correct_theta(st, dt, &props, log)?;
         }
         // p from p_rgh
-        let alpha_f_b = &st.alpha;
-        for cell in 0..ncells {
-            let a = st.alpha.internal[cell];
-            let rm = a * rho[d] + (1.0 - a) * rho[c];
-            st.p.internal[cell] = st.p_rgh.internal[cell] + rm * self.gh[cell];
-        }
-        for (pi, p) in mesh.patches.iter().enumerate() {
-            if st.p.boundary[pi].len() == p.size {
-                for (j, f) in p.range().enumerate() {
-                    let a = alpha_f_b.boundary[pi][j];
-                    let rm = a * rho[d] + (1.0 - a) * rho[c];
-                    st.p.boundary[pi][j] = st.p_rgh.boundary[pi][j] + rm * self.ghf[f];
-                }
-            }
-        }
+        let (rho_cells, rho_faces) = self.densities(st);
+        self.update_p(st, &rho_cells, &rho_faces);
         // conservation and bounds
         let out: f64 = (ni..nf).map(|f| alpha_phi_sum[f]).sum::<f64>() * dt;
         st.particle_volume_out += out;
@@ -1057,6 +1089,41 @@ impl TwoPhaseCase {
             alpha_max: amax,
             particle_volume_error: err,
         })
+    }
+
+    /// p = p_rgh + ρ_m g·x, cells and boundary faces.
+    fn update_p(
+        &self,
+        st: &mut TwoPhaseState,
+        rho_cells: &[Vec<f64>; 2],
+        rho_faces: &[Vec<f64>; 2],
+    ) {
+        let mesh = &self.mesh;
+        let (d, c) = (self.d(), self.c());
+        for cell in 0..mesh.n_cells {
+            let a = st.alpha.internal[cell];
+            let rm = a * rho_cells[d][cell] + (1.0 - a) * rho_cells[c][cell];
+            st.p.internal[cell] = st.p_rgh.internal[cell] + rm * self.gh[cell];
+        }
+        for (pi, p) in mesh.patches.iter().enumerate() {
+            if st.p.boundary[pi].len() == p.size {
+                for (j, f) in p.range().enumerate() {
+                    let a = st.alpha.boundary[pi][j];
+                    let rm = a * rho_faces[d][f] + (1.0 - a) * rho_faces[c][f];
+                    st.p.boundary[pi][j] = st.p_rgh.boundary[pi][j] + rm * self.ghf[f];
+                }
+            }
+        }
+    }
+
+    /// The gas density from the current p and T (non-isothermal runs).
+    fn update_gas_density(&self, st: &mut TwoPhaseState) {
+        if let Some(mut th) = st.thermal.take() {
+            if th.varies {
+                self.gas_density(&mut th, &st.p);
+            }
+            st.thermal = Some(th);
+        }
     }
 
     /// SPEC §8: stop with the field, cell and time named when a value is not finite.
@@ -1208,17 +1275,17 @@ impl TwoPhaseCase {
         ddt_coeff: &[Vec<f64>; 2],
         props: &ParticleProps,
         rho_m: &[f64],
+        rho_cells: &[Vec<f64>; 2],
+        rho_faces: &[Vec<f64>; 2],
         dt: f64,
         final_iter: bool,
         log: &mut RunLog,
     ) -> Result<(), FoamError> {
-        let _ = dt;
         let mesh = &self.mesh;
         let geo = &self.geo;
         let (d, c) = (self.d(), self.c());
         let nf = mesh.n_faces();
         let ncells = mesh.n_cells;
-        let rho = [self.setup.phases[0].rho, self.setup.phases[1].rho];
         let alpha_d_f = face_scalar(mesh, geo, &st.alpha.internal, Some(&st.alpha));
         let alpha_f = |k: usize, f: usize| -> f64 {
             let a = alpha_d_f[f].clamp(0.0, 1.0);
@@ -1231,7 +1298,7 @@ impl TwoPhaseCase {
         let mag_s: Vec<f64> = geo.face_areas.iter().map(|s| s.norm()).collect();
         // ρ_m at faces and its snGrad
         let rho_m_f: Vec<f64> = (0..nf)
-            .map(|f| alpha_f(d, f) * rho[d] + alpha_f(c, f) * rho[c])
+            .map(|f| alpha_f(d, f) * rho_faces[d][f] + alpha_f(c, f) * rho_faces[c][f])
             .collect();
         // zero-area faces (the interface patches of a stitched mesh, slivers) carry
         // nothing: their delta coefficients need not be finite
@@ -1302,7 +1369,7 @@ impl TwoPhaseCase {
                 a[k][f] = ar_f[f];
                 bb[k][f] = rak_f[f];
                 let buoy = ar_f[f]
-                    * ((rho[k] - rho_m_f[f]) * self.setup.g.dot(&geo.face_areas[f])
+                    * ((rho_faces[k][f] - rho_m_f[f]) * self.setup.g.dot(&geo.face_areas[f])
                         - self.ghf[f] * sn(rho_m, &rho_m_b, f) * mag_s[f]);
                 big_b[k][f] = ph[f] + rddt_f[f] * phi_old_k[f] + buoy;
                 if k == d {
@@ -1365,6 +1432,8 @@ impl TwoPhaseCase {
         }
         st.p_rgh.correct_bcs(mesh, geo);
         let p_fixed = st.p_rgh.bcs.iter().any(|b| b.fixes_value());
+        // the gas's compressibility (non-isothermal runs with a p- or T-dependent density)
+        let comp = self.compressibility(st, rho_cells, rho_faces, &|f| alpha_f(c, f), dt);
         let n_non_orth = self.setup.pimple.n_non_orth;
         let lap_scheme = crate::discretisation::laplacian_scheme(&self.schemes, "laplacian(p_rgh)")
             .unwrap_or(LaplacianScheme::Uncorrected);
@@ -1382,6 +1451,16 @@ impl TwoPhaseCase {
             );
             let div = fvc::div_flux(mesh, geo, &cflux);
             peqn.add_volume_source(&div, geo);
+            if let Some((ex, imp)) = &comp {
+                // ∇·(Γ∇p) − c p = ∇·C + comp − c p*
+                let src: Vec<f64> = (0..ncells)
+                    .map(|cell| ex[cell] - imp[cell] * st.p_rgh.internal[cell])
+                    .collect();
+                peqn.add_volume_source(&src, geo);
+                for cell in 0..ncells {
+                    peqn.ldu.diag[cell] -= imp[cell] * geo.cell_volumes[cell];
+                }
+            }
             if !p_fixed {
                 let (cell, v) = self.setup.pimple.p_ref.unwrap_or((0, st.p_rgh.internal[0]));
                 if cell < mesh.n_cells {
@@ -1446,7 +1525,16 @@ impl TwoPhaseCase {
         let mix: Vec<f64> = (0..nf)
             .map(|f| alpha_f(d, f) * st.phi[d][f] + alpha_f(c, f) * st.phi[c][f])
             .collect();
-        let cont = fvc::div_flux(mesh, geo, &mix);
+        let mut cont = fvc::div_flux(mesh, geo, &mix);
+        if let Some((ex, _)) = &comp {
+            let comp_now = self.compressibility(st, rho_cells, rho_faces, &|f| alpha_f(c, f), dt);
+            let _ = ex;
+            if let Some((ex, _)) = comp_now {
+                for (x, e) in cont.iter_mut().zip(&ex) {
+                    *x += e;
+                }
+            }
+        }
         let vt: f64 = geo.cell_volumes.iter().sum();
         let local = cont
             .iter()

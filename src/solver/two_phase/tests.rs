@@ -136,7 +136,14 @@ fn reads_the_ras_fluidised_bed() {
     assert_eq!(s.sigma, Some(0.0));
     assert_eq!(s.p_min, 1e4);
     assert_eq!((s.g.x, s.g.y, s.g.z), (0.0, -9.81, 0.0));
-    assert_eq!(s.temperature, Some(600.0));
+    // the inlet gas at 300 K into the bed at 600 K: non-isothermal, energy equations
+    assert_eq!(s.temperature, None);
+    let e = s.energy.as_ref().expect("non-isothermal");
+    assert_eq!((e.model.as_str(), e.residual_alpha), ("RanzMarshall", 1e-3));
+    assert_eq!(a.cp, 1007.0);
+    assert_close(a.kappa, 1007.0 * 1.84e-5 / 0.7, 1e-15);
+    assert_eq!(p.cp, 6000.0);
+    assert_eq!(p.kappa, 0.0);
     assert_eq!(
         s.pimple,
         PimpleControls {
@@ -180,23 +187,23 @@ fn reads_the_ras_fluidised_bed() {
     );
     assert_eq!(
         log[1],
-        "air: continuous phase, rho = 0.579311 kg/m3 (perfectGas at the initial state, held constant), RAS kEpsilon, mu = 1.84e-05 Pa s"
+        "air: continuous phase, rho = 0.579311 kg/m3 (perfectGas initially, then per cell from the local p and T), RAS kEpsilon, mu = 1.84e-05 Pa s"
     );
     has(
         &text,
         &[
             "(particles in air): drag GidaspowErgunWenYu, swarmCorrection none, no virtual mass",
-            "isothermal at T = 600 K",
-            "air: rho = 0.579311 kg/m3 held constant, from perfectGas p/(R T) at the initial p = 100000 Pa",
-            "0/p:19) and T = 600 K, R = 8314.47/molWeight 28.9",
+            "non-isothermal (initial 0/T.particles:19: 600 K; 0/T.air:19: 600 K): both phases' energy equations are solved",
+            "air: rho from perfectGas per cell and time step with the local p and T (initial 0.579311 kg/m3); Cp = 1007 J/(kg K), kappa = 0.0264697 W/(m K)",
             "particles: rho = 2500 kg/m3 held constant, from rhoConst",
             "thermophysicalProperties.particles:",
-            "heatTransfer (particles in air) RanzMarshall",
-            "ignored, the run is isothermal",
-            // the inlet gas at 300 K of OpenFOAM's tutorial is noted
+            "heatTransfer (particles in air) (constant/phaseProperties:",
+            "RanzMarshall, residualAlpha 0.001",
+            // the inlet gas at 300 K of OpenFOAM's tutorial makes the run non-isothermal
             "air: boundary temperatures",
             "inlet value 300",
             "differ from the initial 600 K",
+            "): non-isothermal",
         ],
     );
 }
@@ -226,7 +233,7 @@ fn reads_the_laminar_fluidised_bed() {
     );
     assert_eq!(
         log[1],
-        "air: continuous phase, rho = 0.579311 kg/m3 (perfectGas at the initial state, held constant), laminar, mu = 1.84e-05 Pa s"
+        "air: continuous phase, rho = 0.579311 kg/m3 (perfectGas initially, then per cell from the local p and T), laminar, mu = 1.84e-05 Pa s"
     );
     has(&log[2], &["virtual mass Cvm = 0.5"]);
 }
@@ -322,7 +329,7 @@ fn laminar_bubble_column_reads_once_its_unsupported_features_are_removed() {
     has(
         &c.err(),
         &[
-            &format!("0/T.air:{l}: non-isothermal two-phase runs are not supported"),
+            &format!("0/T.air:{l}: non-isothermal two-phase runs with a dispersed phase of variable density are not supported"),
             "0/T.air:19: 300 K",
             "0/T.water:19: 350 K",
         ],
@@ -371,13 +378,13 @@ fn other_bubble_columns_mixer_and_injection_refusals() {
     walk_refusals(
         "laminar/bubbleColumnIATE",
         "iate",
-        Some(&["non-isothermal two-phase runs are not supported"]),
+        Some(&["non-isothermal two-phase runs with a dispersed phase of variable density are not supported"]),
     );
     if let Some(c) = walk_refusals(
         "laminar/mixerVessel2D",
         "mix",
         Some(&[
-            "non-isothermal two-phase runs are not supported",
+            "non-isothermal two-phase runs with a dispersed phase of variable density are not supported",
             "0/T.water:19: 500 K",
         ]),
     ) {
@@ -627,10 +634,12 @@ fn non_isothermal_start_names_both_files() {
         "internalField       uniform 600;",
         "internalField uniform 500;",
     );
+    let s = TwoPhaseSetup::read(&c.0).unwrap();
+    assert!(s.energy.is_some() && s.temperature.is_none());
     has(
-        &c.err(),
+        &s.log_lines().join("\n"),
         &[
-            "non-isothermal two-phase runs are not supported",
+            "non-isothermal (initial",
             "0/T.air:19: 600 K",
             &format!("0/T.particles:{l}: 500 K"),
         ],
@@ -639,6 +648,35 @@ fn non_isothermal_start_names_both_files() {
     has(
         &c.err(),
         &["0/T.particles: file not found while", "0/T.air exists"],
+    );
+}
+
+#[test]
+fn heat_transfer_entries() {
+    let Some(c) = bed("heat") else { return };
+    let l = c.edit(PP, "type            RanzMarshall;", "type            Gunn;");
+    has(&c.err(), &[&format!("{PP}:{l}"), "Gunn", "RanzMarshall"]);
+    c.edit(PP, "type            Gunn;", "type            RanzMarshall;");
+    let l = c.edit(
+        PP,
+        "        residualAlpha   1e-3;\n    }\n);\n\nlift",
+        "    }\n);\n\nlift",
+    );
+    let _ = l;
+    has(&c.err(), &["residualAlpha"]);
+    // a non-isothermal run without heatTransfer
+    let text = std::fs::read_to_string(c.0.join(PP)).unwrap();
+    let a = text.find("heatTransfer\n(").unwrap();
+    let b = a + text[a..].find("\n);").unwrap() + 3;
+    let fixed = format!("{}heatTransfer\n(\n);{}", &text[..a], &text[b..]);
+    std::fs::write(c.0.join(PP), fixed).unwrap();
+    has(
+        &c.err(),
+        &[
+            "non-isothermal",
+            "gives no heatTransfer (particles in air)",
+            "valid types: RanzMarshall",
+        ],
     );
 }
 
