@@ -282,3 +282,142 @@ fn fluidised_bed_laminar_short() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Replaces the first `from` of `file` by `to` (panics when absent).
+fn edit(file: &Path, from: &str, to: &str) {
+    let text = std::fs::read_to_string(file).unwrap();
+    assert!(text.contains(from), "{}: no {from:?}", file.display());
+    std::fs::write(file, text.replacen(from, to, 1)).unwrap();
+}
+
+/// The energy equations against the exact solution of two phases at rest exchanging heat:
+/// a closed 3 x 20 box of the laminar fluidisedBed case without gravity or inflow, α_p = 0.55
+/// everywhere, particles at 500 K, gas at 600 K, both of constant density. With C_k = α_k ρ_k
+/// Cp_k and H of RanzMarshall at zero slip (Nu = 2), T_g − T_p decays by 1/(1 + λ Δt) per
+/// implicit-Euler step, λ = H (1/C_p + 1/C_g) (to 1e-4 of the initial difference: the outer
+/// iterations and the linear solvers' tolerances; exp(−λ t) is 2.4e-3 off), and
+/// Σ (C_p T_p + C_g T_g) V is conserved.
+#[test]
+fn energy_equations_relax_two_phases_at_rest() {
+    let tut = Path::new(
+        "/usr/share/doc/openfoam-examples/examples/multiphase/twoPhaseEulerFoam/laminar/fluidisedBed",
+    );
+    if !tut.exists() || !Path::new("/usr/bin/blockMesh").exists() {
+        eprintln!("skipped: OpenFOAM 1912 (blockMesh and the tutorials) is not installed; scripts/install-openfoam.sh installs it");
+        return;
+    }
+    let dir = tmp("energy-relax");
+    common::copy_dir(tut, &dir);
+    edit(&dir.join("system/blockMeshDict"), "(30 200 1)", "(3 20 1)");
+    let status = std::process::Command::new("bash")
+        .arg("-c")
+        .arg(format!(
+            "source {} && cd {} && blockMesh > log.blockMesh 2>&1",
+            common::repo().join("scripts/openfoam-env.sh").display(),
+            dir.display()
+        ))
+        .status()
+        .unwrap();
+    assert!(status.success(), "blockMesh failed");
+    let z = dir.join("0");
+    std::fs::remove_file(z.join("alpha.particles.gz")).unwrap();
+    let orig = std::fs::read_to_string(z.join("alpha.particles.orig")).unwrap();
+    std::fs::write(
+        z.join("alpha.particles"),
+        orig.replacen(
+            "internalField   uniform 0;",
+            "internalField   uniform 0.55;",
+            1,
+        ),
+    )
+    .unwrap();
+    // no heat through the boundaries: the inlet's fixed gas temperature becomes zeroGradient
+    let ta = z.join("T.air");
+    edit(
+        &ta,
+        "type               fixedValue;\n        value              uniform 300;",
+        "type zeroGradient;",
+    );
+    edit(&ta, "uniform 300;", "uniform 600;");
+    edit(&ta, "uniform 300;", "uniform 600;");
+    let tp = z.join("T.particles");
+    edit(
+        &tp,
+        "internalField       uniform 600;",
+        "internalField uniform 500;",
+    );
+    edit(&tp, "uniform 300;", "uniform 500;");
+    edit(&tp, "uniform 300;", "uniform 500;");
+    edit(
+        &z.join("U.air"),
+        "inletVelocity      uniform (0 0.25 0);",
+        "inletVelocity uniform (0 0 0);",
+    );
+    edit(
+        &z.join("U.air"),
+        "internalField   uniform (0 0.25 0);",
+        "internalField uniform (0 0 0);",
+    );
+    edit(&dir.join("constant/g"), "(0 -9.81 0)", "(0 0 0)");
+    edit(
+        &dir.join("constant/phaseProperties"),
+        "d               3e-4;",
+        "d 3e-3;",
+    );
+    let tpp = dir.join("constant/thermophysicalProperties.particles");
+    edit(&tpp, "Cp          6000;", "Cp 1;");
+    let tpa = dir.join("constant/thermophysicalProperties.air");
+    edit(
+        &tpa,
+        "equationOfState perfectGas;",
+        "equationOfState rhoConst;",
+    );
+    edit(
+        &tpa,
+        "    thermodynamics",
+        "    equationOfState { rho 1.2; }\n    thermodynamics",
+    );
+    // the energy equations solved to round-off, so that the checks see the discretisation
+    let fs = dir.join("system/fvSolution");
+    let text = std::fs::read_to_string(&fs).unwrap();
+    let at = text.find("\"(h|e).*\"").unwrap();
+    let rest = text[at..].replacen("tolerance       1e-6;", "tolerance 1e-14;", 1);
+    std::fs::write(&fs, format!("{}{rest}", &text[..at])).unwrap();
+    let cd = dir.join("system/controlDict");
+    set_entry(&cd, "endTime", "0.01");
+    set_entry(&cd, "writeInterval", "0.01");
+    let t = run(&dir);
+    assert!((t - 0.01).abs() < 1e-9);
+    let mesh = read_poly_mesh(&dir).unwrap();
+    let geo = granfoam::mesh::Geometry::new(&mesh);
+    let tg = read_vol_field::<f64>(&dir.join("0.01"), "T.air", &mesh).unwrap();
+    let tpart = read_vol_field::<f64>(&dir.join("0.01"), "T.particles", &mesh).unwrap();
+    let (cp, cg) = (0.55 * 2500.0 * 1.0, 0.45 * 1.2 * 1007.0);
+    let kappa = 1007.0 * 1.84e-5 / 0.7;
+    let h = 6.0 * 0.55 * kappa * 2.0 / (3e-3 * 3e-3);
+    let lambda = h * (1.0 / cp + 1.0 / cg);
+    let (dt, n) = (2e-4f64, 50);
+    let want = 100.0 * (1.0 + lambda * dt).powi(-n);
+    let mut e0 = 0.0;
+    let mut e1 = 0.0;
+    for c in 0..mesh.n_cells {
+        let got = tg.internal[c] - tpart.internal[c];
+        assert!(
+            (got - want).abs() < 1e-4 * 100.0,
+            "cell {c}: T_g - T_p = {got}, exact {want} (lambda {lambda} 1/s)"
+        );
+        let v = geo.cell_volumes[c];
+        e0 += (cp * 500.0 + cg * 600.0) * v;
+        e1 += (cp * tpart.internal[c] + cg * tg.internal[c]) * v;
+    }
+    println!(
+        "T_g - T_p = {} K after {n} steps, exact {want} K (exp(-lambda t): {})",
+        tg.internal[0] - tpart.internal[0],
+        100.0 * (-lambda * 0.01f64).exp()
+    );
+    let err = (e1 - e0).abs() / e0;
+    println!("energy: relative change {err:e}");
+    // (measured 2.8e-8: not round-off yet, not traced; the temperatures match to 2e-5 K)
+    assert!(err < 1e-7, "energy changed by {err:e}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -12,8 +12,8 @@
 //! pressure-change work Dp/Dt and the viscous heating, both left out (at constant pressure
 //! α ρ Cv DT/Dt + p ∇·(αU) = α ρ Cp DT/Dt for a perfect gas). Discretisation: the
 //! non-conservative form as the momentum equations, ρCp/Δt (α floored at the phase's
-//! residualAlpha) + H implicit in the phase's own T, the partner's T explicit (the outer
-//! iterations couple them), convection with the phase's mass flux (upwind unless fvSchemes
+//! residualAlpha) + H implicit in the phase's own T, the partner's latest T explicit
+//! (particles first, then the gas; the outer iterations couple them), convection with the phase's mass flux (upwind unless fvSchemes
 //! names `div(alphaRhoPhi.<phase>,e.<phase>)`), diffusion uncorrected. The gas density
 //! comes from the current p and T_c, cells and boundary faces (an inlet's T gives the
 //! density of the gas coming in). The compressibility source of the pressure equation is
@@ -193,11 +193,9 @@ impl TwoPhaseCase {
             let _ = th;
         }
         let af = face_scalar(mesh, geo, &st.alpha.internal, Some(&st.alpha));
-        let t_partner: [Vec<f64>; 2] = {
-            let th = st.thermal.as_ref().expect("T");
-            [th.t[1].internal.clone(), th.t[0].internal.clone()]
-        };
         for k in [d, c] {
+            // the partner's latest temperature (Gauss–Seidel between the phases)
+            let t_partner = st.thermal.as_ref().expect("T").t[1 - k].internal.clone();
             let ph = &self.setup.phases[k];
             let mass_flux: Vec<f64> = if k == d {
                 st.alpha_phi.iter().map(|x| x * ph.rho * ph.cp).collect()
@@ -221,7 +219,7 @@ impl TwoPhaseCase {
                 let cap = (a + (ph.residual_alpha - a).max(0.0)) * rho_cells[k][cell] * ph.cp / dt;
                 let v = geo.cell_volumes[cell];
                 m.ldu.diag[cell] = (cap + h[cell]) * v;
-                m.source[cell] = (cap * old[cell] + h[cell] * t_partner[k][cell]) * v;
+                m.source[cell] = (cap * old[cell] + h[cell] * t_partner[cell]) * v;
             }
             let name = format!("div(alphaRhoPhi.{},e.{})", ph.name, ph.name);
             let scheme = crate::discretisation::convection_scheme(&self.schemes, &name)
