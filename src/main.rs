@@ -51,6 +51,13 @@ enum Cmd {
         #[arg(long)]
         format: Format,
     },
+    /// Set cell values from system/setFieldsDict (OpenFOAM's setFields: boxToCell,
+    /// cylinderToCell, sphereToCell).
+    SetFields {
+        /// Time directory (default: the first).
+        #[arg(long)]
+        time: Option<String>,
+    },
     /// Mesh generation and import.
     Mesh {
         #[command(subcommand)]
@@ -189,6 +196,9 @@ fn run(cli: Cli) -> Result<i32, AppError> {
             app::to_vtk::to_vtk(&app::case_dir(&case)?, &sel)
         }
         Cmd::Sample(a) => app::sample::sample(&app::case_dir(&case)?, &a),
+        Cmd::SetFields { time } => {
+            app::set_fields::set_fields(&app::case_dir(&case)?, time.as_deref())
+        }
         Cmd::Convert { format } => app::convert::convert(&app::case_dir(&case)?, format),
         Cmd::Mesh { cmd } => match cmd {
             MeshCmd::Drum {

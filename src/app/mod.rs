@@ -4,6 +4,7 @@
 pub mod convert;
 pub mod mesh_cmds;
 pub mod sample;
+pub mod set_fields;
 pub mod to_vtk;
 
 use crate::io::foam::FoamError;
