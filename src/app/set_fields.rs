@@ -56,7 +56,7 @@ fn items<'a>(d: &'a Dict, key: &str) -> Result<&'a [Item], FoamError> {
         .and_then(|i| i.as_list())
     {
         Some(List::Items(v)) => Ok(v),
-        Some(l) if l.len() == 0 => Ok(&[]),
+        Some(l) if l.is_empty() => Ok(&[]),
         _ => Err(FoamError::content(
             d.location(key),
             format!("'{key}' must be a list ( ... ) of entries"),
