@@ -281,3 +281,22 @@ fn interfaces_take_part_in_every_solver() {
         );
     }
 }
+
+#[test]
+fn dilu_on_a_matrix_with_equal_lower_and_upper_is_dic() {
+    // a momentum matrix at zero flux has equal coefficients: OpenFOAM stores it asymmetric
+    // and accepts DILU, which on equal coefficients is DIC
+    let (sym, b) = poisson_box(4, 4, 4);
+    let solve = |entry: &str| {
+        let c = fv_solution(entry).solver("x").unwrap();
+        let mut x = vec![0.0; sym.n()];
+        let perf = select(&c, "x", &sym).unwrap().solve(&sym, &mut x, &b);
+        (x, perf.n_iterations)
+    };
+    let dic = solve("x { solver PBiCGStab; preconditioner DIC; tolerance 1e-10; relTol 0; }");
+    let dilu = solve("x { solver PBiCGStab; preconditioner DILU; tolerance 1e-10; relTol 0; }");
+    assert_eq!(dic, dilu);
+    let dic = solve("x { solver smoothSolver; smoother DIC; tolerance 1e-10; relTol 0; }");
+    let dilu = solve("x { solver smoothSolver; smoother DILU; tolerance 1e-10; relTol 0; }");
+    assert_eq!(dic, dilu);
+}

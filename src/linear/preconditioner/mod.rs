@@ -55,7 +55,11 @@ impl PreconditionerKind {
     pub fn from_name(name: &str, symmetric: bool) -> Option<Self> {
         match name {
             "DIC" | "FDIC" if symmetric => Some(PreconditionerKind::Dic),
-            "DILU" if !symmetric => Some(PreconditionerKind::Dilu),
+            // a matrix whose lower and upper coefficients happen to be equal (a momentum
+            // matrix at zero flux) is one OpenFOAM stores asymmetric and factorises with
+            // DILU; on equal coefficients DILU is DIC
+            "DILU" if symmetric => Some(PreconditionerKind::Dic),
+            "DILU" => Some(PreconditionerKind::Dilu),
             "diagonal" => Some(PreconditionerKind::Diagonal),
             "none" => Some(PreconditionerKind::None),
             _ => None,

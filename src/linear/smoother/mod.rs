@@ -78,9 +78,12 @@ impl SmootherKind {
             "GaussSeidel" | "nonBlockingGaussSeidel" => SmootherKind::GaussSeidel,
             "symGaussSeidel" => SmootherKind::SymGaussSeidel,
             "DIC" | "FDIC" if symmetric => SmootherKind::Dic,
-            "DILU" if !symmetric => SmootherKind::Dilu,
+            // equal lower and upper coefficients (see PreconditionerKind::from_name): DILU is DIC
+            "DILU" if symmetric => SmootherKind::Dic,
+            "DILU" => SmootherKind::Dilu,
             "DICGaussSeidel" if symmetric => SmootherKind::DicGaussSeidel,
-            "DILUGaussSeidel" if !symmetric => SmootherKind::DiluGaussSeidel,
+            "DILUGaussSeidel" if symmetric => SmootherKind::DicGaussSeidel,
+            "DILUGaussSeidel" => SmootherKind::DiluGaussSeidel,
             _ => return None,
         })
     }

@@ -13,8 +13,10 @@
 //! α ρ Cv DT/Dt + p ∇·(αU) = α ρ Cp DT/Dt for a perfect gas). Discretisation: the
 //! non-conservative form as the momentum equations, ρCp/Δt (α floored at the phase's
 //! residualAlpha) + H implicit in the phase's own T, the partner's latest T explicit
-//! (particles first, then the gas; the outer iterations couple them), convection with the phase's mass flux (upwind unless fvSchemes
-//! names `div(alphaRhoPhi.<phase>,e.<phase>)`), diffusion uncorrected. The gas density
+//! (particles first, then the gas; the outer iterations couple them), convection with the
+//! phase's mass flux: implicit upwind, and the scheme fvSchemes names for
+//! `div(alphaRhoPhi.<phase>,e.<phase>)` as an explicit correction (the matrix stays an
+//! M-matrix where a phase has almost no heat capacity), diffusion uncorrected. The gas density
 //! comes from the current p and T_c, cells and boundary faces (an inlet's T gives the
 //! density of the gas coming in). The compressibility source of the pressure equation is
 //! (1/ρ_c) [α_c (ρ_c − ρ⁰_c)/Δt + Σ_f α_c,f φ_c,f (ρ_f − ρ_c)/V] explicit plus
@@ -224,10 +226,36 @@ impl TwoPhaseCase {
             let name = format!("div(alphaRhoPhi.{},e.{})", ph.name, ph.name);
             let scheme = crate::discretisation::convection_scheme(&self.schemes, &name)
                 .unwrap_or(ConvectionScheme::Upwind);
+            // implicit upwind (an M-matrix whatever the phase fraction: the particles' T in
+            // nearly empty cells has almost no capacity) and the scheme's difference from
+            // it explicit (deferred correction, converged by the outer iterations)
             m.add_scaled(
-                &fvm::div(&self.addr, mesh, geo, &mass_flux, tk, scheme),
+                &fvm::div(
+                    &self.addr,
+                    mesh,
+                    geo,
+                    &mass_flux,
+                    tk,
+                    ConvectionScheme::Upwind,
+                ),
                 1.0,
             );
+            if scheme != ConvectionScheme::Upwind {
+                let w = fvm::convection_weights(mesh, geo, &mass_flux, tk, scheme);
+                let corr = fvm::convection_correction(mesh, geo, &mass_flux, tk, scheme);
+                for f in 0..mesh.n_internal_faces() {
+                    let (o, n) = (mesh.owner[f] as usize, mesh.neighbour[f] as usize);
+                    let (to, tn) = (tk.internal[o], tk.internal[n]);
+                    let mut ho = w[f] * to + (1.0 - w[f]) * tn;
+                    if let Some(c) = &corr {
+                        ho += c[f];
+                    }
+                    let up = if mass_flux[f] >= 0.0 { to } else { tn };
+                    let flux = mass_flux[f] * (ho - up);
+                    m.source[o] -= flux;
+                    m.source[n] += flux;
+                }
+            }
             let dv = fvc::div_flux(mesh, geo, &mass_flux);
             let neg: Vec<f64> = dv.iter().map(|x| -x).collect();
             m.add_scaled(&fvm::sp(&self.addr, mesh, geo, &neg), 1.0);
