@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# V2 drum MD2 (SPEC §6, the seed's section 4; issues 5 and 6): the variants of
+# foam-cases/drum-md2 run by granfoam to endTime (default 20 s of rotation), each reported
+# at the end time by converters/drum_md2_report.py: the free-surface tilt (fitted), the
+# active/passive boundary on axis 1, the free-surface velocity against U_max; with each
+# run's alpha_p bounds, particle volume error and wall time.
+#
+#   scripts/drum-md2.sh [--end T] [--work DIR] [--variants "slidingWall rotorStator"]
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+end=20; work=/tmp/granfoam-drum-md2; variants="slidingWall rotorStator"
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --end) end="$2"; shift 2 ;;
+    --work) work="$2"; shift 2 ;;
+    --variants) variants="$2"; shift 2 ;;
+    *) echo "unknown option $1" >&2; exit 2 ;;
+  esac
+done
+gf="$root/target/release/granfoam"
+[ -x "$gf" ] || (cd "$root" && cargo build --release)
+py="$root/converters/.venv/bin/python"; [ -x "$py" ] || py=python3
+mkdir -p "$work"
+for v in $variants; do
+  d="$work/$v"
+  "$root/foam-cases/drum-md2/prepare.sh" "$d" "$v" "$end" > /dev/null
+  t0=$(date +%s.%N)
+  (cd "$d" && "$gf" run -case . > log.granfoam 2>&1)
+  t1=$(date +%s.%N)
+  echo "$v: $end s physical in $(echo "$t1 - $t0" | bc) s wall"
+  grep 'alpha.particles min' "$d/log.granfoam" | tail -1
+  last=$(ls "$d" | grep -E '^[0-9.e+-]+$' | sort -g | tail -1)
+  "$py" "$root/converters/drum_md2_report.py" "$d" --time "$last" --granfoam "$gf"
+done
