@@ -838,6 +838,7 @@ impl TwoPhaseCase {
             // 2. properties
             let (g_d, gb_d) = fvc::tensor::grad_vector(mesh, geo, &st.u[d]);
             let props = self.particle_props(st, &g_d);
+            self.check_finite_props(&props, &g_d, t)?;
             self.update_granular_wall_bcs(st, &props, t, self.wall_velocity.as_deref())?;
             let ph_d = &self.setup.phases[d];
             let ph_c = &self.setup.phases[c];
@@ -851,6 +852,7 @@ impl TwoPhaseCase {
                     ph_d.diameter,
                 );
             }
+            self.check_finite(st, t)?;
             let alpha_k = |k: usize, cell: usize| -> f64 {
                 let a = st.alpha.internal[cell];
                 if k == d {
@@ -1126,6 +1128,42 @@ impl TwoPhaseCase {
         }
     }
 
+    /// SPEC §8 for the particle properties of an outer iteration: the first non-finite
+    /// one named (a NaN there shows up in the momentum solve otherwise, under U's name).
+    fn check_finite_props(
+        &self,
+        props: &ParticleProps,
+        grad_ud: &[[f64; 9]],
+        t: f64,
+    ) -> Result<(), FoamError> {
+        let fields: [(&str, &[f64]); 4] = [
+            ("the particle pressure P_s", &props.ps),
+            ("P_s' (dP_s/dalpha)", &props.p_prime),
+            ("the particle shear viscosity", &props.mu),
+            ("the particle bulk viscosity", &props.lambda),
+        ];
+        let grad_bad = grad_ud
+            .iter()
+            .position(|g| !g.iter().all(|x| x.is_finite()));
+        for (name, v) in fields
+            .iter()
+            .map(|(n, v)| (n.to_string(), v.iter().position(|x| !x.is_finite())))
+            .chain(std::iter::once(("grad(U.particles)".to_string(), grad_bad)))
+        {
+            if let Some(cell) = v {
+                let x = self.geo.cell_centres[cell];
+                return Err(FoamError::content(
+                    self.setup.case.display().to_string(),
+                    format!(
+                        "the solution diverged at time {}: {} is not finite in cell {} (centre ({} {} {})); the last written time directory is intact",
+                        g6(t), name, cell, g6(x.x), g6(x.y), g6(x.z)
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
     /// SPEC §8: stop with the field, cell and time named when a value is not finite.
     fn check_finite(&self, st: &TwoPhaseState, t: f64) -> Result<(), FoamError> {
         let bad = |name: &str, cell: usize| {
@@ -1153,6 +1191,9 @@ impl TwoPhaseCase {
         }
         if let Some(c) = st.p_rgh.internal.iter().position(|a| !a.is_finite()) {
             return bad("p_rgh", c);
+        }
+        if let Some(c) = st.k_drag.iter().position(|a| !a.is_finite()) {
+            return bad("the drag coefficient K", c);
         }
         if let Some(th) = &st.theta {
             if let Some(c) = th.internal.iter().position(|a| !a.is_finite()) {
