@@ -169,17 +169,22 @@ fn drum_v1_short(variant: Variant) {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-#[test]
-fn fluidised_bed_laminar_short() {
+/// twoPhaseEulerFoam's laminar fluidisedBed tutorial copied to a temporary case and meshed by
+/// OpenFOAM's blockMesh (`cells` replaces its 30 x 200 x 1); `None`, with a message, where
+/// OpenFOAM is not installed.
+fn fluidised_bed(name: &str, cells: Option<&str>) -> Option<PathBuf> {
     let tut = Path::new(
         "/usr/share/doc/openfoam-examples/examples/multiphase/twoPhaseEulerFoam/laminar/fluidisedBed",
     );
     if !tut.exists() || !Path::new("/usr/bin/blockMesh").exists() {
         eprintln!("skipped: OpenFOAM 1912 (blockMesh and the tutorials) is not installed; scripts/install-openfoam.sh installs it");
-        return;
+        return None;
     }
-    let dir = tmp("fluidised-bed");
+    let dir = tmp(name);
     common::copy_dir(tut, &dir);
+    if let Some(c) = cells {
+        edit(&dir.join("system/blockMeshDict"), "(30 200 1)", c);
+    }
     let status = std::process::Command::new("bash")
         .arg("-c")
         .arg(format!(
@@ -190,6 +195,14 @@ fn fluidised_bed_laminar_short() {
         .status()
         .unwrap();
     assert!(status.success(), "blockMesh failed");
+    Some(dir)
+}
+
+#[test]
+fn fluidised_bed_laminar_short() {
+    let Some(dir) = fluidised_bed("fluidised-bed", None) else {
+        return;
+    };
     let cd = dir.join("system/controlDict");
     set_entry(&cd, "endTime", "0.004");
     set_entry(&cd, "writeInterval", "0.004");
@@ -299,26 +312,9 @@ fn edit(file: &Path, from: &str, to: &str) {
 /// Σ (C_p T_p + C_g T_g) V is conserved.
 #[test]
 fn energy_equations_relax_two_phases_at_rest() {
-    let tut = Path::new(
-        "/usr/share/doc/openfoam-examples/examples/multiphase/twoPhaseEulerFoam/laminar/fluidisedBed",
-    );
-    if !tut.exists() || !Path::new("/usr/bin/blockMesh").exists() {
-        eprintln!("skipped: OpenFOAM 1912 (blockMesh and the tutorials) is not installed; scripts/install-openfoam.sh installs it");
+    let Some(dir) = fluidised_bed("energy-relax", Some("(3 20 1)")) else {
         return;
-    }
-    let dir = tmp("energy-relax");
-    common::copy_dir(tut, &dir);
-    edit(&dir.join("system/blockMeshDict"), "(30 200 1)", "(3 20 1)");
-    let status = std::process::Command::new("bash")
-        .arg("-c")
-        .arg(format!(
-            "source {} && cd {} && blockMesh > log.blockMesh 2>&1",
-            common::repo().join("scripts/openfoam-env.sh").display(),
-            dir.display()
-        ))
-        .status()
-        .unwrap();
-    assert!(status.success(), "blockMesh failed");
+    };
     let z = dir.join("0");
     std::fs::remove_file(z.join("alpha.particles.gz")).unwrap();
     let orig = std::fs::read_to_string(z.join("alpha.particles.orig")).unwrap();

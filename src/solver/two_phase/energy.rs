@@ -183,7 +183,6 @@ impl TwoPhaseCase {
         // H per cell
         let mut h = vec![0.0; ncells];
         {
-            let th = st.thermal.as_ref().expect("energy needs the T fields");
             let pr = pc.cp * pc.mu / pc.kappa.max(1e-300);
             for (cell, hc) in h.iter_mut().enumerate() {
                 let a = st.alpha.internal[cell].clamp(0.0, 1.0);
@@ -192,7 +191,6 @@ impl TwoPhaseCase {
                 let nu = 2.0 + 0.6 * re.sqrt() * pr.cbrt();
                 *hc = 6.0 * a.max(ht.residual_alpha) * pc.kappa * nu / (pd.diameter * pd.diameter);
             }
-            let _ = th;
         }
         let af = face_scalar(mesh, geo, &st.alpha.internal, Some(&st.alpha));
         for k in [d, c] {

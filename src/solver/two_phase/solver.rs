@@ -1567,13 +1567,12 @@ impl TwoPhaseCase {
             .map(|f| alpha_f(d, f) * st.phi[d][f] + alpha_f(c, f) * st.phi[c][f])
             .collect();
         let mut cont = fvc::div_flux(mesh, geo, &mix);
-        if let Some((ex, _)) = &comp {
-            let comp_now = self.compressibility(st, rho_cells, rho_faces, &|f| alpha_f(c, f), dt);
-            let _ = ex;
-            if let Some((ex, _)) = comp_now {
-                for (x, e) in cont.iter_mut().zip(&ex) {
-                    *x += e;
-                }
+        // with the compressibility of the solved fluxes
+        if let Some((ex, _)) =
+            self.compressibility(st, rho_cells, rho_faces, &|f| alpha_f(c, f), dt)
+        {
+            for (x, e) in cont.iter_mut().zip(&ex) {
+                *x += e;
             }
         }
         let vt: f64 = geo.cell_volumes.iter().sum();
