@@ -12,10 +12,12 @@ dy = 1/200 m. From every written time directory in [--from, end]:
   first falls below 0.1 from the top of the bed (the threshold height).
 
 Prints both codes' averages and the relative differences; with --golden DIR writes the
-reference run's averages and time series there (small CSV files).
+reference run's averages and time series there (small CSV files); with --series also the
+time series of both runs side by side (pressure drop, both bed heights and the largest cell
+alpha_p) at every time both have written from t = 0, the diagnosis of where they part.
 
     fluidised_bed_compare.py GRANFOAM_CASE OPENFOAM_CASE [--from T] [--golden DIR]
-                             [--tolerance 0.1]
+                             [--tolerance 0.1] [--series]
 Exit status 1 when a relative difference exceeds the tolerance (10 %).
 """
 
@@ -76,10 +78,22 @@ def figures(case, t0):
         hc = 2.0 * (arow * y).sum() / arow.sum()
         above = np.nonzero(arow >= 0.1)[0]
         ht = (above.max() + 1) * dy if above.size else 0.0
-        rows.append((t, dp, hc, ht))
+        rows.append((t, dp, hc, ht, a.max()))
     if not rows:
         raise ValueError(f"{case}: no time directory from t = {t0}")
     return np.array(rows)
+
+
+def print_series(g, o):
+    """Both runs' figures at the times both wrote."""
+    print(f"{'t':>7s} | {'dp [Pa]':^17s} | {'2*centroid [m]':^15s} | {'alpha>0.1 [m]':^15s} | {'max alpha_p':^15s}")
+    print(f"{'':7s} | {'granfoam':>8s} {'tPEF':>8s} | {'gf':>7s} {'tPEF':>7s} | {'gf':>7s} {'tPEF':>7s} | {'gf':>7s} {'tPEF':>7s}")
+    ot = {round(r[0], 9): r for r in o}
+    for r in g:
+        q = ot.get(round(r[0], 9))
+        if q is None:
+            continue
+        print(f"{r[0]:7.3f} | {r[1]:8.0f} {q[1]:8.0f} | {r[2]:7.3f} {q[2]:7.3f} | {r[3]:7.3f} {q[3]:7.3f} | {r[4]:7.4f} {q[4]:7.4f}")
 
 
 def main():
@@ -89,7 +103,10 @@ def main():
     ap.add_argument("--from", dest="t0", type=float, default=1.0)
     ap.add_argument("--golden")
     ap.add_argument("--tolerance", type=float, default=0.1)
+    ap.add_argument("--series", action="store_true")
     a = ap.parse_args()
+    if a.series:
+        print_series(figures(a.granfoam, 0.0), figures(a.openfoam, 0.0))
     g = figures(a.granfoam, a.t0)
     o = figures(a.openfoam, a.t0)
     names = ["pressure drop [Pa]", "bed height 2*centroid [m]", "bed height alpha>0.1 [m]"]
@@ -104,7 +121,7 @@ def main():
         print(f"{n:28s} granfoam {gm:12.6g}  twoPhaseEulerFoam {om:12.6g}  rel. diff {100 * rel:6.2f} %  {flag}")
     if a.golden:
         os.makedirs(a.golden, exist_ok=True)
-        np.savetxt(os.path.join(a.golden, "twoPhaseEulerFoam-series.csv"), o, delimiter=",",
+        np.savetxt(os.path.join(a.golden, "twoPhaseEulerFoam-series.csv"), o[:, :4], delimiter=",",
                    header="t,dp_Pa,bed_height_centroid_m,bed_height_threshold_m", comments="")
         with open(os.path.join(a.golden, "twoPhaseEulerFoam-averages.csv"), "w") as f:
             f.write("from,dp_Pa,bed_height_centroid_m,bed_height_threshold_m\n")

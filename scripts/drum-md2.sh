@@ -17,7 +17,7 @@ while [ $# -gt 0 ]; do
     *) echo "unknown option $1" >&2; exit 2 ;;
   esac
 done
-gf="$root/target/release/granfoam"
+gf="${GRANFOAM:-$root/target/release/granfoam}"  # GRANFOAM=path runs another build
 [ -x "$gf" ] || (cd "$root" && cargo build --release)
 py="$root/converters/.venv/bin/python"; [ -x "$py" ] || py=python3
 mkdir -p "$work"

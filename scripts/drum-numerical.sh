@@ -18,7 +18,7 @@ while [ $# -gt 0 ]; do
     *) echo "unknown option $1" >&2; exit 2 ;;
   esac
 done
-gf="$root/target/release/granfoam"
+gf="${GRANFOAM:-$root/target/release/granfoam}"  # GRANFOAM=path runs another build
 [ -x "$gf" ] || (cd "$root" && cargo build --release)
 mkdir -p "$work"
 for v in $variants; do

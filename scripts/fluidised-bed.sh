@@ -24,7 +24,7 @@ done
 tut=/usr/share/doc/openfoam-examples/examples/multiphase/twoPhaseEulerFoam/laminar/fluidisedBed
 [ -d "$tut" ] || { echo "OpenFOAM tutorials missing: run scripts/install-openfoam.sh" >&2; exit 1; }
 source "$root/scripts/openfoam-env.sh"
-gf="$root/target/release/granfoam"
+gf="${GRANFOAM:-$root/target/release/granfoam}"  # GRANFOAM=path runs another build
 [ -x "$gf" ] || (cd "$root" && cargo build --release)
 mkdir -p "$work"
 prep() {

@@ -17,13 +17,20 @@
 //!
 //! # Discretisation (one time step, `nOuterCorrectors` outer iterations)
 //!
-//! 1. **α equation**, implicit and bounded: V (α − α⁰)/Δt + Σ_f [α_f^up φ*_d − D_f ∇_f α |S_f|]
-//!    = 0, where φ*_d is the particle flux of the last pressure correction without its
-//!    particle-pressure part and D_f = α_d,f (a_d/det) P′_f the implicit particle-pressure
-//!    diffusivity (∇P_s = P′ ∇α). Upwind convection plus diffusion gives an M-matrix whose
-//!    columns are diagonally dominant (V/Δt > 0), so α ≥ 0 whatever Δt; the upper bound comes
-//!    from P′ growing without bound near α_max. Each face carries one flux, so Σ α V changes
-//!    only by the boundary fluxes (to the linear solver's tolerance).
+//! 1. **α equation**, implicit and bounded: V (α − α⁰)/Δt + Σ_f F_f = 0 with the face flux
+//!    split as twoPhaseEulerFoam does into the mixture flux φ_m = α_f φ*_d + (1 − α_f) φ_c
+//!    and the relative flux φ_r = φ*_d − φ_c, F_f = α^up(φ_m) φ_m + α^up(φ′_r) φ′_r −
+//!    D_f ∇_f α |S_f|, where φ′_r = (1 − α)^up(−φ_r) φ_r (the gas fraction upwind against
+//!    φ_r, from the latest iterate), φ*_d is the particle flux of the last pressure correction
+//!    without its particle-pressure part and D_f = α_d,f (a_d/det) P′_f the implicit
+//!    particle-pressure diffusivity (∇P_s = P′ ∇α). Upwind convection plus diffusion gives an
+//!    M-matrix whose columns are diagonally dominant (V/Δt > 0), so α ≥ 0 whatever Δt. The
+//!    named `div(phi,alpha)` / `div(phir,alpha)` schemes enter as an explicit correction
+//!    of each part to the scheme's face value (deferred, `nAlphaCorr` passes). Then
+//!    [`bound_alpha`] keeps α in [0, alphaMax] (the bound twoPhaseEulerFoam's MULES
+//!    applies) by scaling down inflows into overfull cells and outflows from negative ones.
+//!    Each face carries one flux, so Σ α V changes only by the boundary fluxes (to the
+//!    linear solver's tolerance).
 //! 2. **Momentum** of each phase: M_k U_k with M_k = (α_k + max(α_r − α_k, 0)) ρ_k/Δt + the
 //!    bounded convection ∇·(α_k ρ_k φ_k U) − U ∇·(α_k ρ_k φ_k) − ∇·(μ_k,f ∇U) + K (drag
 //!    implicit in U_k), explicit stress parts in the source. Optional predictor (the
@@ -35,9 +42,15 @@
 //!    φ_k = B_k + b_k φ_o − a_k α_k,f G is solved for both phases at once (det = 1 − b_d b_c,
 //!    in (0, 1]); mixture continuity Σ_f (α_d,f φ_d + α_c,f φ_c) = 0 gives
 //!    ∇·(Γ ∇p_rgh) = ∇·C with Γ_f = [α_d(a_d α_d + b_d a_c α_c) + α_c(a_c α_c + b_c a_d α_d)]/det.
-//!    Then φ_k from the solved G, and U_k = H_k/A_k + R(φ_k − S·(H_k/A_k)_f) with R the
-//!    least-squares reconstruction of a cell vector from face fluxes (OpenFOAM's
-//!    fvc::reconstruct), which keeps buoyancy and particle pressure in balance at faces.
+//!    Then φ_k from the solved G, and U_k = H_k/A_k + (a_k α_k ρ_k/Δt) U⁰_k +
+//!    R(φ_k − S·(H_k/A_k)_f − (a_k α_k ρ_k/Δt)_f φ⁰_k) with R the least-squares
+//!    reconstruction of a cell vector from face fluxes (OpenFOAM's fvc::reconstruct): the
+//!    cell velocity takes the forces at the faces (pressure, buoyancy, particle pressure,
+//!    drag partner), which keeps buoyancy and particle pressure in balance at faces, while
+//!    its old-time part stays the cell's own. Reconstructing the face's old flux as well
+//!    (R(φ_k − S·(H_k/A_k + a α ρ U⁰/Δt)_f), as before) imprints the second difference of
+//!    the cells' old-time part on the cells: an odd-even pattern in the particle velocity
+//!    below a bed surface that compacted the surface layer (laminar fluidisedBed).
 //! 4. **Granular temperature**: the algebraic equilibrium Θ (`equilibrium on`), or a
 //!    transport equation (see [`super::theta`]).
 //!
@@ -1254,19 +1267,41 @@ impl TwoPhaseCase {
             m.ldu.diag[cell] = geo.cell_volumes[cell] / dt;
             m.source[cell] = old[cell] * geo.cell_volumes[cell] / dt;
         }
-        // ALE: the α flux is relative to the mesh
-        let phi_conv = self.relative(&st.phi_star);
-        m.add_scaled(
-            &fvm::div(
-                &self.addr,
-                mesh,
-                geo,
-                &phi_conv,
-                &st.alpha,
-                ConvectionScheme::Upwind,
-            ),
-            1.0,
-        );
+        // ALE: the α flux is relative to the mesh. On internal faces it is split as
+        // twoPhaseEulerFoam does, into the mixture flux φ_c = α_f φ_d + (1 − α_f) φ_g and
+        // the relative flux φ_r = φ_d − φ_g: α_d φ_d = α_d φ_c + α_d α_g φ_r, each α upwind
+        // in its own flux (α_g against φ_r, lagged). On boundary faces the particle flux.
+        let d = self.d();
+        let c = self.c();
+        let phi_d = self.relative(&st.phi_star);
+        let phi_g = self.relative(&st.phi[c]);
+        let a_lin = face_scalar(mesh, geo, &st.alpha.internal, Some(&st.alpha));
+        let mut phi_mix = phi_d.clone();
+        let mut phi_rel = vec![0.0; mesh.n_faces()];
+        for f in 0..ni {
+            let a = a_lin[f].clamp(0.0, 1.0);
+            phi_mix[f] = a * phi_d[f] + (1.0 - a) * phi_g[f];
+            let r = phi_d[f] - phi_g[f];
+            let up = if r >= 0.0 {
+                mesh.neighbour[f] as usize
+            } else {
+                mesh.owner[f] as usize
+            };
+            phi_rel[f] = r * (1.0 - st.alpha.internal[up]).clamp(0.0, 1.0);
+        }
+        for phi in [&phi_mix, &phi_rel] {
+            m.add_scaled(
+                &fvm::div(
+                    &self.addr,
+                    mesh,
+                    geo,
+                    phi,
+                    &st.alpha,
+                    ConvectionScheme::Upwind,
+                ),
+                1.0,
+            );
+        }
         let af = face_scalar(mesh, geo, &st.alpha.internal, Some(&st.alpha));
         let gamma: Vec<f64> = st
             .dps
@@ -1284,28 +1319,114 @@ impl TwoPhaseCase {
             None,
         );
         m.add_scaled(&lap, -1.0);
-        let (mm, b) = m.component_system(0, mesh);
         let controls = self.solution.solver(&name)?;
-        let perf = self
-            .solvers
-            .solve(&mm, &mut st.alpha.internal, &b, &controls, &name, &name)?;
-        log.line(&perf.to_string());
-        st.alpha.correct_bcs(mesh, geo);
-        // the conservative flux: upwind convection minus the diffusion flux
-        let lap_flux = lap.flux(&st.alpha, mesh);
-        for f in 0..mesh.n_faces() {
-            let up = if f < ni {
-                if phi_conv[f] >= 0.0 {
-                    st.alpha.internal[mesh.owner[f] as usize]
-                } else {
-                    st.alpha.internal[mesh.neighbour[f] as usize]
+        // the named div(phi,alpha) scheme: implicit upwind (an M-matrix, so α ≥ 0) plus
+        // the scheme's difference from upwind as an explicit face correction evaluated on
+        // the latest α (deferred correction, `nAlphaCorr` passes; each face still carries
+        // one flux, so Σ α V stays exact)
+        let scheme =
+            crate::discretisation::convection_scheme(&self.schemes, &format!("div(phi,{name})"))
+                .unwrap_or(ConvectionScheme::Upwind);
+        let scheme_r =
+            crate::discretisation::convection_scheme(&self.schemes, &format!("div(phir,{name})"))
+                .unwrap_or(ConvectionScheme::Upwind);
+        let passes = if scheme == ConvectionScheme::Upwind && scheme_r == ConvectionScheme::Upwind {
+            1
+        } else {
+            1 + controls.dict.opt_label("nAlphaCorr")?.unwrap_or(1).max(1) as usize
+        };
+        let mut corr_flux = vec![0.0; ni];
+        let (mm, b0) = m.component_system(0, mesh);
+        let mut b = b0.clone();
+        for pass in 0..passes {
+            if pass > 0 {
+                self.alpha_correction_flux(st, &phi_mix, scheme, &mut corr_flux);
+                let mut cr = vec![0.0; ni];
+                self.alpha_correction_flux(st, &phi_rel, scheme_r, &mut cr);
+                for (x, y) in corr_flux.iter_mut().zip(&cr) {
+                    *x += y;
                 }
+                b.copy_from_slice(&b0);
+                for (f, cf) in corr_flux.iter().enumerate() {
+                    b[mesh.owner[f] as usize] -= cf;
+                    b[mesh.neighbour[f] as usize] += cf;
+                }
+            }
+            let perf =
+                self.solvers
+                    .solve(&mm, &mut st.alpha.internal, &b, &controls, &name, &name)?;
+            log.line(&perf.to_string());
+            st.alpha.correct_bcs(mesh, geo);
+        }
+        // the conservative flux: upwind convection (+ the scheme's correction) minus the
+        // diffusion flux
+        let lap_flux = lap.flux(&st.alpha, mesh);
+        let a = &st.alpha.internal;
+        for f in 0..mesh.n_faces() {
+            st.alpha_phi[f] = if f < ni {
+                let (o, n) = (mesh.owner[f] as usize, mesh.neighbour[f] as usize);
+                let up = |phi: f64| if phi >= 0.0 { a[o] } else { a[n] };
+                up(phi_mix[f]) * phi_mix[f] + up(phi_rel[f]) * phi_rel[f]
             } else {
-                af_boundary(mesh, &st.alpha, f)
-            };
-            st.alpha_phi[f] = up * phi_conv[f] - lap_flux[f];
+                af_boundary(mesh, &st.alpha, f) * phi_mix[f]
+            } - lap_flux[f];
+            if f < ni {
+                st.alpha_phi[f] += corr_flux[f];
+            }
+        }
+        let amax = self.setup.phases[d].alpha_max.unwrap_or(1.0);
+        let (cells, moved) = self.bound_alpha(st, dt, amax);
+        if cells > 0 {
+            log.line(&format!(
+                "{name} bounded to [0, {}]: {cells} cells limited, {} m3 of particles returned upstream",
+                g6(amax),
+                g6(moved)
+            ));
         }
         Ok(())
+    }
+
+    /// α kept in [0, α_max] by [`bound_alpha`], the boundary values updated.
+    fn bound_alpha(&self, st: &mut TwoPhaseState, dt: f64, amax: f64) -> (usize, f64) {
+        let n = self.mesh.n_cells;
+        let (lo, hi) = (vec![0.0; n], vec![amax; n]);
+        let r = bound_alpha(
+            &self.mesh,
+            &self.geo,
+            &mut st.alpha.internal,
+            &mut st.alpha_phi,
+            dt,
+            &lo,
+            &hi,
+        );
+        st.alpha.correct_bcs(&self.mesh, &self.geo);
+        r
+    }
+
+    /// The high-order part φ_f (α_f − α_f^upwind) of `scheme` on the internal faces,
+    /// limited so that the explicit correction alone can empty no cell below 0 nor fill
+    /// one above 1 within the step (each cell's outgoing corrections scaled together).
+    fn alpha_correction_flux(
+        &self,
+        st: &TwoPhaseState,
+        phi: &[f64],
+        scheme: ConvectionScheme,
+        out: &mut [f64],
+    ) {
+        let mesh = &self.mesh;
+        let geo = &self.geo;
+        let w = fvm::convection_weights(mesh, geo, phi, &st.alpha, scheme);
+        let corr = fvm::convection_correction(mesh, geo, phi, &st.alpha, scheme);
+        let a = &st.alpha.internal;
+        for f in 0..out.len() {
+            let (o, n) = (mesh.owner[f] as usize, mesh.neighbour[f] as usize);
+            let mut ho = w[f] * a[o] + (1.0 - w[f]) * a[n];
+            if let Some(c) = &corr {
+                ho += c[f];
+            }
+            let up = if phi[f] >= 0.0 { a[o] } else { a[n] };
+            out[f] = phi[f] * (ho - up);
+        }
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -1360,9 +1481,9 @@ impl TwoPhaseCase {
         let mut bb = [vec![0.0; nf], vec![0.0; nf]];
         let mut big_b = [vec![0.0; nf], vec![0.0; nf]];
         let mut hbya: [Vec<Vec3>; 2] = [vec![], vec![]];
-        let mut phi_hbya: [Vec<f64>; 2] = [vec![], vec![]];
         let mut fixed: [Vec<bool>; 2] = [vec![], vec![]];
         let mut ps_part = vec![0.0; nf];
+        let mut phi_hbya_ddt: [Vec<f64>; 2] = [vec![0.0; nf], vec![0.0; nf]];
         for k in 0..2 {
             let m = &eqns[k];
             let a_cells = m.a(mesh, geo);
@@ -1405,6 +1526,7 @@ impl TwoPhaseCase {
             for f in 0..nf {
                 if fixed[k][f] || mag_s[f] == 0.0 {
                     big_b[k][f] = if mag_s[f] == 0.0 { 0.0 } else { ph[f] };
+                    phi_hbya_ddt[k][f] = big_b[k][f];
                     continue;
                 }
                 a[k][f] = ar_f[f];
@@ -1413,6 +1535,7 @@ impl TwoPhaseCase {
                     * ((rho_faces[k][f] - rho_m_f[f]) * self.setup.g.dot(&geo.face_areas[f])
                         - self.ghf[f] * sn(rho_m, &rho_m_b, f) * mag_s[f]);
                 big_b[k][f] = ph[f] + rddt_f[f] * phi_old_k[f] + buoy;
+                phi_hbya_ddt[k][f] = ph[f] + rddt_f[f] * phi_old_k[f];
                 if k == d {
                     let ga = sn(&st.alpha.internal, &a_d_b, f) * mag_s[f];
                     ps_part[f] = rp_f[f] * ga;
@@ -1424,7 +1547,6 @@ impl TwoPhaseCase {
             let hb_full: Vec<Vec3> = (0..ncells)
                 .map(|cell| hb[cell] + st.u[k].old_values()[cell] * (ddt_coeff[k][cell] * ra[cell]))
                 .collect();
-            phi_hbya[k] = flux_cells(mesh, geo, &hb_full, &st.u[k], &fixed[k]);
             hbya[k] = hb_full;
         }
         // elimination and the pressure equation
@@ -1552,7 +1674,8 @@ impl TwoPhaseCase {
         }
         // velocities
         for k in 0..2 {
-            let diff: Vec<f64> = (0..nf).map(|f| st.phi[k][f] - phi_hbya[k][f]).collect();
+            // the face forces only: the old-time part stays the cell's own (module docs)
+            let diff: Vec<f64> = (0..nf).map(|f| st.phi[k][f] - phi_hbya_ddt[k][f]).collect();
             // all faces in the fit, fixed-velocity boundary faces included: leaving those
             // out (their flux difference is the wall's reaction) made the rotor/stator drum
             // diverge at the first re-match near t = 0.095 s; not understood yet
@@ -1619,6 +1742,96 @@ impl TwoPhaseCase {
     }
 }
 
+/// Keeps α in [0, α_max] (`alphaMax` of the dispersed phase, the bound twoPhaseEulerFoam's
+/// MULES limiter applies) conservatively, after the α equation: a cell above α_max has its
+/// inflow on internal faces scaled down by its excess, the particles staying in the cells
+/// they came from; a cell below 0 has its outflow scaled down likewise. Repeated while a
+/// correction pushes a donor out of bounds (at most 100 sweeps). Each face flux
+/// `alpha_phi` (α_f φ_d, volume per second) changes once for both its cells, so Σ α V is
+/// unchanged to round-off and α, `alpha_phi` still satisfy V (α − α⁰)/Δt + Σ_f α_f φ_f = 0.
+/// Returns the number of cells limited and the particle volume moved [m³].
+pub(crate) fn bound_alpha(
+    mesh: &PolyMesh,
+    geo: &Geometry,
+    alpha: &mut [f64],
+    alpha_phi: &mut [f64],
+    dt: f64,
+    lo: &[f64],
+    hi: &[f64],
+) -> (usize, f64) {
+    let ni = mesh.n_internal_faces();
+    let n = mesh.n_cells;
+    // no tolerance: the sweeps end when a sweep changes nothing
+    let tol = 0.0;
+    let out = |alpha: &[f64]| (0..n).any(|c| alpha[c] > hi[c] + tol || alpha[c] < lo[c] - tol);
+    if !out(alpha) {
+        return (0, 0.0);
+    }
+    let mut limited = vec![false; n];
+    let mut moved = 0.0;
+    let mut inflow = vec![0.0; n];
+    let mut outflow = vec![0.0; n];
+    let mut scale_in = vec![1.0; n];
+    let mut scale_out = vec![1.0; n];
+    for _sweep in 0..100 {
+        if !out(alpha) {
+            break;
+        }
+        inflow.fill(0.0);
+        outflow.fill(0.0);
+        for f in 0..ni {
+            let (o, nb) = (mesh.owner[f] as usize, mesh.neighbour[f] as usize);
+            let q = alpha_phi[f];
+            if q > 0.0 {
+                outflow[o] += q;
+                inflow[nb] += q;
+            } else {
+                outflow[nb] -= q;
+                inflow[o] -= q;
+            }
+        }
+        for c in 0..n {
+            let v = geo.cell_volumes[c] / dt;
+            scale_in[c] = 1.0;
+            scale_out[c] = 1.0;
+            if alpha[c] > hi[c] + tol && inflow[c] > 0.0 {
+                scale_in[c] = (1.0 - (alpha[c] - hi[c]) * v / inflow[c]).max(0.0);
+                limited[c] = true;
+            } else if alpha[c] < lo[c] - tol && outflow[c] > 0.0 {
+                scale_out[c] = (1.0 - (lo[c] - alpha[c]) * v / outflow[c]).max(0.0);
+                limited[c] = true;
+            }
+        }
+        let mut changed = false;
+        for f in 0..ni {
+            let (o, nb) = (mesh.owner[f] as usize, mesh.neighbour[f] as usize);
+            let q = alpha_phi[f];
+            // the donor and the receiver of this face
+            let (from, to) = if q > 0.0 { (o, nb) } else { (nb, o) };
+            let s = scale_in[to].min(scale_out[from]);
+            if s < 1.0 {
+                let dq = q * (1.0 - s);
+                alpha_phi[f] -= dq;
+                let dv = dq.abs() * dt;
+                alpha[to] -= dv / geo.cell_volumes[to];
+                alpha[from] += dv / geo.cell_volumes[from];
+                moved += dv;
+                changed = true;
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    // what round-off leaves below zero (|α| < 1e-15, a change of Σ α V at round-off level)
+    for a in alpha.iter_mut() {
+        if *a < 0.0 && *a > -1e-15 {
+            *a = 0.0;
+        }
+    }
+    (limited.iter().filter(|&&x| x).count(), moved)
+}
+
 /// The boundary value of α on boundary face `f` (the owner's value off patches with values).
 fn af_boundary(mesh: &PolyMesh, alpha: &GeoField<f64>, f: usize) -> f64 {
     for (pi, p) in mesh.patches.iter().enumerate() {
@@ -1630,4 +1843,82 @@ fn af_boundary(mesh: &PolyMesh, alpha: &GeoField<f64>, f: usize) -> f64 {
         }
     }
     alpha.internal[mesh.owner[f] as usize]
+}
+
+#[cfg(test)]
+mod bound_tests {
+    use super::bound_alpha;
+    use crate::linear::test_util::box_mesh;
+    use crate::mesh::Geometry;
+
+    /// A column of cells whose α equation overfilled one cell and emptied another below 0:
+    /// the limiter brings both into [0, α_max], keeps Σ α V, and the fluxes still explain
+    /// the change of every cell from its old value.
+    #[test]
+    fn bound_alpha_is_conservative_and_bounded() {
+        let mesh = box_mesh(1, 6, 1);
+        let geo = Geometry::new(&mesh);
+        let n = mesh.n_cells;
+        let ni = mesh.n_internal_faces();
+        let dt = 0.1;
+        // cells stacked in y, volume 1/6 each (one x column); old α, and upward particle
+        // volume fluxes through the faces between the layers [m³/s] that overfill layer 4
+        // and empty layer 5 below zero
+        let old: Vec<f64> = vec![0.55, 0.55, 0.55, 0.55, 0.6, 0.02];
+        let q_up = [0.2, 0.2, 0.2, 0.3, -0.1];
+        let layer = |c: usize| (geo.cell_centres[c].y * 6.0).floor() as usize;
+        let mut phi = vec![0.0; mesh.n_faces()];
+        for f in 0..ni {
+            let (o, nb) = (mesh.owner[f] as usize, mesh.neighbour[f] as usize);
+            let (lo, ln) = (layer(o), layer(nb));
+            phi[f] = if ln > lo { q_up[lo] } else { -q_up[ln] };
+        }
+        let old: Vec<f64> = (0..n).map(|c| old[layer(c)]).collect();
+        let mut alpha = old.clone();
+        for f in 0..ni {
+            let (o, nb) = (mesh.owner[f] as usize, mesh.neighbour[f] as usize);
+            alpha[o] -= phi[f] * dt / geo.cell_volumes[o];
+            alpha[nb] += phi[f] * dt / geo.cell_volumes[nb];
+        }
+        let amax = 0.62;
+        let before: f64 = alpha
+            .iter()
+            .zip(&geo.cell_volumes)
+            .map(|(a, v)| a * v)
+            .sum();
+        assert!(
+            alpha.iter().any(|&a| a > amax) && alpha.iter().any(|&a| a < 0.0),
+            "{alpha:?}"
+        );
+        let (lo, hi) = (vec![0.0; n], vec![amax; n]);
+        let (cells, moved) = bound_alpha(&mesh, &geo, &mut alpha, &mut phi, dt, &lo, &hi);
+        assert!(cells > 0 && moved > 0.0);
+        let after: f64 = alpha
+            .iter()
+            .zip(&geo.cell_volumes)
+            .map(|(a, v)| a * v)
+            .sum();
+        assert!(
+            ((after - before) / before).abs() < 1e-14,
+            "{before} {after}"
+        );
+        for &a in &alpha {
+            assert!((-1e-12..=amax + 1e-12).contains(&a), "{alpha:?}");
+        }
+        // the fluxes still explain α − α⁰
+        let mut check = old.clone();
+        for f in 0..ni {
+            let (o, nb) = (mesh.owner[f] as usize, mesh.neighbour[f] as usize);
+            check[o] -= phi[f] * dt / geo.cell_volumes[o];
+            check[nb] += phi[f] * dt / geo.cell_volumes[nb];
+        }
+        for c in 0..n {
+            assert!(
+                (check[c] - alpha[c]).abs() < 1e-13,
+                "cell {c}: {} {}",
+                check[c],
+                alpha[c]
+            );
+        }
+    }
 }
