@@ -3,7 +3,8 @@
 # foam-cases/drum-md2 run by granfoam to endTime (default 20 s of rotation), each reported
 # at the end time by converters/drum_md2_report.py: the free-surface tilt (fitted), the
 # active/passive boundary on axis 1, the free-surface velocity against U_max; with each
-# run's alpha_p bounds, particle volume error and wall time.
+# run's alpha_p bounds, particle volume error and wall time; PNG figures and a Markdown
+# report of all variants in WORK/report by converters/drum_report.py.
 #
 #   scripts/drum-md2.sh [--end T] [--work DIR] [--variants "slidingWall rotorStator"]
 set -euo pipefail
@@ -32,3 +33,4 @@ for v in $variants; do
   last=$(ls "$d" | grep -E '^[0-9.e+-]+$' | sort -g | tail -1)
   "$py" "$root/converters/drum_md2_report.py" "$d" --time "$last" --granfoam "$gf"
 done
+"$py" "$root/converters/drum_report.py" --md2 "$work" --md2-variants "$variants" --granfoam "$gf" --out "$work/report"

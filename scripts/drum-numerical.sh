@@ -3,7 +3,8 @@
 # foam-cases/drum-numerical run by granfoam to endTime, then alpha_p and the particles'
 # tangential velocity along the x axis at t = 30 s (121 points, centre to wall) compared
 # between the methods (relative L2), with each run's wall time and its ratio to the seed's
-# table 3 (730 s rotor/stator, 590 s sliding wall, 40 s on two cores).
+# table 3 (730 s rotor/stator, 590 s sliding wall, 40 s on two cores); PNG figures and a
+# Markdown report in WORK/report by converters/drum_report.py.
 #
 #   scripts/drum-numerical.sh [--end T] [--sample-time T] [--work DIR] [--variants "slidingWall rotorStator mrf"]
 set -euo pipefail
@@ -50,3 +51,4 @@ for i, a in enumerate(vs):
     for b in vs[i + 1:]:
         print(f"{a} vs {b}: relative L2 alpha_p {100 * l2(p[a][0], p[b][0]):.3f} %, u_theta {100 * l2(p[a][1], p[b][1]):.3f} %")
 PY
+"$py" "$root/converters/drum_report.py" --v1 "$work" --v1-variants "$variants" --out "$work/report"
