@@ -1391,8 +1391,8 @@ impl TwoPhaseCase {
         let n = self.mesh.n_cells;
         let (lo, hi) = (vec![0.0; n], vec![amax; n]);
         let r = bound_alpha(
-            &self.mesh,
-            &self.geo,
+            &self.addr,
+            &self.geo.cell_volumes,
             &mut st.alpha.internal,
             &mut st.alpha_phi,
             dt,
@@ -1742,85 +1742,83 @@ impl TwoPhaseCase {
     }
 }
 
-/// Keeps α in [0, α_max] (`alphaMax` of the dispersed phase, the bound twoPhaseEulerFoam's
-/// MULES limiter applies) conservatively, after the α equation: a cell above α_max has its
-/// inflow on internal faces scaled down by its excess, the particles staying in the cells
-/// they came from; a cell below 0 has its outflow scaled down likewise. Repeated while a
-/// correction pushes a donor out of bounds (at most 100 sweeps). Each face flux
-/// `alpha_phi` (α_f φ_d, volume per second) changes once for both its cells, so Σ α V is
-/// unchanged to round-off and α, `alpha_phi` still satisfy V (α − α⁰)/Δt + Σ_f α_f φ_f = 0.
-/// Returns the number of cells limited and the particle volume moved [m³].
+/// Keeps α in [lo, hi] per cell ([0, alphaMax] of the dispersed phase, the bound
+/// twoPhaseEulerFoam's MULES applies) conservatively, after the α equation: a cell above its
+/// bound has its inflow on internal faces scaled down by its excess, the particles staying in
+/// the cells they came from; a cell below its bound has its outflow scaled down likewise.
+/// A worklist: a donor (or receiver) pushed out of bounds by a correction is treated in turn
+/// (at most 100 visits per cell first out of bounds). Each face flux `alpha_phi` (α_f φ_d,
+/// volume per second) changes once for both its cells, so Σ α V is unchanged to round-off
+/// and α, `alpha_phi` still satisfy V (α − α⁰)/Δt + Σ_f α_f φ_f = 0. Returns the number of
+/// cells limited and the particle volume moved [m³]. O(cells) when nothing is out of bounds.
 pub(crate) fn bound_alpha(
-    mesh: &PolyMesh,
-    geo: &Geometry,
+    addr: &LduAddressing,
+    vols: &[f64],
     alpha: &mut [f64],
     alpha_phi: &mut [f64],
     dt: f64,
     lo: &[f64],
     hi: &[f64],
 ) -> (usize, f64) {
-    let ni = mesh.n_internal_faces();
-    let n = mesh.n_cells;
-    // no tolerance: the sweeps end when a sweep changes nothing
-    let tol = 0.0;
-    let out = |alpha: &[f64]| (0..n).any(|c| alpha[c] > hi[c] + tol || alpha[c] < lo[c] - tol);
-    if !out(alpha) {
+    let n = addr.n_cells;
+    let mut work: Vec<usize> = (0..n)
+        .filter(|&c| alpha[c] > hi[c] || alpha[c] < lo[c])
+        .collect();
+    if work.is_empty() {
         return (0, 0.0);
     }
-    let mut limited = vec![false; n];
+    let mut limited = 0usize;
     let mut moved = 0.0;
-    let mut inflow = vec![0.0; n];
-    let mut outflow = vec![0.0; n];
-    let mut scale_in = vec![1.0; n];
-    let mut scale_out = vec![1.0; n];
-    for _sweep in 0..100 {
-        if !out(alpha) {
+    let mut visits = 100 * work.len() + 1000;
+    while let Some(c) = work.pop() {
+        if visits == 0 {
             break;
         }
-        inflow.fill(0.0);
-        outflow.fill(0.0);
-        for f in 0..ni {
-            let (o, nb) = (mesh.owner[f] as usize, mesh.neighbour[f] as usize);
-            let q = alpha_phi[f];
-            if q > 0.0 {
-                outflow[o] += q;
-                inflow[nb] += q;
+        visits -= 1;
+        let over = alpha[c] > hi[c];
+        if !over && alpha[c] >= lo[c] {
+            continue;
+        }
+        // the flux into c (over) or out of c (under) on each face, and its partner cell
+        let into = |q: f64, owner: bool| if owner { -q } else { q };
+        let mut total = 0.0;
+        for (f, owner) in addr.faces_of(c) {
+            let q = into(alpha_phi[f], owner);
+            if (over && q > 0.0) || (!over && q < 0.0) {
+                total += q.abs();
+            }
+        }
+        if total <= 0.0 {
+            continue;
+        }
+        limited += 1;
+        let excess = if over {
+            alpha[c] - hi[c]
+        } else {
+            lo[c] - alpha[c]
+        } * vols[c]
+            / dt;
+        let keep = (1.0 - excess / total).max(0.0);
+        for (f, owner) in addr.faces_of(c) {
+            let q = into(alpha_phi[f], owner);
+            if !((over && q > 0.0) || (!over && q < 0.0)) {
+                continue;
+            }
+            let partner = if owner { addr.upper[f] } else { addr.lower[f] } as usize;
+            let dq = alpha_phi[f] * (1.0 - keep);
+            alpha_phi[f] -= dq;
+            let dv = dq.abs() * dt;
+            if over {
+                alpha[c] -= dv / vols[c];
+                alpha[partner] += dv / vols[partner];
             } else {
-                outflow[nb] -= q;
-                inflow[o] -= q;
+                alpha[c] += dv / vols[c];
+                alpha[partner] -= dv / vols[partner];
             }
-        }
-        for c in 0..n {
-            let v = geo.cell_volumes[c] / dt;
-            scale_in[c] = 1.0;
-            scale_out[c] = 1.0;
-            if alpha[c] > hi[c] + tol && inflow[c] > 0.0 {
-                scale_in[c] = (1.0 - (alpha[c] - hi[c]) * v / inflow[c]).max(0.0);
-                limited[c] = true;
-            } else if alpha[c] < lo[c] - tol && outflow[c] > 0.0 {
-                scale_out[c] = (1.0 - (lo[c] - alpha[c]) * v / outflow[c]).max(0.0);
-                limited[c] = true;
+            moved += dv;
+            if alpha[partner] > hi[partner] || alpha[partner] < lo[partner] {
+                work.push(partner);
             }
-        }
-        let mut changed = false;
-        for f in 0..ni {
-            let (o, nb) = (mesh.owner[f] as usize, mesh.neighbour[f] as usize);
-            let q = alpha_phi[f];
-            // the donor and the receiver of this face
-            let (from, to) = if q > 0.0 { (o, nb) } else { (nb, o) };
-            let s = scale_in[to].min(scale_out[from]);
-            if s < 1.0 {
-                let dq = q * (1.0 - s);
-                alpha_phi[f] -= dq;
-                let dv = dq.abs() * dt;
-                alpha[to] -= dv / geo.cell_volumes[to];
-                alpha[from] += dv / geo.cell_volumes[from];
-                moved += dv;
-                changed = true;
-            }
-        }
-        if !changed {
-            break;
         }
     }
     // what round-off leaves below zero (|α| < 1e-15, a change of Σ α V at round-off level)
@@ -1829,7 +1827,7 @@ pub(crate) fn bound_alpha(
             *a = 0.0;
         }
     }
-    (limited.iter().filter(|&&x| x).count(), moved)
+    (limited, moved)
 }
 
 /// The boundary value of α on boundary face `f` (the owner's value off patches with values).
@@ -1891,7 +1889,9 @@ mod bound_tests {
             "{alpha:?}"
         );
         let (lo, hi) = (vec![0.0; n], vec![amax; n]);
-        let (cells, moved) = bound_alpha(&mesh, &geo, &mut alpha, &mut phi, dt, &lo, &hi);
+        let addr = crate::matrix::LduAddressing::from_mesh(&mesh);
+        let (cells, moved) =
+            bound_alpha(&addr, &geo.cell_volumes, &mut alpha, &mut phi, dt, &lo, &hi);
         assert!(cells > 0 && moved > 0.0);
         let after: f64 = alpha
             .iter()
