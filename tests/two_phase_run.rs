@@ -173,9 +173,15 @@ fn drum_v1_short(variant: Variant) {
 /// OpenFOAM's blockMesh (`cells` replaces its 30 x 200 x 1); `None`, with a message, where
 /// OpenFOAM is not installed.
 fn fluidised_bed(name: &str, cells: Option<&str>) -> Option<PathBuf> {
-    let tut = Path::new(
-        "/usr/share/doc/openfoam-examples/examples/multiphase/twoPhaseEulerFoam/laminar/fluidisedBed",
-    );
+    fluidised_bed_tutorial("laminar", name, cells)
+}
+
+/// [`fluidised_bed`] of the `laminar` or the `RAS` tutorial.
+fn fluidised_bed_tutorial(kind: &str, name: &str, cells: Option<&str>) -> Option<PathBuf> {
+    let tut = PathBuf::from(format!(
+        "/usr/share/doc/openfoam-examples/examples/multiphase/twoPhaseEulerFoam/{kind}/fluidisedBed"
+    ));
+    let tut = tut.as_path();
     if !tut.exists() || !Path::new("/usr/bin/blockMesh").exists() {
         eprintln!("skipped: OpenFOAM 1912 (blockMesh and the tutorials) is not installed; scripts/install-openfoam.sh installs it");
         return None;
@@ -293,6 +299,64 @@ fn fluidised_bed_laminar_short() {
         "inflow {qin} vs {}",
         0.25 * area
     );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// twoPhaseEulerFoam's RAS fluidisedBed (gas k–ε with wall functions, particles by kinetic
+/// theory with the Θ transport equation) for a few steps: k and ε stay positive and finite,
+/// the gas is turbulent (ν_t well above ν somewhere), the wall cells carry the wall-function
+/// ε, and the particle volume is conserved.
+#[test]
+fn fluidised_bed_ras_short() {
+    let Some(dir) = fluidised_bed_tutorial("RAS", "fluidised-bed-ras", None) else {
+        return;
+    };
+    let cd = dir.join("system/controlDict");
+    set_entry(&cd, "endTime", "0.004");
+    set_entry(&cd, "writeInterval", "0.004");
+    let t = run(&dir);
+    assert!((t - 0.004).abs() < 1e-9);
+    let mesh = read_poly_mesh(&dir).unwrap();
+    let geo = granfoam::mesh::Geometry::new(&mesh);
+    let k = read_vol_field::<f64>(&dir.join("0.004"), "k.air", &mesh).unwrap();
+    let eps = read_vol_field::<f64>(&dir.join("0.004"), "epsilon.air", &mesh).unwrap();
+    let mut nut_max = 0.0f64;
+    for c in 0..mesh.n_cells {
+        let (kc, ec) = (k.internal[c], eps.internal[c]);
+        assert!(
+            kc > 0.0 && kc.is_finite() && ec > 0.0 && ec.is_finite(),
+            "cell {c}: k {kc}, epsilon {ec}"
+        );
+        nut_max = nut_max.max(0.09 * kc * kc / ec);
+    }
+    // the tutorial starts from k = 1, epsilon = 10 (nu_t = 0.009 m2/s): k-epsilon decays it
+    // in the bulk (k/epsilon = 0.1 s) and the wall functions act at the walls
+    let nu = 1.84e-5 / 0.58;
+    println!("nu_t max {nut_max} m2/s (nu {nu})");
+    assert!(nut_max > 10.0 * nu && nut_max < 0.1, "nu_t max {nut_max}");
+    let kmean = k.internal.iter().sum::<f64>() / mesh.n_cells as f64;
+    println!("k mean {kmean} m2/s2 (initially 1)");
+    assert!(kmean < 1.0 && kmean > 0.5, "k mean {kmean}");
+    // a wall cell: epsilon = Cmu^0.75 k^1.5 / (kappa y)
+    let walls = mesh.patches.iter().find(|p| p.name == "walls").unwrap();
+    let f = walls.start + walls.size / 2;
+    let c = mesh.owner[f] as usize;
+    let n = geo.face_areas[f] / geo.face_areas[f].norm();
+    let y = (geo.face_centres[f] - geo.cell_centres[c]).dot(&n).abs();
+    let want = 0.09f64.powf(0.75) * k.internal[c].powf(1.5) / (0.41 * y);
+    // (the cell's k moved after its epsilon was set: k is solved after epsilon)
+    assert!(
+        (eps.internal[c] / want - 1.0).abs() < 0.05,
+        "wall cell {c}: epsilon {} vs {want}",
+        eps.internal[c]
+    );
+    let a0 = read_vol_field::<f64>(&dir.join("0"), "alpha.particles", &mesh).unwrap();
+    let a1 = read_vol_field::<f64>(&dir.join("0.004"), "alpha.particles", &mesh).unwrap();
+    let err = (total(&a1.internal, &geo.cell_volumes) - total(&a0.internal, &geo.cell_volumes))
+        .abs()
+        / total(&a0.internal, &geo.cell_volumes);
+    println!("particle volume: relative change {err:e}");
+    assert!(err < 1e-12, "particle volume changed by {err:e}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 

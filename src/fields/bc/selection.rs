@@ -30,6 +30,8 @@ pub const TYPES: &[&str] = &[
     "prghPressure",
     "JohnsonJacksonParticleSlip",
     "JohnsonJacksonParticleTheta",
+    "kqRWallFunction",
+    "epsilonWallFunction",
 ];
 
 fn boxed<T: FieldValue>(
@@ -232,6 +234,30 @@ fn build<T: FieldValue>(e: &EntryCtx<T>, ctx: &PatchCtx) -> Result<Selected<T>, 
             }
             boxed::<T>(
                 FixedGradient::new::<T>("JohnsonJacksonParticleTheta", &vec![T::default(); n]),
+                value_or_zero(),
+            )
+        }
+        "kqRWallFunction" | "epsilonWallFunction" => {
+            // wall functions of k–ε (the gas's RAS model): a zero gradient at the face; the
+            // k–ε solver fixes ε in the wall cells of epsilonWallFunction patches
+            if T::N != 1 {
+                return Err(e.error(
+                    "type",
+                    format!(
+                        "type {} applies to k or epsilon (scalar fields) only",
+                        e.pf.bc_type
+                    ),
+                ));
+            }
+            boxed::<T>(
+                FixedGradient::new::<T>(
+                    if e.pf.bc_type == "kqRWallFunction" {
+                        "kqRWallFunction"
+                    } else {
+                        "epsilonWallFunction"
+                    },
+                    &vec![T::default(); n],
+                ),
                 value_or_zero(),
             )
         }

@@ -4,7 +4,7 @@
 //! not model with an error naming the file, line and keyword; [`solver`] is the coupled step
 //! (its header gives the equations and their discretisation), [`theta`] the granular
 //! temperature equation, [`energy`] the phases' energy equations and the gas density of
-//! non-isothermal runs, [`run`] the time loop (static meshes, sliding walls, MRF zones, and
+//! non-isothermal runs, [`k_epsilon`] the gas's k–ε, [`run`] the time loop (static meshes, sliding walls, MRF zones, and
 //! rotor/stator meshes re-matched every step).
 //!
 //! # What is read
@@ -13,7 +13,7 @@
 //! |---|---|
 //! | constant/phaseProperties | `phases (a b)`; per phase `diameterModel constant` (`constantCoeffs { d; }`), `residualAlpha`, `alphaMax` (optional); `blending { default { type none; continuousPhase <gas>; } }`; `drag` of the (particles in gas) pair ([`crate::models::drag`]); `virtualMass` (`constantCoefficient` with `Cvm`, or `none`); `sigma`; `pMin`; `heatTransfer` (`RanzMarshall` with `residualAlpha`: used in non-isothermal runs, ignored in isothermal ones); `lift`, `wallLubrication`, `turbulentDispersion` (empty or `type none`), `aspectRatio`, `phaseTransfer` (empty) |
 //! | constant/thermophysicalProperties.&lt;phase&gt; | `thermoType { transport const; equationOfState rhoConst \| perfectGas \| perfectFluid \| incompressiblePerfectGas; }`, `mixture { specie { molWeight; } equationOfState { rho \| R rho0 \| pRef; } thermodynamics { Cp; } transport { mu; Pr; } }`: isothermal runs take a constant density, evaluated at the initial p and T where the equation of state needs them; non-isothermal runs evaluate the gas's density per cell from the local p and T, and need `thermo hConst` (Cp) and Pr (κ = Cp μ/Pr) |
-//! | constant/turbulenceProperties.&lt;phase&gt; | particles: `laminar`, or `RAS` with `kineticTheory` / `phasePressure` ([`crate::models::particle_stress`]); gas: `laminar` (`Stokes`) or a `RAS` model name of OpenFOAM's phase models (recorded) |
+//! | constant/turbulenceProperties.&lt;phase&gt; | particles: `laminar`, or `RAS` with `kineticTheory` / `phasePressure` ([`crate::models::particle_stress`]); gas: `laminar` (`Stokes`), `RAS` with `kEpsilon` (solved, [`k_epsilon`]; `kEpsilonCoeffs` optional; then 0/k.&lt;gas&gt; and 0/epsilon.&lt;gas&gt; with `kqRWallFunction` / `epsilonWallFunction` walls are read and written), or another `RAS` model name of OpenFOAM's phase models (recorded, the gas solved laminar with a warning) |
 //! | 0/T.&lt;phase&gt;, 0/p | the initial temperatures and pressure (first time directory); both phases at one uniform temperature with no boundary bringing another one: isothermal, no energy equation; otherwise both phases' temperature equations are solved and written |
 //! | constant/g | `value (gx gy gz)` |
 //! | system/fvSolution | `PIMPLE { nOuterCorrectors nCorrectors nNonOrthogonalCorrectors nEnergyCorrectors faceMomentum pRefCell pRefValue }`, `solvers { "alpha.*" { nAlphaCorr nAlphaSubCycles cAlpha implicitPhasePressure } }` |
@@ -37,6 +37,7 @@
 //! ignored with a note.
 
 pub mod energy;
+pub mod k_epsilon;
 pub mod run;
 pub mod setup;
 pub mod solver;

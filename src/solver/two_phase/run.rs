@@ -29,6 +29,9 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
     // what the coupled solver does not model yet is said, not skipped silently
     for ph in &setup.phases {
         if let super::setup::PhaseTurbulence::GasRas(m) = &ph.turbulence {
+            if m == "kEpsilon" {
+                continue;
+            }
             log.line(&format!(
                 "warning: {}: RAS model {m} is read but the gas is solved laminar (no turbulence model yet)",
                 ph.name
@@ -191,6 +194,10 @@ pub fn write_state(
         }
         write_vol_field(dir, &st.p_rgh.to_vol(), fmt, time_name)?;
         write_vol_field(dir, &st.p.to_vol(), fmt, time_name)?;
+        if let Some(ke) = &st.k_eps {
+            write_vol_field(dir, &ke.k.to_vol(), fmt, time_name)?;
+            write_vol_field(dir, &ke.epsilon.to_vol(), fmt, time_name)?;
+        }
         if let Some(th) = &st.theta {
             write_vol_field(dir, &th.to_vol(), fmt, time_name)?;
         }

@@ -140,6 +140,8 @@ pub struct TwoPhaseState {
     pub particle_volume_out: f64,
     /// Temperatures and gas density of a non-isothermal run.
     pub thermal: Option<super::energy::Thermal>,
+    /// The gas's k–ε (`RASModel kEpsilon` of the continuous phase).
+    pub k_eps: Option<super::k_epsilon::GasKEpsilon>,
 }
 
 /// The per-cell particle properties of an outer iteration.
@@ -295,8 +297,10 @@ impl TwoPhaseCase {
             .sum();
         let nf = self.mesh.n_faces();
         let thermal = self.read_thermal(dir, &p)?;
+        let k_eps = self.read_k_epsilon(dir)?;
         Ok(TwoPhaseState {
             thermal,
+            k_eps,
             phi_star: phi[d].clone(),
             phi_old: phi.clone(),
             ddt_defect: None,
@@ -312,6 +316,30 @@ impl TwoPhaseCase {
             particle_volume0,
             particle_volume_out: 0.0,
         })
+    }
+
+    /// k and ε of the gas when its RAS model is kEpsilon.
+    fn read_k_epsilon(
+        &self,
+        dir: &Path,
+    ) -> Result<Option<super::k_epsilon::GasKEpsilon>, FoamError> {
+        let gas = &self.setup.phases[self.c()];
+        if !matches!(&gas.turbulence, PhaseTurbulence::GasRas(m) if m == "kEpsilon") {
+            return Ok(None);
+        }
+        let tp = read_file(
+            &self
+                .setup
+                .case
+                .join(format!("constant/turbulenceProperties.{}", gas.name)),
+        )?;
+        let ras = tp.dict.req_dict("RAS")?;
+        let coeffs = super::k_epsilon::KEpsilonCoeffs::read(ras)?;
+        let k = read_scalar(dir, &format!("k.{}", gas.name), self)?;
+        let eps = read_scalar(dir, &format!("epsilon.{}", gas.name), self)?;
+        Ok(Some(super::k_epsilon::GasKEpsilon::new(
+            coeffs, k, eps, self,
+        )))
     }
 
     /// Particle-stress properties from the current fields.
@@ -548,6 +576,11 @@ pub fn flux_cells(
 }
 
 /// Face values: linear inside, the boundary values on patches (0 on empty ones).
+/// α of the particles at the faces (linear, boundary values on patches).
+pub(super) fn face_alpha(case: &TwoPhaseCase, st: &TwoPhaseState) -> Vec<f64> {
+    face_scalar(&case.mesh, &case.geo, &st.alpha.internal, Some(&st.alpha))
+}
+
 pub(super) fn face_scalar(
     mesh: &PolyMesh,
     geo: &Geometry,
@@ -811,6 +844,10 @@ impl TwoPhaseCase {
         if let Some(th) = &mut st.theta {
             th.store_old();
         }
+        if let Some(ke) = &mut st.k_eps {
+            ke.k.store_old();
+            ke.epsilon.store_old();
+        }
         if let Some(th) = &mut st.thermal {
             for tk in th.t.iter_mut() {
                 tk.store_old();
@@ -881,7 +918,8 @@ impl TwoPhaseCase {
             mu_cells[d] = props.mu.clone();
             lambda_cells[d] = props.lambda.clone();
             for cell in 0..ncells {
-                mu_cells[c][cell] = alpha_k(c, cell).max(0.0) * ph_c.mu;
+                let nut = st.k_eps.as_ref().map_or(0.0, |t| t.nut[cell]);
+                mu_cells[c][cell] = alpha_k(c, cell).max(0.0) * (ph_c.mu + rho[c][cell] * nut);
             }
             let mut ddt_coeff: [Vec<f64>; 2] = [vec![0.0; ncells], vec![0.0; ncells]];
             // virtual mass (constantCoefficient): F_vm = Cvm ρ_c α_d (DU_c/Dt − DU_d/Dt) on
@@ -939,7 +977,16 @@ impl TwoPhaseCase {
                 let dv = fvc::div_flux(mesh, geo, &mass_flux);
                 let neg: Vec<f64> = dv.iter().map(|x| -x).collect();
                 m.add_scaled(&fvm::sp(&self.addr, mesh, geo, &neg), 1.0);
-                let mu_f = face_scalar(mesh, geo, &mu_cells[k], None);
+                let mut mu_f = face_scalar(mesh, geo, &mu_cells[k], None);
+                // the gas's wall-function viscosity on the wall faces (nutkWallFunction)
+                if k == c {
+                    if let Some(t) = &st.k_eps {
+                        for &(f, nutw) in &t.nut_wall {
+                            let a = 1.0 - st.alpha.internal[mesh.owner[f] as usize].clamp(0.0, 1.0);
+                            mu_f[f] = a * (ph_c.mu + rho_faces[c][f] * nutw);
+                        }
+                    }
+                }
                 m.add_scaled(
                     &fvm::laplacian(
                         &self.addr,
@@ -1070,6 +1117,11 @@ impl TwoPhaseCase {
             }
             // 5. Θ
             self.correct_theta(st, dt, &props, log)?;
+            // 6. the gas's k–ε, on the final outer iteration (OpenFOAM's turbOnFinalIterOnly)
+            if final_outer && st.k_eps.is_some() {
+                let (rho_cells, rho_faces) = self.densities(st);
+                super::k_epsilon::solve_k_epsilon(self, st, &rho_cells[c], &rho_faces[c], dt, log)?;
+            }
         }
         // p from p_rgh
         let (rho_cells, rho_faces) = self.densities(st);
@@ -1372,6 +1424,19 @@ impl TwoPhaseCase {
             } - lap_flux[f];
             if f < ni {
                 st.alpha_phi[f] += corr_flux[f];
+            }
+        }
+        // α from its face fluxes, V (α − α⁰)/Δt + Σ_f F_f = 0 exactly: the linear solver's
+        // tolerance then leaves no trace in Σ α V (the fluxes telescope)
+        for (cell, a) in st.alpha.internal.iter_mut().enumerate() {
+            *a = old[cell];
+        }
+        for f in 0..mesh.n_faces() {
+            let o = mesh.owner[f] as usize;
+            st.alpha.internal[o] -= st.alpha_phi[f] * dt / geo.cell_volumes[o];
+            if f < ni {
+                let nb = mesh.neighbour[f] as usize;
+                st.alpha.internal[nb] += st.alpha_phi[f] * dt / geo.cell_volumes[nb];
             }
         }
         let amax = self.setup.phases[d].alpha_max.unwrap_or(1.0);
@@ -1761,9 +1826,10 @@ pub(crate) fn bound_alpha(
     hi: &[f64],
 ) -> (usize, f64) {
     let n = addr.n_cells;
-    let mut work: Vec<usize> = (0..n)
-        .filter(|&c| alpha[c] > hi[c] || alpha[c] < lo[c])
-        .collect();
+    // a tolerance well above round-off, so that round-off does not ping-pong between cells
+    let tol = 1e-14;
+    let out = |a: f64, c: usize| a > hi[c] + tol || a < lo[c] - tol;
+    let mut work: Vec<usize> = (0..n).filter(|&c| out(alpha[c], c)).collect();
     if work.is_empty() {
         return (0, 0.0);
     }
@@ -1775,10 +1841,10 @@ pub(crate) fn bound_alpha(
             break;
         }
         visits -= 1;
-        let over = alpha[c] > hi[c];
-        if !over && alpha[c] >= lo[c] {
+        if !out(alpha[c], c) {
             continue;
         }
+        let over = alpha[c] > hi[c];
         // the flux into c (over) or out of c (under) on each face, and its partner cell
         let into = |q: f64, owner: bool| if owner { -q } else { q };
         let mut total = 0.0;
@@ -1816,14 +1882,15 @@ pub(crate) fn bound_alpha(
                 alpha[partner] -= dv / vols[partner];
             }
             moved += dv;
-            if alpha[partner] > hi[partner] || alpha[partner] < lo[partner] {
+            if out(alpha[partner], partner) {
                 work.push(partner);
             }
         }
     }
-    // what round-off leaves below zero (|α| < 1e-15, a change of Σ α V at round-off level)
+    // what the tolerance leaves below zero (|α| ≤ 1e-14: a change of Σ α V of at most
+    // 1e-14 of the cells' volume)
     for a in alpha.iter_mut() {
-        if *a < 0.0 && *a > -1e-15 {
+        if *a < 0.0 && *a >= -tol {
             *a = 0.0;
         }
     }
