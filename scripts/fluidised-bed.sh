@@ -1,27 +1,30 @@
 #!/usr/bin/env bash
-# twoPhaseEulerFoam's laminar fluidisedBed tutorial (OpenFOAM 1912), run unmodified by
+# twoPhaseEulerFoam's fluidisedBed tutorial (OpenFOAM 1912; laminar, or RAS with --tutorial RAS), run unmodified by
 # granfoam and by twoPhaseEulerFoam, then compared: time-averaged pressure drop and bed
 # height (converters/fluidised_bed_compare.py). Issue 5 / SPEC V3.
 #
-#   scripts/fluidised-bed.sh [--end T] [--work DIR] [--golden] [--skip-openfoam]
+#   scripts/fluidised-bed.sh [--end T] [--work DIR] [--golden] [--skip-openfoam] [--tutorial laminar|RAS]
 #
 # --end T      endTime of both runs (default: the tutorial's 2 s)
 # --golden     write the twoPhaseEulerFoam figures to tests/reference/golden/fluidised-bed/
+#              (fluidised-bed-ras/ for the RAS tutorial)
 # --skip-openfoam  reuse DIR/openfoam from an earlier run
 # Prints both codes' wall and CPU times and their ratio.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-end=2; work=/tmp/granfoam-fluidised-bed; golden=0; skip_of=0
+end=2; work=/tmp/granfoam-fluidised-bed; golden=0; skip_of=0; kind=laminar
 while [ $# -gt 0 ]; do
   case "$1" in
     --end) end="$2"; shift 2 ;;
     --work) work="$2"; shift 2 ;;
     --golden) golden=1; shift ;;
     --skip-openfoam) skip_of=1; shift ;;
+    --tutorial) kind="$2"; shift 2 ;;
     *) echo "unknown option $1" >&2; exit 2 ;;
   esac
 done
-tut=/usr/share/doc/openfoam-examples/examples/multiphase/twoPhaseEulerFoam/laminar/fluidisedBed
+case "$kind" in laminar|RAS) ;; *) echo "--tutorial: laminar or RAS, not $kind" >&2; exit 2 ;; esac
+tut=/usr/share/doc/openfoam-examples/examples/multiphase/twoPhaseEulerFoam/$kind/fluidisedBed
 [ -d "$tut" ] || { echo "OpenFOAM tutorials missing: run scripts/install-openfoam.sh" >&2; exit 1; }
 source "$root/scripts/openfoam-env.sh"
 gf="${GRANFOAM:-$root/target/release/granfoam}"  # GRANFOAM=path runs another build
@@ -53,5 +56,6 @@ echo "wall: granfoam $wgf s, twoPhaseEulerFoam $wof s, ratio twoPhaseEulerFoam/g
 echo "cpu:  granfoam $cgf s, twoPhaseEulerFoam $cof s, ratio twoPhaseEulerFoam/granfoam $(echo "scale=3; $cof / $cgf" | bc)"
 py="$root/converters/.venv/bin/python"; [ -x "$py" ] || py=python3
 args=("$work/granfoam" "$work/openfoam" --from "$(echo "$end / 2" | bc -l)")
-[ "$golden" = 1 ] && args+=(--golden "$root/tests/reference/golden/fluidised-bed")
+gdir="$root/tests/reference/golden/fluidised-bed"; [ "$kind" = RAS ] && gdir="$gdir-ras"
+[ "$golden" = 1 ] && args+=(--golden "$gdir")
 "$py" "$root/converters/fluidised_bed_compare.py" "${args[@]}"

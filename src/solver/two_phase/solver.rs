@@ -50,7 +50,11 @@
 //!    its old-time part stays the cell's own. Reconstructing the face's old flux as well
 //!    (R(φ_k − S·(H_k/A_k + a α ρ U⁰/Δt)_f), as before) imprints the second difference of
 //!    the cells' old-time part on the cells: an odd-even pattern in the particle velocity
-//!    below a bed surface that compacted the surface layer (laminar fluidisedBed).
+//!    below a bed surface that compacted the surface layer (laminar fluidisedBed). On a
+//!    rotating mesh the cells keep that form, R(φ_k − S·(H_k/A_k + a α ρ U⁰/Δt)_f): the
+//!    re-match carries the old face fluxes to new faces, and without their mismatch with the
+//!    cell velocities reconstructed the V1 rotor/stator drum jumped at the first re-match
+//!    (t = 0.095 s: α_p 0.41 → 0.13 in a step) and emptied its static core over 40 s.
 //! 4. **Granular temperature**: the algebraic equilibrium Θ (`equilibrium on`), or a
 //!    transport equation (see [`super::theta`]).
 //!
@@ -1330,7 +1334,13 @@ impl TwoPhaseCase {
         let a_lin = face_scalar(mesh, geo, &st.alpha.internal, Some(&st.alpha));
         let mut phi_mix = phi_d.clone();
         let mut phi_rel = vec![0.0; mesh.n_faces()];
+        // (on a rotor/stator mesh the particle flux itself: with the split the V1 drum's
+        // static core emptied within 0.3 s, not understood yet)
+        let one_flux = self.mesh_phi.is_some();
         for f in 0..ni {
+            if one_flux {
+                continue;
+            }
             let a = a_lin[f].clamp(0.0, 1.0);
             phi_mix[f] = a * phi_d[f] + (1.0 - a) * phi_g[f];
             let r = phi_d[f] - phi_g[f];
@@ -1428,10 +1438,18 @@ impl TwoPhaseCase {
         }
         // α from its face fluxes, V (α − α⁰)/Δt + Σ_f F_f = 0 exactly: the linear solver's
         // tolerance then leaves no trace in Σ α V (the fluxes telescope)
+        // (not on a rotor/stator mesh yet: there the solved α is kept, as validated on the V1
+        // drum, Σ α V conserved to the solver's tolerance)
+        let rebuild = self.mesh_phi.is_none();
         for (cell, a) in st.alpha.internal.iter_mut().enumerate() {
-            *a = old[cell];
+            if rebuild {
+                *a = old[cell];
+            }
         }
         for f in 0..mesh.n_faces() {
+            if !rebuild {
+                break;
+            }
             let o = mesh.owner[f] as usize;
             st.alpha.internal[o] -= st.alpha_phi[f] * dt / geo.cell_volumes[o];
             if f < ni {
@@ -1612,6 +1630,10 @@ impl TwoPhaseCase {
             let hb_full: Vec<Vec3> = (0..ncells)
                 .map(|cell| hb[cell] + st.u[k].old_values()[cell] * (ddt_coeff[k][cell] * ra[cell]))
                 .collect();
+            // on a rotating mesh the flux of the whole HbyA (module docs)
+            if st.ddt_defect.is_some() {
+                phi_hbya_ddt[k] = flux_cells(mesh, geo, &hb_full, &st.u[k], &fixed[k]);
+            }
             hbya[k] = hb_full;
         }
         // elimination and the pressure equation
@@ -1739,7 +1761,8 @@ impl TwoPhaseCase {
         }
         // velocities
         for k in 0..2 {
-            // the face forces only: the old-time part stays the cell's own (module docs)
+            // the face forces only: the old-time part stays the cell's own (module docs; on a
+            // rotating mesh φ − S·(HbyA)_f)
             let diff: Vec<f64> = (0..nf).map(|f| st.phi[k][f] - phi_hbya_ddt[k][f]).collect();
             // all faces in the fit, fixed-velocity boundary faces included: leaving those
             // out (their flux difference is the wall's reaction) made the rotor/stator drum
