@@ -149,6 +149,8 @@ pub const VALID_TYPES: &[&str] = &[
     "prghPressure",
     "JohnsonJacksonParticleSlip",
     "JohnsonJacksonParticleTheta",
+    "kqRWallFunction",
+    "epsilonWallFunction",
 ];
 
 /// `n` copies of the all-ones value.
