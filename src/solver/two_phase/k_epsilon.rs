@@ -151,8 +151,8 @@ pub struct GasKEpsilon {
     pub nut: Vec<f64>,
     /// ν_t on the wall-function faces (face index, value).
     pub nut_wall: Vec<(usize, f64)>,
-    /// Wall-function faces: (face, owner cell, normal distance of the cell centre).
-    walls: Vec<(usize, usize, f64)>,
+    /// Wall-function faces: (face, patch, owner cell, normal distance of the cell centre).
+    walls: Vec<(usize, usize, usize, f64)>,
 }
 
 impl GasKEpsilon {
@@ -176,7 +176,7 @@ impl GasKEpsilon {
                 let n = s / s.norm().max(1e-300);
                 let y = (geo.face_centres[f] - geo.cell_centres[c]).dot(&n).abs();
                 if y > 0.0 {
-                    walls.push((f, c, y));
+                    walls.push((f, pi, c, y));
                 }
             }
         }
@@ -202,7 +202,7 @@ impl GasKEpsilon {
         self.nut_wall = self
             .walls
             .iter()
-            .map(|&(f, c, y)| (f, self.coeffs.nut_wall(self.k.internal[c], y, mu / rho(c))))
+            .map(|&(f, _, c, y)| (f, self.coeffs.nut_wall(self.k.internal[c], y, mu / rho(c))))
             .collect();
     }
 }
@@ -257,15 +257,10 @@ pub fn solve_k_epsilon(
     let mut wall_eps = vec![0.0; n];
     let mut wall_g = vec![0.0; n];
     let mut wall_w = vec![0.0; n];
-    for &(f, cell, y) in &turb.walls {
+    for &(f, pi, cell, y) in &turb.walls {
         let k = turb.k.internal[cell];
         let nuw = co.nut_wall(k, y, nu(cell));
         // |∂U/∂n| at the wall from the cell's velocity relative to the wall's
-        let pi = mesh
-            .patches
-            .iter()
-            .position(|p| p.range().contains(&f))
-            .unwrap_or(0);
         let uw = st.u[c].boundary[pi]
             .get(f - mesh.patches[pi].start)
             .copied()

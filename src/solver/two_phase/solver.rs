@@ -1330,16 +1330,22 @@ impl TwoPhaseCase {
         let d = self.d();
         let c = self.c();
         let phi_d = self.relative(&st.phi_star);
-        let phi_g = self.relative(&st.phi[c]);
-        let a_lin = face_scalar(mesh, geo, &st.alpha.internal, Some(&st.alpha));
         let mut phi_mix = phi_d.clone();
         let mut phi_rel = vec![0.0; mesh.n_faces()];
-        // (on a rotor/stator mesh the particle flux itself: with the split the V1 drum's
-        // static core emptied within 0.3 s, not understood yet)
+        // (on a rotor/stator mesh the particle flux itself, as validated on the V1 drum: the
+        // split has not been run there with the solver settings that pass the re-match)
         let one_flux = self.mesh_phi.is_some();
+        let (phi_g, a_lin) = if one_flux {
+            (vec![], vec![])
+        } else {
+            (
+                self.relative(&st.phi[c]),
+                face_scalar(mesh, geo, &st.alpha.internal, Some(&st.alpha)),
+            )
+        };
         for f in 0..ni {
             if one_flux {
-                continue;
+                break;
             }
             let a = a_lin[f].clamp(0.0, 1.0);
             phi_mix[f] = a * phi_d[f] + (1.0 - a) * phi_g[f];
@@ -1486,9 +1492,8 @@ impl TwoPhaseCase {
         r
     }
 
-    /// The high-order part φ_f (α_f − α_f^upwind) of `scheme` on the internal faces,
-    /// limited so that the explicit correction alone can empty no cell below 0 nor fill
-    /// one above 1 within the step (each cell's outgoing corrections scaled together).
+    /// The high-order part φ_f (α_f − α_f^upwind) of `scheme` on the internal faces (not
+    /// limited here: [`bound_alpha`] keeps the result in bounds).
     fn alpha_correction_flux(
         &self,
         st: &TwoPhaseState,
@@ -1630,7 +1635,8 @@ impl TwoPhaseCase {
             let hb_full: Vec<Vec3> = (0..ncells)
                 .map(|cell| hb[cell] + st.u[k].old_values()[cell] * (ddt_coeff[k][cell] * ra[cell]))
                 .collect();
-            // on a rotating mesh the flux of the whole HbyA (module docs)
+            // on a rotating mesh the flux of the whole HbyA (module docs; kept as validated
+            // on the V1 drum, the new form not yet run there with symGaussSeidel)
             if st.ddt_defect.is_some() {
                 phi_hbya_ddt[k] = flux_cells(mesh, geo, &hb_full, &st.u[k], &fixed[k]);
             }
