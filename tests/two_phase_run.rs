@@ -67,6 +67,55 @@ fn drum_v1_rotor_stator_short() {
     drum_v1_short(Variant::RotorStator);
 }
 
+#[test]
+fn drum_v1_rotor_stator_full_mesh_past_the_first_rematches() {
+    // the shipped V1 rotor/stator mesh (3840 static cells, 1280 turning, 160 vs 128
+    // interface faces) to t = 0.12 s. The static core does not see the wall's shear yet, so
+    // its alpha_p stays near the initial 0.44, as the sliding wall's does (it keeps [0.4400,
+    // 0.4444] there at t = 0.1 s). With the old-flux defect dropped on the re-matched
+    // sub-faces the cells beside the interface drifted to 0.406 by t = 0.11 s
+    // (symGaussSeidel) or jumped to 0.23 at t = 0.1 s (PBiCGStab).
+    let src = common::repo().join("foam-cases/drum-numerical");
+    let dir = tmp("drum-v1-rs-full");
+    for d in ["system", "constant", "0"] {
+        common::copy_dir(&src.join(d), &dir.join(d));
+    }
+    common::copy_dir(&src.join("rotorStator/0"), &dir.join("0"));
+    common::copy_dir(&src.join("rotorStator/constant"), &dir.join("constant"));
+    let p = DrumParams::default();
+    let r_interface = p.joining_radius;
+    let mesh = drum_mesh(&p).unwrap();
+    write_poly_mesh(&dir, &mesh, granfoam::io::foam::Format::Ascii).unwrap();
+    let cd = dir.join("system/controlDict");
+    set_entry(&cd, "endTime", "0.12");
+    set_entry(&cd, "writeInterval", "0.12");
+    set_entry(&cd, "writeFormat", "ascii");
+    let t = run(&dir);
+    assert!((t - 0.12).abs() < 1e-9);
+    let geo = granfoam::mesh::Geometry::new(&mesh);
+    let a0 = read_vol_field::<f64>(&dir.join("0"), "alpha.particles", &mesh).unwrap();
+    let a1 = read_vol_field::<f64>(&dir.join("0.12"), "alpha.particles", &mesh).unwrap();
+    let (mut lo, mut hi) = (f64::MAX, f64::MIN);
+    for (c, &a) in a1.internal.iter().enumerate() {
+        let x = geo.cell_centres[c];
+        if (x.x * x.x + x.y * x.y).sqrt() < r_interface {
+            lo = lo.min(a);
+            hi = hi.max(a);
+        }
+    }
+    println!("static core (r < {r_interface} m): alpha_p in [{lo}, {hi}] at t = 0.12 s");
+    assert!(
+        lo > 0.435 && hi < 0.46,
+        "static core alpha_p [{lo}, {hi}] left [0.435, 0.46]"
+    );
+    let v0 = total(&a0.internal, &geo.cell_volumes);
+    let v1 = total(&a1.internal, &geo.cell_volumes);
+    let err = (v1 - v0).abs() / v0;
+    println!("particle volume: relative change {err:e}");
+    assert!(err < 1e-12, "particle volume changed by {err:e}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[derive(PartialEq, Clone, Copy, Debug)]
 enum Variant {
     SlidingWall,

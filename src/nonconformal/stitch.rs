@@ -526,9 +526,30 @@ impl Stitched {
                 y[j] += s;
             }
         };
-        // CG on the consistent positive semi-definite system
+        // CG on the consistent positive semi-definite system. Its null space is z (+1 on
+        // the rotor faces, −1 on the stator faces: λ_i + μ_j = 0 on every pair). In exact
+        // arithmetic r ⟂ z; in floating point r keeps a round-off component along z, on
+        // which CG, once the rest has converged, divides by ever smaller pᵀAp and lets x
+        // grow until the corrected fluxes are garbage (seen on the V1 drum: one cell's net
+        // flux off by 400 1/s). So r and every new residual are projected onto z⊥.
+        let z: Vec<f64> = {
+            let mut z = vec![0.0; n];
+            for sf in &self.subs {
+                z[idx[&sf.rotor_face]] = 1.0;
+                z[idx[&sf.stator_face]] = -1.0;
+            }
+            z
+        };
+        let zz = n as f64;
+        let project = |v: &mut [f64]| {
+            let c = v.iter().zip(&z).map(|(a, b)| a * b).sum::<f64>() / zz;
+            for (a, b) in v.iter_mut().zip(&z) {
+                *a -= c * b;
+            }
+        };
         let mut x = vec![0.0; n];
         let mut res = r.clone();
+        project(&mut res);
         let mut p = res.clone();
         let mut ap = vec![0.0; n];
         let mut rr: f64 = res.iter().map(|v| v * v).sum();
@@ -547,6 +568,7 @@ impl Stitched {
                 x[k] += alpha * p[k];
                 res[k] -= alpha * ap[k];
             }
+            project(&mut res);
             let rr_new: f64 = res.iter().map(|v| v * v).sum();
             let beta = rr_new / rr;
             rr = rr_new;
@@ -554,6 +576,7 @@ impl Stitched {
                 p[k] = res[k] + beta * p[k];
             }
         }
+        project(&mut x);
         for (k, sf) in self.subs.iter().enumerate() {
             let (i, j, a) = pairs[k];
             let v = g[k] + a * (x[i] + x[j]);

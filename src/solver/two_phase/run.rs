@@ -293,15 +293,12 @@ fn move_mesh(
         mm.stitched.flux_from_base(b, &mut out);
         out
     };
-    // the defect is carried on the faces that keep their identity; on the re-matched
-    // sub-faces (whose base faces' defects need not agree) the ddt part is the old velocity
-    // interpolated to the new sub-face alone
-    let mut defect = [from_base(mm, &defect_b[0]), from_base(mm, &defect_b[1])];
-    for sf in &mm.stitched.subs {
-        for d in defect.iter_mut() {
-            d[sf.face as usize] = 0.0;
-        }
-    }
+    // the defect is carried on every face, the re-matched sub-faces included: there it is
+    // interpolated from the two sides' base faces as the fluxes are (per area, averaged),
+    // so the sub-faces' old fluxes keep their pressure-consistent part like every other
+    // face's (with the defect dropped there, the V1 rotor/stator alpha_p profile at t = 3 s
+    // was 2.2 % from the sliding wall's, with it 1.6 %)
+    let defect = [from_base(mm, &defect_b[0]), from_base(mm, &defect_b[1])];
     st.ddt_defect = Some(defect);
     let mut out = vec![];
     mm.stitched.flux_from_base_conservative(&star_b, &mut out);

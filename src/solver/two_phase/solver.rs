@@ -29,8 +29,8 @@
 //!    of each part to the scheme's face value (deferred, `nAlphaCorr` passes). Then
 //!    [`bound_alpha`] keeps α in [0, alphaMax] (the bound twoPhaseEulerFoam's MULES
 //!    applies) by scaling down inflows into overfull cells and outflows from negative ones.
-//!    Each face carries one flux, so Σ α V changes only by the boundary fluxes (to the
-//!    linear solver's tolerance).
+//!    Each face carries one flux, and α is finally rebuilt from those face fluxes, so Σ α V
+//!    changes only by the boundary fluxes, to round-off (on rotor/stator meshes too).
 //! 2. **Momentum** of each phase: M_k U_k with M_k = (α_k + max(α_r − α_k, 0)) ρ_k/Δt + the
 //!    bounded convection ∇·(α_k ρ_k φ_k U) − U ∇·(α_k ρ_k φ_k) − ∇·(μ_k,f ∇U) + K (drag
 //!    implicit in U_k), explicit stress parts in the source. Optional predictor (the
@@ -51,10 +51,9 @@
 //!    (R(φ_k − S·(H_k/A_k + a α ρ U⁰/Δt)_f), as before) imprints the second difference of
 //!    the cells' old-time part on the cells: an odd-even pattern in the particle velocity
 //!    below a bed surface that compacted the surface layer (laminar fluidisedBed). On a
-//!    rotating mesh the cells keep that form, R(φ_k − S·(H_k/A_k + a α ρ U⁰/Δt)_f): the
-//!    re-match carries the old face fluxes to new faces, and without their mismatch with the
-//!    cell velocities reconstructed the V1 rotor/stator drum jumped at the first re-match
-//!    (t = 0.095 s: α_p 0.41 → 0.13 in a step) and emptied its static core over 40 s.
+//!    rotor/stator mesh φ⁰_k on the faces of the new configuration is S·U⁰_f plus the old
+//!    flux defect φ⁰ − S·U⁰_f carried over from the old faces, the re-matched interface
+//!    sub-faces included ([`TwoPhaseState::ddt_defect`]).
 //! 4. **Granular temperature**: the algebraic equilibrium Θ (`equilibrium on`), or a
 //!    transport equation (see [`super::theta`]).
 //!
@@ -1332,21 +1331,9 @@ impl TwoPhaseCase {
         let phi_d = self.relative(&st.phi_star);
         let mut phi_mix = phi_d.clone();
         let mut phi_rel = vec![0.0; mesh.n_faces()];
-        // (on a rotor/stator mesh the particle flux itself, as validated on the V1 drum: the
-        // split has not been run there with the solver settings that pass the re-match)
-        let one_flux = self.mesh_phi.is_some();
-        let (phi_g, a_lin) = if one_flux {
-            (vec![], vec![])
-        } else {
-            (
-                self.relative(&st.phi[c]),
-                face_scalar(mesh, geo, &st.alpha.internal, Some(&st.alpha)),
-            )
-        };
+        let phi_g = self.relative(&st.phi[c]);
+        let a_lin = face_scalar(mesh, geo, &st.alpha.internal, Some(&st.alpha));
         for f in 0..ni {
-            if one_flux {
-                break;
-            }
             let a = a_lin[f].clamp(0.0, 1.0);
             phi_mix[f] = a * phi_d[f] + (1.0 - a) * phi_g[f];
             let r = phi_d[f] - phi_g[f];
@@ -1444,18 +1431,8 @@ impl TwoPhaseCase {
         }
         // α from its face fluxes, V (α − α⁰)/Δt + Σ_f F_f = 0 exactly: the linear solver's
         // tolerance then leaves no trace in Σ α V (the fluxes telescope)
-        // (not on a rotor/stator mesh yet: there the solved α is kept, as validated on the V1
-        // drum, Σ α V conserved to the solver's tolerance)
-        let rebuild = self.mesh_phi.is_none();
-        for (cell, a) in st.alpha.internal.iter_mut().enumerate() {
-            if rebuild {
-                *a = old[cell];
-            }
-        }
+        st.alpha.internal.copy_from_slice(&old);
         for f in 0..mesh.n_faces() {
-            if !rebuild {
-                break;
-            }
             let o = mesh.owner[f] as usize;
             st.alpha.internal[o] -= st.alpha_phi[f] * dt / geo.cell_volumes[o];
             if f < ni {
@@ -1635,11 +1612,6 @@ impl TwoPhaseCase {
             let hb_full: Vec<Vec3> = (0..ncells)
                 .map(|cell| hb[cell] + st.u[k].old_values()[cell] * (ddt_coeff[k][cell] * ra[cell]))
                 .collect();
-            // on a rotating mesh the flux of the whole HbyA (module docs; kept as validated
-            // on the V1 drum, the new form not yet run there with symGaussSeidel)
-            if st.ddt_defect.is_some() {
-                phi_hbya_ddt[k] = flux_cells(mesh, geo, &hb_full, &st.u[k], &fixed[k]);
-            }
             hbya[k] = hb_full;
         }
         // elimination and the pressure equation
@@ -1767,8 +1739,7 @@ impl TwoPhaseCase {
         }
         // velocities
         for k in 0..2 {
-            // the face forces only: the old-time part stays the cell's own (module docs; on a
-            // rotating mesh φ − S·(HbyA)_f)
+            // the face forces only: the old-time part stays the cell's own (module docs)
             let diff: Vec<f64> = (0..nf).map(|f| st.phi[k][f] - phi_hbya_ddt[k][f]).collect();
             // all faces in the fit, fixed-velocity boundary faces included: leaving those
             // out (their flux difference is the wall's reaction) made the rotor/stator drum
