@@ -405,3 +405,47 @@ fn conservative_flux_remap_keeps_every_cell_balanced() {
     assert!(worst(&d2) < 1e-13 * scale);
     assert!(worst(&d1) > 1e3 * worst(&d2));
 }
+
+#[test]
+fn conservative_flux_remap_of_a_recorded_v1_drum_state() {
+    // A state on which the re-matching's correction once failed: the particle flux on the
+    // 160 + 128 interface faces of the V1 drum's rotor/stator mesh at the step to t =
+    // 0.10498 s of a two-fluid run (first line of the file: t; then base face, flux).
+    // The correction solves a singular system; its CG, not kept off the null space, let
+    // round-off along it grow, and the mapped fluxes missed the faces' totals by 4.3e-5
+    // m3/s, 290 times the largest flux (alpha_p beside the interface jumped 0.44 -> 0.425 in
+    // the run, and the run's outcome hung on round-off).
+    let text = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/reference/remap/v1-drum-particle-flux-t0.105.txt"),
+    )
+    .unwrap();
+    let mut lines = text.lines();
+    let t: f64 = lines.next().unwrap().trim().parse().unwrap();
+    let mesh = granfoam::meshgen::drum::drum_mesh(&granfoam::meshgen::drum::DrumParams::default())
+        .unwrap();
+    let n_base = mesh.n_faces();
+    let mut mm = MovingMesh::new(mesh, &spec(1.21), 0.0).unwrap().unwrap();
+    mm.move_to(t).unwrap();
+    let mut base = vec![0.0f64; n_base];
+    for l in lines {
+        let mut it = l.split_whitespace();
+        let f: usize = it.next().unwrap().parse().unwrap();
+        assert!(
+            mm.stitched.interface_face[f],
+            "face {f} is not an interface face"
+        );
+        base[f] = it.next().unwrap().parse().unwrap();
+    }
+    let scale = base.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    let mut phi = vec![];
+    mm.stitched.flux_from_base_conservative(&base, &mut phi);
+    let mut back = vec![];
+    mm.stitched.flux_to_base(&phi, &mut back);
+    let worst = back
+        .iter()
+        .zip(&base)
+        .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
+    println!("largest miss of an interface face's flux: {worst:.3e} of max face flux {scale:.3e}");
+    assert!(worst < 1e-10 * scale);
+}
