@@ -54,8 +54,47 @@ impl SolverCache {
             })?;
             map.insert(key.clone(), s);
         }
-        Ok(map.get_mut(&key).expect("inserted").solve(m, x, b))
+        let solver = map.get_mut(&key).expect("inserted");
+        Ok(solve_about_mean(solver.as_mut(), m, x, b))
     }
+}
+
+/// Solve `m x = b` for the deviation of x from its mean when that mean dwarfs x's spread
+/// (a pressure of 1e5 Pa that varies by a few Pa): x = x̄ + x′ with m x′ = b − m x̄. The
+/// normalised residuals (OpenFOAM's, which measure A x − A x̄) are the same quantities, but
+/// A x is no longer the difference of terms a thousand times larger than it, so their
+/// round-off floor drops with it: the V1 drum's closed-domain p_rgh (about 1e5 Pa, pRefValue)
+/// stalled at normalised residuals of 1.4e-7 to 1.8e-7 against a tolerance of 1e-7 and ran
+/// GAMG to maxIter (200 cycles) in most final solves.
+fn solve_about_mean(
+    solver: &mut dyn LinearSolver,
+    m: &LduMatrix,
+    x: &mut [f64],
+    b: &[f64],
+) -> SolverPerformance {
+    let n = x.len();
+    if n == 0 {
+        return solver.solve(m, x, b);
+    }
+    let mean = x.iter().sum::<f64>() / n as f64;
+    let (lo, hi) = x
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(l, h), &v| (l.min(v), h.max(v)));
+    if !(mean.is_finite() && mean.abs() > 1e3 * (hi - lo)) {
+        return solver.solve(m, x, b);
+    }
+    let xm = vec![mean; n];
+    let mut am = vec![0.0; n];
+    m.amul(&xm, &mut am);
+    let bp: Vec<f64> = b.iter().zip(&am).map(|(bi, ai)| bi - ai).collect();
+    for v in x.iter_mut() {
+        *v -= mean;
+    }
+    let perf = solver.solve(m, x, &bp);
+    for v in x.iter_mut() {
+        *v += mean;
+    }
+    perf
 }
 
 /// The linear layer's messages already start with `file:line: `; keep them once.
@@ -75,4 +114,49 @@ pub fn solve_scalar(
     field: &str,
 ) -> Result<SolverPerformance, FoamError> {
     SolverCache::default().solve(m, x, b, controls, field, field)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::case::FvSolution;
+    use crate::io::foam::parse_str;
+    use crate::linear::test_util::poisson_box;
+
+    #[test]
+    fn a_large_common_level_leaves_the_residual_floor_where_the_variation_puts_it() {
+        // a closed-domain pressure: Neumann Laplacian with a reference cell, the solution
+        // 1e5 Pa plus variations of a few mPa (OpenFOAM's setReference: diag doubled, the
+        // source raised by diag * value)
+        let (mut m, _) = poisson_box(12, 10, 8);
+        let n = m.n();
+        // a pure Neumann operator (OpenFOAM's sign: negative diagonal), the row sums zero
+        let rs = m.sum_mag_off_diag();
+        for (d, r) in m.diag.iter_mut().zip(&rs) {
+            *d = -r;
+        }
+        let exact: Vec<f64> = (0..n)
+            .map(|i| 1e5 + 1e-3 * (0.7 * i as f64).sin())
+            .collect();
+        m.diag[0] *= 2.0;
+        let mut b = vec![0.0; n];
+        m.amul(&exact, &mut b);
+        let text = "FoamFile { version 2.0; format ascii; class dictionary; object fvSolution; }\n\
+                    solvers { p { solver GAMG; smoother DIC; tolerance 1e-9; relTol 0; maxIter 200; } }\n";
+        let sol = FvSolution {
+            dict: parse_str(text, "system/fvSolution").unwrap().dict,
+        };
+        let controls = sol.solver("p").unwrap();
+        let cache = SolverCache::default();
+        let mut x = vec![1e5; n];
+        let perf = cache.solve(&m, &mut x, &b, &controls, "p", "p").unwrap();
+        println!("{perf}");
+        assert!(perf.converged, "{perf}");
+        assert!(perf.n_iterations < 50, "{perf}");
+        let err = x
+            .iter()
+            .zip(&exact)
+            .fold(0.0f64, |a, (u, v)| a.max((u - v).abs()));
+        assert!(err < 1e-7, "max error {err:e}");
+    }
 }
