@@ -4,6 +4,7 @@
 # same particles, kinetic theory and Srivastava-Sundaresan friction) with gravity
 # (constant/g: 0 -9.81 0) and 35 % of its volume filled with beads at alpha_p = 0.6 below a
 # horizontal chord (system/setFieldsDict, applied by `granfoam set-fields`); 20 s of rotation.
+# system/fvSolution: V1's, with PBiCGStab/DILU for U and Theta (the packed bed).
 #   foam-cases/drum-md2/prepare.sh DIR [slidingWall|rotorStator|mrf] [endTime]
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -11,6 +12,6 @@ dir="$1"; variant="${2:-slidingWall}"; end="${3:-20}"
 gf="${GRANFOAM:-$here/../../target/release/granfoam}"
 GRANFOAM="$gf" "$here/../drum-numerical/prepare.sh" "$dir" "$variant" "$end" > /dev/null
 cp "$here/constant/g" "$dir/constant/"
-cp "$here/system/setFieldsDict" "$dir/system/"
+cp "$here/system/setFieldsDict" "$here/system/fvSolution" "$dir/system/"
 "$gf" set-fields -case "$dir"
 echo "prepared $dir (MD2, $variant)"
