@@ -41,6 +41,14 @@ fn total(alpha: &[f64], vol: &[f64]) -> f64 {
     alpha.iter().zip(vol).map(|(a, v)| a * v).sum()
 }
 
+/// Σ α V of `a1` within `tol` (relative) of `a0`'s.
+fn assert_particle_volume_kept(a0: &[f64], a1: &[f64], vol: &[f64], tol: f64) {
+    let v0 = total(a0, vol);
+    let err = (total(a1, vol) - v0).abs() / v0;
+    println!("particle volume: relative change {err:e}");
+    assert!(err < tol, "particle volume changed by {err:e}");
+}
+
 #[test]
 fn drum_v1_sliding_wall_short() {
     // coarse conformal drum: 16² core, 8-cell ring, 64 x 4 crown (768 cells)
@@ -108,11 +116,7 @@ fn drum_v1_rotor_stator_full_mesh_past_the_first_rematches() {
         lo > 0.435 && hi < 0.46,
         "static core alpha_p [{lo}, {hi}] left [0.435, 0.46]"
     );
-    let v0 = total(&a0.internal, &geo.cell_volumes);
-    let v1 = total(&a1.internal, &geo.cell_volumes);
-    let err = (v1 - v0).abs() / v0;
-    println!("particle volume: relative change {err:e}");
-    assert!(err < 1e-12, "particle volume changed by {err:e}");
+    assert_particle_volume_kept(&a0.internal, &a1.internal, &geo.cell_volumes, 1e-12);
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -196,11 +200,7 @@ fn drum_v1_short(variant: Variant) {
         lo >= 0.0 && hi <= 0.64,
         "alpha_p out of [0, 0.64]: [{lo}, {hi}]"
     );
-    let v0 = total(&a0.internal, &geo.cell_volumes);
-    let v1 = total(&a1.internal, &geo.cell_volumes);
-    let err = (v1 - v0).abs() / v0;
-    println!("particle volume: relative change {err:e}");
-    assert!(err < 1e-10, "particle volume changed by {err:e}");
+    assert_particle_volume_kept(&a0.internal, &a1.internal, &geo.cell_volumes, 1e-10);
     // the wall turns counter-clockwise about z: in the wall cells both phases move with it
     for ph in ["particles", "air"] {
         let u = read_vol_field::<Vec3>(&dir.join("0.1"), &format!("U.{ph}"), &mesh).unwrap();
