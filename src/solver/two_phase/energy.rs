@@ -241,8 +241,23 @@ impl TwoPhaseCase {
             if scheme != ConvectionScheme::Upwind {
                 let w = fvm::convection_weights(mesh, geo, &mass_flux, tk, scheme);
                 let corr = fvm::convection_correction(mesh, geo, &mass_flux, tk, scheme);
+                let frac = |cell: usize| {
+                    let a = st.alpha.internal[cell];
+                    if k == d {
+                        a
+                    } else {
+                        1.0 - a
+                    }
+                };
                 for f in 0..mesh.n_internal_faces() {
                     let (o, n) = (mesh.owner[f] as usize, mesh.neighbour[f] as usize);
+                    // upwind alone beside a cell the phase has (almost) left: there its heat
+                    // capacity is the residualAlpha floor, and an explicit correction of the
+                    // neighbour's flux divided by it drove the particles' T of the laminar
+                    // fluidisedBed from 610 K to 4e4 K in six steps (t = 1.4168-1.4192 s)
+                    if frac(o).min(frac(n)) < ph.residual_alpha {
+                        continue;
+                    }
                     let (to, tn) = (tk.internal[o], tk.internal[n]);
                     let mut ho = w[f] * to + (1.0 - w[f]) * tn;
                     if let Some(c) = &corr {

@@ -361,7 +361,7 @@ fn field_range(d: &Dict, key: &str) -> Result<(f64, f64), FoamError> {
             Ok((v, v))
         }
         Some("nonuniform") => {
-            let v = crate::fields::bc::function1::numbers(&items[1..]).ok_or_else(bad)?;
+            let v = list_numbers(&items[1..]).ok_or_else(bad)?;
             if v.is_empty() {
                 return Err(bad());
             }
@@ -373,6 +373,16 @@ fn field_range(d: &Dict, key: &str) -> Result<(f64, f64), FoamError> {
     }
 }
 
+/// The numbers of a `nonuniform` value, with or without the `List<scalar>` word that
+/// OpenFOAM (and granfoam) write before the list.
+fn list_numbers(items: &[Item]) -> Option<Vec<f64>> {
+    let rest = match items.first().and_then(|i| i.as_word()) {
+        Some(w) if w.starts_with("List<") => &items[1..],
+        _ => items,
+    };
+    crate::fields::bc::function1::numbers(rest)
+}
+
 /// The mean of a scalar field value (`uniform x` or the arithmetic mean of a list).
 fn field_mean(d: &Dict, key: &str) -> Result<(f64, bool), FoamError> {
     let (lo, hi) = field_range(d, key)?;
@@ -380,7 +390,7 @@ fn field_mean(d: &Dict, key: &str) -> Result<(f64, bool), FoamError> {
         return Ok((lo, true));
     }
     let items = d.stream(key).unwrap_or_default();
-    let v = crate::fields::bc::function1::numbers(&items[1..]).unwrap_or_default();
+    let v = list_numbers(&items[1..]).unwrap_or_default();
     Ok((v.iter().sum::<f64>() / v.len().max(1) as f64, false))
 }
 
@@ -1683,5 +1693,29 @@ impl Phase {
         } else {
             format!("{}: continuous phase, {rho}, {stress}", self.name)
         }
+    }
+}
+
+#[cfg(test)]
+mod field_value_tests {
+    use super::*;
+    use crate::io::foam::parse_str;
+
+    #[test]
+    fn a_written_nonuniform_field_is_read_for_its_range_and_mean() {
+        // as granfoam and OpenFOAM write a restart time's T (the word List<scalar> first);
+        // reading it failed before, so non-isothermal runs could not restart
+        for text in [
+            "internalField   nonuniform List<scalar> \n3\n(\n599.5\n600\n600.5\n);\n",
+            "internalField   nonuniform 3(599.5 600 600.5);\n",
+        ] {
+            let d = parse_str(text, "0/T.air").unwrap().dict;
+            assert_eq!(field_range(&d, "internalField").unwrap(), (599.5, 600.5));
+            assert_eq!(field_mean(&d, "internalField").unwrap(), (600.0, false));
+        }
+        let d = parse_str("internalField uniform 300;\n", "0/T.air")
+            .unwrap()
+            .dict;
+        assert_eq!(field_mean(&d, "internalField").unwrap(), (300.0, true));
     }
 }
