@@ -18,6 +18,11 @@ alpha_p) at every time both have written from t = 0, the diagnosis of where they
 
     fluidised_bed_compare.py GRANFOAM_CASE OPENFOAM_CASE [--from T] [--golden DIR]
                              [--tolerance 0.1] [--series]
+
+OPENFOAM_CASE may also be a golden directory written by --golden (it holds
+twoPhaseEulerFoam-series.csv): the reference figures are then read from there, so that a
+granfoam run is compared without rerunning twoPhaseEulerFoam (the largest alpha_p is not
+in the golden series).
 Exit status 1 when a relative difference exceeds the tolerance (10 %).
 """
 
@@ -61,7 +66,22 @@ def times(case):
     return sorted(out)
 
 
+def golden_series(case):
+    """The reference time series of a golden directory, or None when `case` is a case."""
+    path = os.path.join(case, "twoPhaseEulerFoam-series.csv")
+    if not os.path.exists(path):
+        return None
+    s = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    return np.hstack([s[:, :4], np.full((s.shape[0], 1), np.nan)])
+
+
 def figures(case, t0):
+    g = golden_series(case)
+    if g is not None:
+        g = g[g[:, 0] >= t0 - 1e-9]
+        if g.shape[0] == 0:
+            raise ValueError(f"{case}: no golden sample from t = {t0}")
+        return g
     dy = H / NY
     y = (np.arange(NY) + 0.5) * dy
     rows = []

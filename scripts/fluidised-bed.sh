@@ -3,12 +3,16 @@
 # granfoam and by twoPhaseEulerFoam, then compared: time-averaged pressure drop and bed
 # height (converters/fluidised_bed_compare.py). Issue 5 / SPEC V3.
 #
-#   scripts/fluidised-bed.sh [--end T] [--work DIR] [--golden] [--skip-openfoam] [--tutorial laminar|RAS]
+#   scripts/fluidised-bed.sh [--end T] [--work DIR] [--golden] [--skip-openfoam]
+#                            [--against-golden] [--tutorial laminar|RAS]
 #
 # --end T      endTime of both runs (default: the tutorial's 2 s)
 # --golden     write the twoPhaseEulerFoam figures to tests/reference/golden/fluidised-bed/
 #              (fluidised-bed-ras/ for the RAS tutorial)
 # --skip-openfoam  reuse DIR/openfoam from an earlier run
+# --against-golden run granfoam only and compare it with the committed twoPhaseEulerFoam
+#              figures (tests/reference/golden/fluidised-bed[-ras]/, the tutorial's 2 s); no
+#              timing ratio then, as there is no twoPhaseEulerFoam run in the same invocation
 # Prints both codes' wall and CPU times and their ratio.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
@@ -19,6 +23,7 @@ while [ $# -gt 0 ]; do
     --work) work="$2"; shift 2 ;;
     --golden) golden=1; shift ;;
     --skip-openfoam) skip_of=1; shift ;;
+    --against-golden) skip_of=2; shift ;;
     --tutorial) kind="$2"; shift 2 ;;
     *) echo "unknown option $1" >&2; exit 2 ;;
   esac
@@ -42,6 +47,8 @@ timed() { # dir label command...
   t1=$(date +%s.%N)
   echo "$(echo "$t1 - $t0" | bc) $(awk '{print $1+$2}' "$d/time.cpu")" > "$d/time.txt"
 }
+gdir="$root/tests/reference/golden/fluidised-bed"; [ "$kind" = RAS ] && gdir="$gdir-ras"
+[ "$skip_of" = 2 ] && [ "$golden" = 1 ] && { echo "--golden needs a twoPhaseEulerFoam run, not --against-golden" >&2; exit 2; }
 if [ "$skip_of" = 0 ]; then
   prep "$work/openfoam"
   echo "twoPhaseEulerFoam to t = $end ..."
@@ -50,12 +57,15 @@ fi
 prep "$work/granfoam"
 echo "granfoam to t = $end ..."
 timed "$work/granfoam" granfoam "$gf" run -case .
-read -r wof cof < "$work/openfoam/time.txt"
 read -r wgf cgf < "$work/granfoam/time.txt"
+py="$root/converters/.venv/bin/python"; [ -x "$py" ] || py=python3
+if [ "$skip_of" = 2 ]; then
+  echo "wall: granfoam $wgf s; cpu: granfoam $cgf s (compared with the committed twoPhaseEulerFoam figures)"
+  exec "$py" "$root/converters/fluidised_bed_compare.py" "$work/granfoam" "$gdir" --from "$(echo "$end / 2" | bc -l)"
+fi
+read -r wof cof < "$work/openfoam/time.txt"
 echo "wall: granfoam $wgf s, twoPhaseEulerFoam $wof s, ratio twoPhaseEulerFoam/granfoam $(echo "scale=3; $wof / $wgf" | bc)"
 echo "cpu:  granfoam $cgf s, twoPhaseEulerFoam $cof s, ratio twoPhaseEulerFoam/granfoam $(echo "scale=3; $cof / $cgf" | bc)"
-py="$root/converters/.venv/bin/python"; [ -x "$py" ] || py=python3
 args=("$work/granfoam" "$work/openfoam" --from "$(echo "$end / 2" | bc -l)")
-gdir="$root/tests/reference/golden/fluidised-bed"; [ "$kind" = RAS ] && gdir="$gdir-ras"
 [ "$golden" = 1 ] && args+=(--golden "$gdir")
 "$py" "$root/converters/fluidised_bed_compare.py" "${args[@]}"

@@ -1441,19 +1441,28 @@ impl TwoPhaseCase {
             }
         }
         let amax = self.setup.phases[d].alpha_max.unwrap_or(1.0);
-        let (cells, moved) = self.bound_alpha(st, dt, amax);
-        if cells > 0 {
+        let b = self.bound_alpha(st, dt, amax);
+        if b.cells > 0 {
             log.line(&format!(
-                "{name} bounded to [0, {}]: {cells} cells limited, {} m3 of particles returned upstream",
+                "{name} bounded to [0, {}]: {} cells limited, {} m3 of particles returned upstream",
                 g6(amax),
-                g6(moved)
+                b.cells,
+                g6(b.moved)
+            ));
+        }
+        if b.over > 1e-12 || b.under > 1e-12 {
+            log.line(&format!(
+                "{name} still out of [0, {}] after bounding: max {} above, {} below",
+                g6(amax),
+                g6(b.over),
+                g6(b.under)
             ));
         }
         Ok(())
     }
 
     /// α kept in [0, α_max] by [`bound_alpha`], the boundary values updated.
-    fn bound_alpha(&self, st: &mut TwoPhaseState, dt: f64, amax: f64) -> (usize, f64) {
+    fn bound_alpha(&self, st: &mut TwoPhaseState, dt: f64, amax: f64) -> Bounding {
         let n = self.mesh.n_cells;
         let (lo, hi) = (vec![0.0; n], vec![amax; n]);
         let r = bound_alpha(
@@ -1807,15 +1816,29 @@ impl TwoPhaseCase {
     }
 }
 
-/// Keeps α in [lo, hi] per cell ([0, alphaMax] of the dispersed phase, the bound
-/// twoPhaseEulerFoam's MULES applies) conservatively, after the α equation: a cell above its
-/// bound has its inflow on internal faces scaled down by its excess, the particles staying in
-/// the cells they came from; a cell below its bound has its outflow scaled down likewise.
-/// A worklist: a donor (or receiver) pushed out of bounds by a correction is treated in turn
-/// (at most 100 visits per cell first out of bounds). Each face flux `alpha_phi` (α_f φ_d,
-/// volume per second) changes once for both its cells, so Σ α V is unchanged to round-off
-/// and α, `alpha_phi` still satisfy V (α − α⁰)/Δt + Σ_f α_f φ_f = 0. Returns the number of
-/// cells limited and the particle volume moved [m³]. O(cells) when nothing is out of bounds.
+/// What [`bound_alpha`] did: cells limited, particle volume moved [m³], and how far α is
+/// still out of its bounds afterwards (0 when every cell is within them).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(crate) struct Bounding {
+    pub cells: usize,
+    pub moved: f64,
+    /// max(α − hi) over the cells, ≥ 0.
+    pub over: f64,
+    /// max(lo − α) over the cells, ≥ 0.
+    pub under: f64,
+}
+
+/// Keeps α in [lo, hi] per cell ([0, alphaMax] of the dispersed phase) conservatively, after
+/// the α equation: a cell above its bound has its inflow on internal faces scaled down by its
+/// excess, the particles staying in the cells they came from; a cell below its bound has its
+/// outflow scaled down likewise. A first-in first-out worklist: a donor (or receiver) pushed
+/// out of bounds by a correction is queued in turn, so that an excess travels upstream one
+/// layer of cells per sweep (a packed bed hands a settling excess up to its surface) rather
+/// than depth first. Each face flux only shrinks, so the process ends; it is capped at
+/// 64 visits per cell of the mesh (O(cells)), and what is then still out of bounds is
+/// returned. Each face flux `alpha_phi` (α_f φ_d, volume per second) changes once for both
+/// its cells, so Σ α V is unchanged to round-off and α, `alpha_phi` still satisfy
+/// V (α − α⁰)/Δt + Σ_f α_f φ_f = 0. O(cells) when nothing is out of bounds.
 pub(crate) fn bound_alpha(
     addr: &LduAddressing,
     vols: &[f64],
@@ -1824,19 +1847,24 @@ pub(crate) fn bound_alpha(
     dt: f64,
     lo: &[f64],
     hi: &[f64],
-) -> (usize, f64) {
+) -> Bounding {
     let n = addr.n_cells;
     // a tolerance well above round-off, so that round-off does not ping-pong between cells
     let tol = 1e-14;
     let out = |a: f64, c: usize| a > hi[c] + tol || a < lo[c] - tol;
-    let mut work: Vec<usize> = (0..n).filter(|&c| out(alpha[c], c)).collect();
-    if work.is_empty() {
-        return (0, 0.0);
+    let mut queue: std::collections::VecDeque<usize> =
+        (0..n).filter(|&c| out(alpha[c], c)).collect();
+    let mut r = Bounding::default();
+    if queue.is_empty() {
+        return r;
     }
-    let mut limited = 0usize;
-    let mut moved = 0.0;
-    let mut visits = 100 * work.len() + 1000;
-    while let Some(c) = work.pop() {
+    let mut queued = vec![false; n];
+    for &c in &queue {
+        queued[c] = true;
+    }
+    let mut visits = 64 * n + 1000;
+    while let Some(c) = queue.pop_front() {
+        queued[c] = false;
         if visits == 0 {
             break;
         }
@@ -1857,7 +1885,7 @@ pub(crate) fn bound_alpha(
         if total <= 0.0 {
             continue;
         }
-        limited += 1;
+        r.cells += 1;
         let excess = if over {
             alpha[c] - hi[c]
         } else {
@@ -1881,20 +1909,23 @@ pub(crate) fn bound_alpha(
                 alpha[c] += dv / vols[c];
                 alpha[partner] -= dv / vols[partner];
             }
-            moved += dv;
-            if out(alpha[partner], partner) {
-                work.push(partner);
+            r.moved += dv;
+            if !queued[partner] && out(alpha[partner], partner) {
+                queued[partner] = true;
+                queue.push_back(partner);
             }
         }
     }
     // what the tolerance leaves below zero (|α| ≤ 1e-14: a change of Σ α V of at most
     // 1e-14 of the cells' volume)
-    for a in alpha.iter_mut() {
-        if *a < 0.0 && *a >= -tol {
-            *a = 0.0;
+    for (c, a) in alpha.iter_mut().enumerate() {
+        if *a < lo[c] && *a >= lo[c] - tol {
+            *a = lo[c];
         }
+        r.over = r.over.max(*a - hi[c]);
+        r.under = r.under.max(lo[c] - *a);
     }
-    (limited, moved)
+    r
 }
 
 /// The boundary value of α on boundary face `f` (the owner's value off patches with values).
@@ -1915,6 +1946,69 @@ mod bound_tests {
     use super::bound_alpha;
     use crate::linear::test_util::box_mesh;
     use crate::mesh::Geometry;
+
+    /// A packed bed (α = α_max) settling onto a closed bottom: the bottom layer overfills, and
+    /// its excess has to travel up through 49 packed layers to the bed's loose top layer. The
+    /// limiter gets it there (no cell left out of bounds), Σ α V unchanged.
+    #[test]
+    fn bound_alpha_hands_a_settling_excess_up_a_packed_bed() {
+        let (nx, ny) = (30usize, 60usize);
+        let mesh = box_mesh(nx, ny, 1);
+        let geo = Geometry::new(&mesh);
+        let n = mesh.n_cells;
+        let ni = mesh.n_internal_faces();
+        let dt = 0.01;
+        let amax = 0.62;
+        let layer = |c: usize| (geo.cell_centres[c].y * ny as f64).floor() as usize;
+        let old: Vec<f64> = (0..n)
+            .map(|c| match layer(c) {
+                l if l < 49 => amax,
+                49 => 0.3,
+                _ => 0.0,
+            })
+            .collect();
+        // downward particle volume flux through every horizontal face of the bed: in = out
+        // except in the bottom layer, which gains q Δt / V = 0.05
+        let v = geo.cell_volumes[0];
+        let q = 0.05 * v / dt;
+        let mut phi = vec![0.0; mesh.n_faces()];
+        for f in 0..ni {
+            let (o, nb) = (mesh.owner[f] as usize, mesh.neighbour[f] as usize);
+            let (lo, ln) = (layer(o), layer(nb));
+            if lo != ln && lo.max(ln) <= 49 {
+                phi[f] = if ln > lo { -q } else { q };
+            }
+        }
+        let mut alpha = old.clone();
+        for f in 0..ni {
+            let (o, nb) = (mesh.owner[f] as usize, mesh.neighbour[f] as usize);
+            alpha[o] -= phi[f] * dt / geo.cell_volumes[o];
+            alpha[nb] += phi[f] * dt / geo.cell_volumes[nb];
+        }
+        let total =
+            |a: &[f64]| -> f64 { a.iter().zip(&geo.cell_volumes).map(|(a, v)| a * v).sum() };
+        let before = total(&alpha);
+        let (lo, hi) = (vec![0.0; n], vec![amax; n]);
+        let addr = crate::matrix::LduAddressing::from_mesh(&mesh);
+        let b = bound_alpha(&addr, &geo.cell_volumes, &mut alpha, &mut phi, dt, &lo, &hi);
+        assert!(b.over <= 1e-12 && b.under <= 1e-12, "{b:?}");
+        assert!(((total(&alpha) - before) / before).abs() < 1e-13);
+        // the excess 0.05 of each column ends in the loose layer: 0.3 - 0.05 (its own
+        // outflow) + 0.05
+        for c in 0..n {
+            let want = match layer(c) {
+                l if l < 49 => amax,
+                49 => 0.3,
+                _ => 0.0,
+            };
+            assert!(
+                (alpha[c] - want).abs() < 1e-12,
+                "cell {c} layer {}: {}",
+                layer(c),
+                alpha[c]
+            );
+        }
+    }
 
     /// A column of cells whose α equation overfilled one cell and emptied another below 0:
     /// the limiter brings both into [0, α_max], keeps Σ α V, and the fluxes still explain
@@ -1957,9 +2051,9 @@ mod bound_tests {
         );
         let (lo, hi) = (vec![0.0; n], vec![amax; n]);
         let addr = crate::matrix::LduAddressing::from_mesh(&mesh);
-        let (cells, moved) =
-            bound_alpha(&addr, &geo.cell_volumes, &mut alpha, &mut phi, dt, &lo, &hi);
-        assert!(cells > 0 && moved > 0.0);
+        let b = bound_alpha(&addr, &geo.cell_volumes, &mut alpha, &mut phi, dt, &lo, &hi);
+        assert!(b.cells > 0 && b.moved > 0.0);
+        assert!(b.over <= 1e-12 && b.under <= 1e-12, "{b:?}");
         let after: f64 = alpha
             .iter()
             .zip(&geo.cell_volumes)
