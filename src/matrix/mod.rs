@@ -37,6 +37,10 @@ pub struct LduAddressing {
     /// For each cell its internal faces, ascending; the high bit set when the cell is the
     /// face's owner (coefficient `upper`, partner = neighbour).
     pub cell_faces: Vec<u32>,
+    /// Optional region of each cell (e.g. 1 in a rotor zone, 0 in the stator): GAMG never
+    /// agglomerates cells of different regions, so that an agglomeration built once stays
+    /// valid while the faces between the regions (a re-matched interface) change.
+    pub regions: Option<Arc<Vec<u32>>>,
 }
 
 const OWNER_BIT: u32 = 1 << 31;
@@ -67,7 +71,15 @@ impl LduAddressing {
             upper,
             cell_offsets: count,
             cell_faces,
+            regions: None,
         }
+    }
+
+    /// The same addressing with a region per cell (see [`LduAddressing::regions`]).
+    pub fn with_regions(mut self, regions: Arc<Vec<u32>>) -> Self {
+        assert_eq!(regions.len(), self.n_cells, "one region per cell");
+        self.regions = Some(regions);
+        self
     }
 
     /// From a mesh's internal faces.

@@ -51,6 +51,14 @@ fn err(loc: &str, msg: impl Into<String>) -> FoamError {
 }
 
 impl MovingMesh {
+    /// The region of each cell for the solvers' agglomeration ([`LduAddressing::regions`]):
+    /// 1 in the rotating zone, 0 elsewhere.
+    ///
+    /// [`LduAddressing::regions`]: crate::matrix::LduAddressing::regions
+    pub fn cell_regions(&self) -> std::sync::Arc<Vec<u32>> {
+        std::sync::Arc::new(self.moving_cell.iter().map(|&m| m as u32).collect())
+    }
+
     /// Set up from the base mesh and the motion read from dynamicMeshDict. Returns `None`
     /// for a static mesh without interfaces.
     pub fn new(base: PolyMesh, spec: &MotionSpec, t0: f64) -> Result<Option<Self>, FoamError> {

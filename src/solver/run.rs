@@ -268,7 +268,9 @@ fn move_mesh(
     }
     setup.mesh = std::mem::take(&mut mm.stitched.mesh);
     setup.geo = std::mem::take(&mut mm.stitched.geo);
-    setup.addr = std::sync::Arc::new(crate::matrix::LduAddressing::from_mesh(&setup.mesh));
+    setup.addr = std::sync::Arc::new(
+        crate::matrix::LduAddressing::from_mesh(&setup.mesh).with_regions(mm.cell_regions()),
+    );
     setup.mesh_phi = Some(mm.mesh_phi.clone());
     setup.old_face_areas = Some(super::ale::old_face_areas(
         &mm.stitched,

@@ -103,8 +103,11 @@ pub(crate) fn pair_pass(
     upper: &[u32],
     weights: &[f64],
     forward: bool,
+    regions: Option<&[u32]>,
 ) -> (Vec<u32>, usize) {
     let (off, faces) = cell_faces(n, lower, upper);
+    // faces between cells of different regions are never agglomerated across
+    let joins = |f: usize| regions.is_none_or(|r| r[lower[f] as usize] == r[upper[f] as usize]);
     let mut map = vec![-1i64; n];
     let mut nc: i64 = 0;
     for ci in 0..n {
@@ -117,7 +120,11 @@ pub(crate) fn pair_pass(
         let mut wmax = f64::NEG_INFINITY;
         for &f in fs {
             let f = f as usize;
-            if map[upper[f] as usize] < 0 && map[lower[f] as usize] < 0 && weights[f] > wmax {
+            if map[upper[f] as usize] < 0
+                && map[lower[f] as usize] < 0
+                && weights[f] > wmax
+                && joins(f)
+            {
                 best = Some(f);
                 wmax = weights[f];
             }
@@ -131,7 +138,7 @@ pub(crate) fn pair_pass(
             let mut wmax = f64::NEG_INFINITY;
             for &f in fs {
                 let f = f as usize;
-                if weights[f] > wmax {
+                if weights[f] > wmax && joins(f) {
                     best = Some(f);
                     wmax = weights[f];
                 }
@@ -351,6 +358,7 @@ pub(crate) fn agglomerate(
     weights: &[f64],
     n_cells_in_coarsest: usize,
     merge_levels: usize,
+    regions: Option<&[u32]>,
 ) -> Agglomeration {
     const MAX_LEVELS: usize = 50;
     let merge = merge_levels.max(1);
@@ -360,13 +368,29 @@ pub(crate) fn agglomerate(
     let mut cur_lower: Cow<[u32]> = lower.into();
     let mut cur_upper: Cow<[u32]> = upper.into();
     let mut cur_w: Cow<[f64]> = weights.into();
+    let mut cur_regions: Option<Vec<u32>> = regions.map(|r| r.to_vec());
     let mut forward = true;
     let mut n_pair = 0usize;
     while levels.len() < MAX_LEVELS - 1 {
-        let (map, nc) = pair_pass(cur_n, &cur_lower, &cur_upper, &cur_w, forward);
+        let (map, nc) = pair_pass(
+            cur_n,
+            &cur_lower,
+            &cur_upper,
+            &cur_w,
+            forward,
+            cur_regions.as_deref(),
+        );
         forward = !forward;
         if nc < n_cells_in_coarsest.max(1) || nc >= cur_n {
             break;
+        }
+        if let Some(r) = &cur_regions {
+            // every coarse cell lies in one region (its members' one)
+            let mut next = vec![0u32; nc];
+            for (c, &cc) in map.iter().enumerate() {
+                next[cc as usize] = r[c];
+            }
+            cur_regions = Some(next);
         }
         let step = coarse_level(&cur_lower, &cur_upper, map, nc);
         let w = restrict_faces(&step, &cur_w);
@@ -396,7 +420,7 @@ mod tests {
         let (m, _) = poisson_box(9, 8, 7);
         let w: Vec<f64> = m.upper.iter().map(|v| v.abs()).collect();
         for merge in [1, 2] {
-            let agg = agglomerate(m.n(), &m.addr.lower, &m.addr.upper, &w, 10, merge);
+            let agg = agglomerate(m.n(), &m.addr.lower, &m.addr.upper, &w, 10, merge, None);
             assert!(!agg.levels.is_empty());
             let (mut lo, mut up) = (m.addr.lower.clone(), m.addr.upper.clone());
             let mut n = m.n();

@@ -151,6 +151,8 @@ pub struct Gamg {
     params: GamgParams,
     loaded: Loaded,
     agg: Option<Arc<Agglomeration>>,
+    /// The cell regions the agglomeration was built with.
+    agg_regions: Option<Arc<Vec<u32>>>,
     levels: Vec<Level>,
     smoothers: Vec<Smoother>,
     coarsest: Coarsest,
@@ -168,6 +170,7 @@ impl Gamg {
             params,
             loaded: Loaded::default(),
             agg: None,
+            agg_regions: None,
             levels: Vec::new(),
             smoothers: Vec::new(),
             coarsest,
@@ -200,7 +203,13 @@ impl Gamg {
     fn build_hierarchy(&mut self, m: &LduMatrix, keep_cells: bool) {
         let nf = m.addr.n_faces();
         let agg = match &self.agg {
-            Some(a) if keep_cells && a.levels.first().is_some_and(|l| l.n_fine == m.n()) => {
+            // (kept only if built with the same regions: agglomerates that span a re-matched
+            // interface would join cells that are no longer neighbours)
+            Some(a)
+                if keep_cells
+                    && a.levels.first().is_some_and(|l| l.n_fine == m.n())
+                    && self.agg_regions == m.addr.regions =>
+            {
                 super::agglomeration::reface(a, &m.addr.lower, &m.addr.upper)
             }
             _ => {
@@ -216,6 +225,7 @@ impl Gamg {
                     &weights,
                     self.params.n_cells_in_coarsest_level,
                     self.params.merge_levels,
+                    m.addr.regions.as_deref().map(|r| r.as_slice()),
                 )
             }
         };
@@ -250,6 +260,7 @@ impl Gamg {
         ws.corr = agg.levels.iter().map(|l| vec![0.0; l.n_coarse]).collect();
         ws.src = ws.corr.clone();
         self.agg = Some(Arc::new(agg));
+        self.agg_regions = m.addr.regions.clone();
     }
 
     /// Galerkin coarse matrices for the loaded fine matrix.
@@ -531,6 +542,7 @@ impl LinearSolver for Gamg {
             self.build_hierarchy(m, false);
         } else if new_pattern {
             // same cells, new faces (a re-matched interface): keep the cell agglomeration
+            // (valid as long as no agglomerate spans the interface: cell regions)
             self.build_hierarchy(m, true);
         }
         self.coarse_matrices(m);
@@ -681,6 +693,104 @@ mod tests {
                 assert!(rel_err(&x, &xr) < 1e-7, "variant {k}");
             }
         }
+    }
+
+    /// Two boxes of n × n × 2 cells side by side (regions 0 and 1), a Laplacian (OpenFOAM's
+    /// signs) with a fixed value on the far side of box 0, coupled through the faces between
+    /// them with box 1's cells shifted by `shift` rows: a rotor/stator interface re-matched
+    /// at another angle.
+    fn shifted_pair(n: usize, shift: usize) -> LduMatrix {
+        let nz = 2;
+        let per = n * n * nz;
+        let id = |b: usize, i: usize, j: usize, k: usize| b * per + i + n * (j + n * k);
+        let mut pairs = vec![];
+        for b in 0..2 {
+            for k in 0..nz {
+                for j in 0..n {
+                    for i in 0..n {
+                        let c = id(b, i, j, k);
+                        if i + 1 < n {
+                            pairs.push((c, id(b, i + 1, j, k)));
+                        }
+                        if j + 1 < n {
+                            pairs.push((c, id(b, i, j + 1, k)));
+                        }
+                        if k + 1 < nz {
+                            pairs.push((c, id(b, i, j, k + 1)));
+                        }
+                    }
+                }
+            }
+        }
+        for k in 0..nz {
+            for j in 0..n {
+                pairs.push((id(0, n - 1, j, k), id(1, 0, (j + shift) % n, k)));
+            }
+        }
+        pairs.sort();
+        let (lower, upper): (Vec<u32>, Vec<u32>) =
+            pairs.iter().map(|&(a, b)| (a as u32, b as u32)).unzip();
+        let regions: Vec<u32> = (0..2 * per).map(|c| (c >= per) as u32).collect();
+        let addr = crate::matrix::LduAddressing::new(2 * per, lower, upper)
+            .with_regions(Arc::new(regions));
+        let mut m = LduMatrix::new(Arc::new(addr));
+        for f in 0..pairs.len() {
+            m.upper[f] = 1.0;
+            m.lower[f] = 1.0;
+            m.diag[pairs[f].0] -= 1.0;
+            m.diag[pairs[f].1] -= 1.0;
+        }
+        for k in 0..nz {
+            for j in 0..n {
+                m.diag[id(0, 0, j, k)] -= 2.0;
+            }
+        }
+        m
+    }
+
+    /// An agglomeration kept across a re-matched interface stays as good as a fresh one:
+    /// with cell regions no agglomerate spans the interface, so the one built for the first
+    /// matching needs no more V-cycles at another angle than one built there.
+    #[test]
+    fn kept_agglomeration_across_a_rematched_interface() {
+        let n = 24;
+        let m0 = shifted_pair(n, 0);
+        let m1 = shifted_pair(n, n / 2 + 1);
+        let regions = m0.addr.regions.clone().unwrap();
+        let solve = |g: &mut Gamg, m: &LduMatrix| {
+            let xr = reference_field(m.n());
+            let b = rhs_of(m, &xr);
+            let mut x = vec![0.0; m.n()];
+            let perf = g.solve(m, &mut x, &b);
+            assert!(perf.converged, "{perf}");
+            assert!(rel_err(&x, &xr) < 1e-6);
+            perf.n_iterations
+        };
+        let mut kept = Gamg::new("p", params(1e-10));
+        solve(&mut kept, &m0);
+        let agg = kept.agg.clone().unwrap();
+        // no coarse cell of any level has members of both regions
+        let mut fine_reg = regions.to_vec();
+        for l in &agg.levels {
+            let mut reg = vec![u32::MAX; l.n_coarse];
+            for (c, &cc) in l.restrict.iter().enumerate() {
+                let r = &mut reg[cc as usize];
+                assert!(
+                    *r == u32::MAX || *r == fine_reg[c],
+                    "a coarse cell spans both regions"
+                );
+                *r = fine_reg[c];
+            }
+            fine_reg = reg;
+        }
+        assert!(agg.levels.len() > 2);
+        let it_kept = solve(&mut kept, &m1);
+        let mut fresh = Gamg::new("p", params(1e-10));
+        let it_fresh = solve(&mut fresh, &m1);
+        assert!(
+            it_kept <= it_fresh + 2,
+            "kept {it_kept} V-cycles, fresh {it_fresh}"
+        );
     }
 
     #[test]

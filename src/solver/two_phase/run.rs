@@ -323,7 +323,8 @@ fn move_mesh(
     }
     tc.mesh = std::mem::take(&mut mm.stitched.mesh);
     tc.geo = std::mem::take(&mut mm.stitched.geo);
-    tc.addr = Arc::new(crate::matrix::LduAddressing::from_mesh(&tc.mesh));
+    tc.addr =
+        Arc::new(crate::matrix::LduAddressing::from_mesh(&tc.mesh).with_regions(mm.cell_regions()));
     tc.mesh_phi = Some(mm.mesh_phi.clone());
     tc.wall_velocity = Some(mm.face_velocity.clone());
     tc.update_gh();
