@@ -7,15 +7,25 @@
 # Markdown report in WORK/report by converters/drum_report.py.
 #
 #   scripts/drum-numerical.sh [--end T] [--sample-time T] [--work DIR] [--variants "slidingWall rotorStator mrf"]
+#                             [--max-dt DT] [--threads N] [--compare-with DIR]
+#
+# --max-dt DT   controlDict's maxDeltaT (the case ships 5e-3; maxCo 0.5 still applies)
+# --threads N   RAYON_NUM_THREADS of the runs (default: rayon's, one per core)
+# --compare-with DIR  also compare each variant's profiles with DIR/<variant>/profile.csv
+#               (an earlier run, e.g. at another time step: the time-step convergence)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 end=40; ts=30; work=/tmp/granfoam-drum-numerical; variants="slidingWall rotorStator mrf"
+maxdt=""; threads=""; other=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --end) end="$2"; shift 2 ;;
     --sample-time) ts="$2"; shift 2 ;;
     --work) work="$2"; shift 2 ;;
     --variants) variants="$2"; shift 2 ;;
+    --max-dt) maxdt="$2"; shift 2 ;;
+    --threads) threads="$2"; shift 2 ;;
+    --compare-with) other="$2"; shift 2 ;;
     *) echo "unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -25,8 +35,13 @@ mkdir -p "$work"
 for v in $variants; do
   d="$work/$v"
   "$root/foam-cases/drum-numerical/prepare.sh" "$d" "$v" "$end" > /dev/null
+  [ -n "$maxdt" ] && sed -i "s/^maxDeltaT .*/maxDeltaT       $maxdt;/" "$d/system/controlDict"
   t0=$(date +%s.%N)
-  (cd "$d" && "$gf" run -case . > log.granfoam 2>&1)
+  if [ -n "$threads" ]; then
+    (cd "$d" && RAYON_NUM_THREADS="$threads" "$gf" run -case . > log.granfoam 2>&1)
+  else
+    (cd "$d" && "$gf" run -case . > log.granfoam 2>&1)
+  fi
   t1=$(date +%s.%N)
   w=$(echo "$t1 - $t0" | bc)
   echo "$w" > "$d/wall.txt"
@@ -37,10 +52,10 @@ for v in $variants; do
     --start "0 0 0.005" --end "0.1199 0 0.005" --points 121 -o "$d/profile.csv"
 done
 py="$root/converters/.venv/bin/python"; [ -x "$py" ] || py=python3
-"$py" - "$work" $variants <<'PY'
-import csv, math, sys
-work, vs = sys.argv[1], sys.argv[2:]
-def load(v):
+"$py" - "$work" "$other" $variants <<'PY'
+import csv, math, os, sys
+work, other, vs = sys.argv[1], sys.argv[2], sys.argv[3:]
+def load(v, work=work):
     with open(f"{work}/{v}/profile.csv") as f:
         r = list(csv.DictReader(f))
     return [float(x["alpha.particles"]) for x in r], [float(x["U.particles_1"]) for x in r]
@@ -50,5 +65,9 @@ def l2(a, b):
 for i, a in enumerate(vs):
     for b in vs[i + 1:]:
         print(f"{a} vs {b}: relative L2 alpha_p {100 * l2(p[a][0], p[b][0]):.3f} %, u_theta {100 * l2(p[a][1], p[b][1]):.3f} %")
+for v in vs:
+    if other and os.path.exists(f"{other}/{v}/profile.csv"):
+        q = load(v, other)
+        print(f"{v} vs {other}/{v}: relative L2 alpha_p {100 * l2(p[v][0], q[0]):.3f} %, u_theta {100 * l2(p[v][1], q[1]):.3f} %")
 PY
 "$py" "$root/converters/drum_report.py" --v1 "$work" --v1-variants "$variants" --out "$work/report"
