@@ -202,7 +202,17 @@ pub struct PimpleControls {
     pub face_momentum: bool,
     /// `pRefCell`, `pRefValue` when given.
     pub p_ref: Option<(usize, f64)>,
+    /// `hydrostaticDensity` (granfoam's own keyword; one of [`HYDROSTATIC_DENSITIES`]): the
+    /// density ρ_h of p = p_rgh + ρ_h g·x. `mixture` (the default, twoPhaseEulerFoam's):
+    /// ρ_h = ρ_m, the pressure that carries a fluidised bed's weight. `continuous`: ρ_h = ρ_c,
+    /// the gas's hydrostatic pressure, for beds whose weight the particle stress carries
+    /// (drums): the gas then sees no ρ_m jump at a free surface, whose discrete imbalance
+    /// drives spurious gas currents along it.
+    pub hydrostatic_mixture: bool,
 }
+
+/// The values of PIMPLE's `hydrostaticDensity`.
+pub const HYDROSTATIC_DENSITIES: &[&str] = &["mixture", "continuous"];
 
 /// The α-equation controls (the `alpha.<phase1>` entry of fvSolution's solvers).
 #[derive(Debug, Clone, PartialEq)]
@@ -1223,6 +1233,12 @@ fn read_pimple(sol: &FvSolution) -> Result<PimpleControls, FoamError> {
         n_energy_correctors: count(&d, "nEnergyCorrectors", 1, 0)?,
         face_momentum: d.opt_switch("faceMomentum")?.unwrap_or(false),
         p_ref,
+        hydrostatic_mixture: if d.contains("hydrostaticDensity") {
+            crate::models::coeffs::select(&d, "hydrostaticDensity", HYDROSTATIC_DENSITIES)?
+                == "mixture"
+        } else {
+            true
+        },
     })
 }
 

@@ -14,6 +14,10 @@
 //!
 //! with p = p_rgh + ρ_m g·(x − x_ref), ρ_m = α_d ρ_d + α_c ρ_c, so that
 //! −α_k ∇p + α_k ρ_k g = −α_k ∇p_rgh + α_k [(ρ_k − ρ_m) g − (g·x) ∇ρ_m].
+//! (With PIMPLE's `hydrostaticDensity continuous` ρ_m is replaced by ρ_c throughout these
+//! and the formulas below: p_rgh is then the gas's own non-hydrostatic pressure, which
+//! stays smooth across a free surface where ρ_m jumps; see
+//! [`super::setup::PimpleControls::hydrostatic_mixture`].)
 //!
 //! # Discretisation (one time step, `nOuterCorrectors` outer iterations)
 //!
@@ -689,7 +693,7 @@ impl TwoPhaseCase {
                 "p",
             )?;
             for (j, f) in p.range().enumerate() {
-                let ad = st.alpha.boundary[pi][j];
+                let ad = self.hydro_weight(st.alpha.boundary[pi][j]);
                 let rm = ad * rho[d] + (1.0 - ad) * rho_c_b(pi, j);
                 st.p_rgh.boundary[pi][j] = pv[j] - rm * self.ghf[f];
             }
@@ -1033,8 +1037,12 @@ impl TwoPhaseCase {
                 eqns.push(m);
             }
             // momentum predictor
+            // the hydrostatic density ρ_h (ρ_m, or ρ_c with `hydrostaticDensity continuous`)
             let rho_m: Vec<f64> = (0..ncells)
-                .map(|cell| alpha_k(d, cell) * rho[d][cell] + alpha_k(c, cell) * rho[c][cell])
+                .map(|cell| {
+                    let w = self.hydro_weight(alpha_k(d, cell));
+                    w * rho[d][cell] + (1.0 - w) * rho[c][cell]
+                })
                 .collect();
             if self.momentum_predictor {
                 let gp = fvc::grad(mesh, geo, &st.p_rgh);
@@ -1043,7 +1051,7 @@ impl TwoPhaseCase {
                 for (pi, p) in mesh.patches.iter().enumerate() {
                     if rho_m_field.boundary[pi].len() == p.size {
                         for (j, f) in p.range().enumerate() {
-                            let a = st.alpha.boundary[pi][j];
+                            let a = self.hydro_weight(st.alpha.boundary[pi][j]);
                             rho_m_field.boundary[pi][j] =
                                 a * rho_faces[d][f] + (1.0 - a) * rho_faces[c][f];
                         }
@@ -1161,7 +1169,18 @@ impl TwoPhaseCase {
         })
     }
 
-    /// p = p_rgh + ρ_m g·x, cells and boundary faces.
+    /// The weight of the particles' density in the hydrostatic density ρ_h = w ρ_d +
+    /// (1 − w) ρ_c: w = α_d (ρ_h = ρ_m, `hydrostaticDensity mixture`, the default) or 0
+    /// (ρ_h = ρ_c, `continuous`).
+    fn hydro_weight(&self, alpha_d: f64) -> f64 {
+        if self.setup.pimple.hydrostatic_mixture {
+            alpha_d
+        } else {
+            0.0
+        }
+    }
+
+    /// p = p_rgh + ρ_h g·x, cells and boundary faces.
     fn update_p(
         &self,
         st: &mut TwoPhaseState,
@@ -1171,14 +1190,14 @@ impl TwoPhaseCase {
         let mesh = &self.mesh;
         let (d, c) = (self.d(), self.c());
         for cell in 0..mesh.n_cells {
-            let a = st.alpha.internal[cell];
+            let a = self.hydro_weight(st.alpha.internal[cell]);
             let rm = a * rho_cells[d][cell] + (1.0 - a) * rho_cells[c][cell];
             st.p.internal[cell] = st.p_rgh.internal[cell] + rm * self.gh[cell];
         }
         for (pi, p) in mesh.patches.iter().enumerate() {
             if st.p.boundary[pi].len() == p.size {
                 for (j, f) in p.range().enumerate() {
-                    let a = st.alpha.boundary[pi][j];
+                    let a = self.hydro_weight(st.alpha.boundary[pi][j]);
                     let rm = a * rho_faces[d][f] + (1.0 - a) * rho_faces[c][f];
                     st.p.boundary[pi][j] = st.p_rgh.boundary[pi][j] + rm * self.ghf[f];
                 }
@@ -1534,7 +1553,10 @@ impl TwoPhaseCase {
         let mag_s: Vec<f64> = geo.face_areas.iter().map(|s| s.norm()).collect();
         // ρ_m at faces and its snGrad
         let rho_m_f: Vec<f64> = (0..nf)
-            .map(|f| alpha_f(d, f) * rho_faces[d][f] + alpha_f(c, f) * rho_faces[c][f])
+            .map(|f| {
+                let w = self.hydro_weight(alpha_f(d, f));
+                w * rho_faces[d][f] + (1.0 - w) * rho_faces[c][f]
+            })
             .collect();
         // zero-area faces (the interface patches of a stitched mesh, slivers) carry
         // nothing: their delta coefficients need not be finite

@@ -152,7 +152,8 @@ fn reads_the_ras_fluidised_bed() {
             n_non_orth: 0,
             n_energy_correctors: 1,
             face_momentum: false,
-            p_ref: None
+            p_ref: None,
+            hydrostatic_mixture: true,
         }
     );
     assert_eq!(
@@ -416,6 +417,40 @@ const TP: &str = "constant/turbulenceProperties.particles";
 
 fn bed(tag: &str) -> Option<TempCase> {
     TempCase::new("RAS/fluidisedBed", tag)
+}
+
+#[test]
+fn hydrostatic_density_keyword() {
+    let Some(c) = bed("hydro") else { return };
+    assert!(
+        TwoPhaseSetup::read(&c.0)
+            .unwrap()
+            .pimple
+            .hydrostatic_mixture
+    );
+    let fv = "system/fvSolution";
+    let l = c.edit(
+        fv,
+        "nOuterCorrectors 3;",
+        "nOuterCorrectors 3; hydrostaticDensity gas;",
+    );
+    has(
+        &c.err(),
+        &[&format!(
+            "system/fvSolution:{l}: unknown hydrostaticDensity 'gas' (valid: mixture, continuous)"
+        )],
+    );
+    c.edit(
+        fv,
+        "hydrostaticDensity gas;",
+        "hydrostaticDensity continuous;",
+    );
+    assert!(
+        !TwoPhaseSetup::read(&c.0)
+            .unwrap()
+            .pimple
+            .hydrostatic_mixture
+    );
 }
 
 #[test]
