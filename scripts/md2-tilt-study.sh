@@ -1,0 +1,156 @@
+#!/usr/bin/env bash
+# The MD2 tilt-angle study (issue 6, item 3): the sliding-wall MD2 drum (foam-cases/drum-md2)
+# run to --end (default 4 s: the rolling state is steady from ~3 s) once per choice below,
+# each measured by converters/drum_md2_report.py at the end time (fitted free-surface tilt,
+# active/passive boundary on axis 1, free-surface speed against U_max = 0.485 m/s), and a
+# table of all of them in WORK/study.csv and WORK/study.md, against the experiment's 27 deg
+# and the seed's 15 deg.
+#
+#   scripts/md2-tilt-study.sh [--end T] [--work DIR] [--jobs N] [--cases "baseline C0 ..."]
+#
+# Cases (each one change from the shipped case):
+#   baseline   as shipped: Srivastava-Sundaresan with C = 8/3 (the seed's q_p^2 term),
+#              phi = 25 deg, alphaDelta = 0.01, no slip for the particles at the wall
+#   C0         fluctuationCoeff 0: no q_p^2 term in the frictional denominator (the seed's
+#              suspect for its low tilt)
+#   C1         fluctuationCoeff 1
+#   phi30      internal friction angle 30 deg
+#   phi35      internal friction angle 35 deg
+#   delta002   alphaDelta 0.02 (the regularisation of p_c near alpha_max)
+#   jjslip     Johnson-Jackson partial slip for the particles at the turning wall
+#              (specularity 0.5, restitution 0.9 for Theta)
+#   co025      maxCo 0.25 (half the time step)
+#   mixture    hydrostaticDensity mixture (twoPhaseEulerFoam's p_rgh; slow: dt ~2e-4 s)
+# --jobs N runs N cases at once (default 2, 1 thread each); --prepare-only writes the cases
+# and stops.
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+end=4; work=/tmp/granfoam-md2-tilt-study; jobs=2; prep_only=0
+cases="baseline C0 C1 phi30 phi35 delta002 jjslip co025"
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --end) end="$2"; shift 2 ;;
+    --work) work="$2"; shift 2 ;;
+    --jobs) jobs="$2"; shift 2 ;;
+    --cases) cases="$2"; shift 2 ;;
+    --prepare-only) prep_only=1; shift ;;
+    *) echo "unknown option $1" >&2; exit 2 ;;
+  esac
+done
+gf="${GRANFOAM:-$root/target/release/granfoam}"  # GRANFOAM=path runs another build
+[ -x "$gf" ] || (cd "$root" && cargo build --release)
+py="$root/converters/.venv/bin/python"; [ -x "$py" ] || py=python3
+mkdir -p "$work"
+export gf py end root
+
+# set KEY VALUE inside the SrivastavaSundaresanCoeffs block of the particles' dictionary
+ss_coeff() {
+  "$py" - "$1/constant/turbulenceProperties.particles" "$2" "$3" <<'PY'
+import re, sys
+p, key, val = sys.argv[1:4]
+s = open(p).read()
+m = re.search(r"SrivastavaSundaresanCoeffs\s*\{", s)
+if not m:
+    sys.exit(f"{p}: no SrivastavaSundaresanCoeffs")
+body_end = s.index("}", m.end())
+block = s[m.end():body_end]
+line = re.compile(rf"^(\s*){key}\s+[^;]*;.*$", re.M)
+if line.search(block):
+    block = line.sub(rf"\g<1>{key} {val};", block)
+else:
+    block += f"    {key} {val};\n        "
+open(p, "w").write(s[:m.end()] + block + s[body_end:])
+PY
+}
+
+# replace the 'wall' entry of a 0/ field
+wall_bc() {
+  "$py" - "$1" "$2" <<'PY'
+import re, sys
+p, entry = sys.argv[1:3]
+s = open(p).read()
+m = re.search(r"\n(\s*)wall\s*\{[^}]*\}", s)
+if not m:
+    sys.exit(f"{p}: no wall entry")
+open(p, "w").write(s[:m.start()] + "\n    wall\n    {\n" + entry + "    }" + s[m.end():])
+PY
+}
+
+prepare() { # case dir
+  local c="$1" d="$2"
+  "$root/foam-cases/drum-md2/prepare.sh" "$d" slidingWall "$end" > /dev/null
+  case "$c" in
+    baseline) ;;
+    C0) ss_coeff "$d" fluctuationCoeff 0 ;;
+    C1) ss_coeff "$d" fluctuationCoeff 1 ;;
+    phi30) ss_coeff "$d" phi 30 ;;
+    phi35) ss_coeff "$d" phi 35 ;;
+    delta002) ss_coeff "$d" alphaDelta 0.02 ;;
+    jjslip)
+      wall_bc "$d/0/U.particles" "        type JohnsonJacksonParticleSlip;
+        specularityCoefficient 0.5;
+        origin (0 0 0);
+        axis (0 0 1);
+        omega 1.21;
+        value uniform (0 0 0);
+"
+      wall_bc "$d/0/Theta.particles" "        type JohnsonJacksonParticleTheta;
+        specularityCoefficient 0.5;
+        restitutionCoefficient 0.9;
+        value \$internalField;
+"
+      ;;
+    co025) sed -i "s/^maxCo .*/maxCo           0.25;/" "$d/system/controlDict" ;;
+    mixture) sed -i "s/^\(\s*hydrostaticDensity\s*\).*/\1mixture;/" "$d/system/fvSolution" ;;
+    *) echo "unknown case $c" >&2; return 2 ;;
+  esac
+}
+export -f prepare ss_coeff wall_bc
+
+run_one() { # case
+  local c="$1" d="$work/$1"
+  prepare "$c" "$d"
+  local t0 t1
+  t0=$(date +%s.%N)
+  if (cd "$d" && RAYON_NUM_THREADS=1 "$gf" run -case . > log.granfoam 2>&1); then
+    t1=$(date +%s.%N)
+    echo "$t1 - $t0" | bc > "$d/wall.txt"
+    "$py" "$root/converters/drum_md2_report.py" "$d" --time "$end" --granfoam "$gf" \
+      --out "$d/md2-report" > "$d/report.txt" 2>&1 || true
+    echo "$c: done ($(cat "$d/wall.txt") s)"
+  else
+    echo "$c: run FAILED (see $d/log.granfoam)"
+  fi
+}
+export -f run_one
+export work
+if [ "$prep_only" = 1 ]; then
+  for c in $cases; do prepare "$c" "$work/$c"; echo "prepared $work/$c"; done
+  exit 0
+fi
+printf '%s\n' $cases | xargs -P "$jobs" -I{} bash -c 'run_one {}'
+
+"$py" - "$work" $cases <<'PY'
+import csv, os, sys
+work, cases = sys.argv[1], sys.argv[2:]
+rows = []
+for c in cases:
+    f = os.path.join(work, c, "md2-report", "figures.csv")
+    w = os.path.join(work, c, "wall.txt")
+    if not os.path.exists(f):
+        rows.append([c, "", "", "", "", "failed"])
+        continue
+    r = next(csv.DictReader(open(f)))
+    rows.append([c, f"{float(r['tilt_deg']):.2f}", f"{1000 * float(r['active_depth_m']):.1f}",
+                 f"{float(r['surface_speed_max_m_s']):.3f}", f"{float(r['surface_speed_over_umax']):.3f}",
+                 f"{float(open(w).read()):.0f}" if os.path.exists(w) else ""])
+head = ["case", "tilt_deg", "active_depth_mm", "surface_speed_m_s", "surface_speed_over_umax", "wall_s"]
+with open(os.path.join(work, "study.csv"), "w", newline="") as f:
+    csv.writer(f).writerows([head] + rows)
+with open(os.path.join(work, "study.md"), "w") as f:
+    f.write("MD2 sliding wall, tilt study (experiment 27 deg, seed 15 deg; U_max 0.485 m/s)\n\n")
+    f.write("| " + " | ".join(head) + " |\n|" + "---|" * len(head) + "\n")
+    for r in rows:
+        f.write("| " + " | ".join(r) + " |\n")
+print(open(os.path.join(work, "study.md")).read())
+PY
