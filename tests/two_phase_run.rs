@@ -120,6 +120,48 @@ fn drum_v1_rotor_stator_full_mesh_past_the_first_rematches() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+#[test]
+fn md2_sliding_wall_without_air_jets_along_the_bed_surface() {
+    // the shipped MD2 drum (foam-cases/drum-md2: V1's case with gravity, 35 % filled below a
+    // chord by set-fields, `hydrostaticDensity continuous`) with the sliding wall on the
+    // conformal V1 mesh, to t = 0.1 s. With twoPhaseEulerFoam's mixture density in p_rgh the
+    // unbalanced rho_m jump at the bed surface drove air jets of 2.3 m/s along it by then
+    // (and held the time step at 2e-4 s); with the gas's density the air moves at 0.25 m/s.
+    let repo = common::repo();
+    let src = repo.join("foam-cases/drum-numerical");
+    let dir = tmp("drum-md2-sw");
+    for d in ["system", "constant", "0"] {
+        common::copy_dir(&src.join(d), &dir.join(d));
+    }
+    let md2 = repo.join("foam-cases/drum-md2");
+    std::fs::copy(md2.join("constant/g"), dir.join("constant/g")).unwrap();
+    for f in ["setFieldsDict", "fvSolution"] {
+        std::fs::copy(md2.join("system").join(f), dir.join("system").join(f)).unwrap();
+    }
+    let mesh = drum_mesh(&DrumParams::conformal()).unwrap();
+    write_poly_mesh(&dir, &mesh, granfoam::io::foam::Format::Ascii).unwrap();
+    assert_eq!(
+        granfoam::app::set_fields::set_fields(&dir, None).unwrap(),
+        0
+    );
+    let cd = dir.join("system/controlDict");
+    set_entry(&cd, "endTime", "0.1");
+    set_entry(&cd, "writeInterval", "0.1");
+    set_entry(&cd, "writeFormat", "ascii");
+    let t = run(&dir);
+    assert!((t - 0.1).abs() < 1e-9);
+    let geo = granfoam::mesh::Geometry::new(&mesh);
+    let a0 = read_vol_field::<f64>(&dir.join("0"), "alpha.particles", &mesh).unwrap();
+    let a1 = read_vol_field::<f64>(&dir.join("0.1"), "alpha.particles", &mesh).unwrap();
+    assert!(a1.internal.iter().all(|&a| (0.0..=0.64).contains(&a)));
+    assert_particle_volume_kept(&a0.internal, &a1.internal, &geo.cell_volumes, 1e-12);
+    let ua = read_vol_field::<Vec3>(&dir.join("0.1"), "U.air", &mesh).unwrap();
+    let max_air = ua.internal.iter().map(|u| u.norm()).fold(0.0, f64::max);
+    println!("max |U.air| at t = 0.1 s: {max_air} m/s");
+    assert!(max_air < 0.5, "air at {max_air} m/s in the drum");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[derive(PartialEq, Clone, Copy, Debug)]
 enum Variant {
     SlidingWall,
