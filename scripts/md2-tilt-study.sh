@@ -20,6 +20,8 @@
 #   jjslip     Johnson-Jackson partial slip for the particles at the turning wall
 #              (specularity 0.5, restitution 0.9 for Theta)
 #   co025      maxCo 0.25 (half the time step)
+#   refine2    the conformal drum mesh refined twice in each direction (20480 cells; about
+#              8x the cost)
 #   mixture    hydrostaticDensity mixture (twoPhaseEulerFoam's p_rgh; slow: dt ~2e-4 s)
 # --jobs N runs N cases at once (default 2, 1 thread each); --prepare-only writes the cases
 # and stops.
@@ -101,6 +103,11 @@ prepare() { # case dir
 "
       ;;
     co025) sed -i "s/^maxCo .*/maxCo           0.25;/" "$d/system/controlDict" ;;
+    refine2)
+      "$gf" mesh drum --conformal --refine 2 -case "$d" > /dev/null
+      cp "$root/foam-cases/drum-numerical/0/alpha.particles" "$d/0/"
+      "$gf" set-fields -case "$d" > /dev/null
+      ;;
     mixture) sed -i "s/^\(\s*hydrostaticDensity\s*\).*/\1mixture;/" "$d/system/fvSolution" ;;
     *) echo "unknown case $c" >&2; return 2 ;;
   esac
