@@ -8,7 +8,7 @@
 #
 #   scripts/md2-tilt-study.sh [--end T] [--work DIR] [--jobs N] [--cases "baseline C0 ..."]
 #
-# Cases (each one change from the shipped case):
+# Cases (each one change from the shipped case; A+B applies both, e.g. C0+phi30):
 #   baseline   as shipped: Srivastava-Sundaresan with C = 8/3 (the seed's q_p^2 term),
 #              phi = 25 deg, alphaDelta = 0.01, no slip for the particles at the wall
 #   C0         fluctuationCoeff 0: no q_p^2 term in the frictional denominator (the seed's
@@ -79,8 +79,13 @@ PY
 }
 
 prepare() { # case dir
-  local c="$1" d="$2"
+  local c="$1" d="$2" one
   "$root/foam-cases/drum-md2/prepare.sh" "$d" slidingWall "$end" > /dev/null
+  for one in ${c//+/ }; do modify "$one" "$d" || return 2; done
+}
+
+modify() { # change dir
+  local c="$1" d="$2"
   case "$c" in
     baseline) ;;
     C0) ss_coeff "$d" fluctuationCoeff 0 ;;
@@ -112,7 +117,7 @@ prepare() { # case dir
     *) echo "unknown case $c" >&2; return 2 ;;
   esac
 }
-export -f prepare ss_coeff wall_bc
+export -f prepare modify ss_coeff wall_bc
 
 run_one() { # case
   local c="$1" d="$work/$1"
