@@ -19,15 +19,15 @@
 #   delta002   alphaDelta 0.02 (the regularisation of p_c near alpha_max)
 #   jjslip     Johnson-Jackson partial slip for the particles at the turning wall
 #              (specularity 0.5, restitution 0.9 for Theta)
-#   co025      maxCo 0.25 (half the time step)
+#   co025      maxCo 0.25 (half the time step); co0125: maxCo 0.125
 #   refine2    the conformal drum mesh refined twice in each direction (20480 cells; about
 #              8x the cost)
 #   mixture    hydrostaticDensity mixture (twoPhaseEulerFoam's p_rgh; slow: dt ~2e-4 s)
 # --jobs N runs N cases at once (default 2, 1 thread each); --prepare-only writes the cases
-# and stops.
+# and stops; --table-only writes the table from the cases already run in WORK.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-end=4; work=/tmp/granfoam-md2-tilt-study; jobs=2; prep_only=0
+end=4; work=/tmp/granfoam-md2-tilt-study; jobs=2; prep_only=0; table_only=0
 cases="baseline C0 C1 phi30 phi35 delta002 jjslip co025"
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -36,6 +36,7 @@ while [ $# -gt 0 ]; do
     --jobs) jobs="$2"; shift 2 ;;
     --cases) cases="$2"; shift 2 ;;
     --prepare-only) prep_only=1; shift ;;
+    --table-only) table_only=1; shift ;;
     *) echo "unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -108,6 +109,7 @@ modify() { # change dir
 "
       ;;
     co025) sed -i "s/^maxCo .*/maxCo           0.25;/" "$d/system/controlDict" ;;
+    co0125) sed -i "s/^maxCo .*/maxCo           0.125;/" "$d/system/controlDict" ;;
     refine2)
       "$gf" mesh drum --conformal --refine 2 -case "$d" > /dev/null
       cp "$root/foam-cases/drum-numerical/0/alpha.particles" "$d/0/"
@@ -140,7 +142,9 @@ if [ "$prep_only" = 1 ]; then
   for c in $cases; do prepare "$c" "$work/$c"; echo "prepared $work/$c"; done
   exit 0
 fi
-printf '%s\n' $cases | xargs -P "$jobs" -I{} bash -c 'run_one {}'
+if [ "$table_only" = 0 ]; then
+  printf '%s\n' $cases | xargs -P "$jobs" -I{} bash -c 'run_one {}'
+fi
 
 "$py" - "$work" $cases <<'PY'
 import csv, os, sys
