@@ -8,15 +8,18 @@
 #
 #   scripts/drum-numerical.sh [--end T] [--sample-time T] [--work DIR] [--variants "slidingWall rotorStator mrf"]
 #                             [--max-dt DT] [--threads N] [--compare-with DIR]
+#                             [--fluctuation-coeff C]
 #
 # --max-dt DT   controlDict's maxDeltaT (the case ships 5e-3; maxCo 0.5 still applies)
 # --threads N   RAYON_NUM_THREADS of the runs (default: rayon's, one per core)
+# --fluctuation-coeff C  SrivastavaSundaresan's fluctuationCoeff (the q_p^2 coefficient of the
+#               frictional denominator; the case ships the seed's 8/3)
 # --compare-with DIR  also compare each variant's profiles with DIR/<variant>/profile.csv
 #               (an earlier run, e.g. at another time step: the time-step convergence)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 end=40; ts=30; work=/tmp/granfoam-drum-numerical; variants="slidingWall rotorStator mrf"
-maxdt=""; threads=""; other=""
+maxdt=""; threads=""; other=""; fcoeff=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --end) end="$2"; shift 2 ;;
@@ -26,6 +29,7 @@ while [ $# -gt 0 ]; do
     --max-dt) maxdt="$2"; shift 2 ;;
     --threads) threads="$2"; shift 2 ;;
     --compare-with) other="$2"; shift 2 ;;
+    --fluctuation-coeff) fcoeff="$2"; shift 2 ;;
     *) echo "unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -36,6 +40,7 @@ for v in $variants; do
   d="$work/$v"
   "$root/foam-cases/drum-numerical/prepare.sh" "$d" "$v" "$end" > /dev/null
   [ -n "$maxdt" ] && sed -i "s/^maxDeltaT .*/maxDeltaT       $maxdt;/" "$d/system/controlDict"
+  [ -n "$fcoeff" ] && sed -i "/SrivastavaSundaresanCoeffs/,/}/ s/^\s*{\s*$/&\n            fluctuationCoeff $fcoeff;/" "$d/constant/turbulenceProperties.particles"
   t0=$(date +%s.%N)
   if [ -n "$threads" ]; then
     (cd "$d" && RAYON_NUM_THREADS="$threads" "$gf" run -case . > log.granfoam 2>&1)

@@ -37,6 +37,17 @@ fn run(dir: &Path) -> f64 {
     granfoam::solver::run::run(dir, true, Arc::new(AtomicBool::new(false))).unwrap()
 }
 
+/// Run the case in `dir` to `end` (written then, in ASCII) and check it got there.
+fn run_to(dir: &Path, end: &str) {
+    let cd = dir.join("system/controlDict");
+    set_entry(&cd, "endTime", end);
+    set_entry(&cd, "writeInterval", end);
+    set_entry(&cd, "writeFormat", "ascii");
+    let t = run(dir);
+    let want: f64 = end.parse().unwrap();
+    assert!((t - want).abs() < 1e-9, "stopped at t = {t}, not {end}");
+}
+
 fn total(alpha: &[f64], vol: &[f64]) -> f64 {
     alpha.iter().zip(vol).map(|(a, v)| a * v).sum()
 }
@@ -94,12 +105,7 @@ fn drum_v1_rotor_stator_full_mesh_past_the_first_rematches() {
     let r_interface = p.joining_radius;
     let mesh = drum_mesh(&p).unwrap();
     write_poly_mesh(&dir, &mesh, granfoam::io::foam::Format::Ascii).unwrap();
-    let cd = dir.join("system/controlDict");
-    set_entry(&cd, "endTime", "0.12");
-    set_entry(&cd, "writeInterval", "0.12");
-    set_entry(&cd, "writeFormat", "ascii");
-    let t = run(&dir);
-    assert!((t - 0.12).abs() < 1e-9);
+    run_to(&dir, "0.12");
     let geo = granfoam::mesh::Geometry::new(&mesh);
     let a0 = read_vol_field::<f64>(&dir.join("0"), "alpha.particles", &mesh).unwrap();
     let a1 = read_vol_field::<f64>(&dir.join("0.12"), "alpha.particles", &mesh).unwrap();
@@ -144,12 +150,7 @@ fn md2_sliding_wall_without_air_jets_along_the_bed_surface() {
         granfoam::app::set_fields::set_fields(&dir, None).unwrap(),
         0
     );
-    let cd = dir.join("system/controlDict");
-    set_entry(&cd, "endTime", "0.1");
-    set_entry(&cd, "writeInterval", "0.1");
-    set_entry(&cd, "writeFormat", "ascii");
-    let t = run(&dir);
-    assert!((t - 0.1).abs() < 1e-9);
+    run_to(&dir, "0.1");
     let geo = granfoam::mesh::Geometry::new(&mesh);
     let a0 = read_vol_field::<f64>(&dir.join("0"), "alpha.particles", &mesh).unwrap();
     let a1 = read_vol_field::<f64>(&dir.join("0.1"), "alpha.particles", &mesh).unwrap();
@@ -218,12 +219,7 @@ fn drum_v1_short(variant: Variant) {
         );
         std::fs::write(&th, text.as_ref()).unwrap();
     }
-    let cd = dir.join("system/controlDict");
-    set_entry(&cd, "endTime", "0.1");
-    set_entry(&cd, "writeInterval", "0.1");
-    set_entry(&cd, "writeFormat", "ascii");
-    let t = run(&dir);
-    assert!((t - 0.1).abs() < 1e-9);
+    run_to(&dir, "0.1");
     let mut mesh = read_poly_mesh(&dir).unwrap();
     if rotor_stator {
         // the rotated points of the written time (cell volumes do not change)

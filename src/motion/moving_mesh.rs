@@ -21,6 +21,9 @@ pub struct MovingMesh {
     base_geo: Geometry,
     zone: Option<RotatingZoneSpec>,
     moving_cell: Vec<bool>,
+    /// `moving_cell` as solver regions (1 turning, 0 static), shared by every step's matrix
+    /// addressing.
+    regions: std::sync::Arc<Vec<u32>>,
     moving_point: Vec<bool>,
     moving_face: Vec<bool>,
     pairs: Vec<Pair>,
@@ -56,7 +59,7 @@ impl MovingMesh {
     ///
     /// [`LduAddressing::regions`]: crate::matrix::LduAddressing::regions
     pub fn cell_regions(&self) -> std::sync::Arc<Vec<u32>> {
-        std::sync::Arc::new(self.moving_cell.iter().map(|&m| m as u32).collect())
+        self.regions.clone()
     }
 
     /// Set up from the base mesh and the motion read from dynamicMeshDict. Returns `None`
@@ -245,6 +248,7 @@ impl MovingMesh {
             geo: base_geo.clone(),
             base_geo,
             zone,
+            regions: std::sync::Arc::new(moving_cell.iter().map(|&m| m as u32).collect()),
             moving_cell,
             moving_point,
             moving_face,

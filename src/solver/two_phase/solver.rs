@@ -31,8 +31,8 @@
 //!    M-matrix whose columns are diagonally dominant (V/Δt > 0), so α ≥ 0 whatever Δt. The
 //!    named `div(phi,alpha)` / `div(phir,alpha)` schemes enter as an explicit correction
 //!    of each part to the scheme's face value (deferred, `nAlphaCorr` passes). Then
-//!    [`bound_alpha`] keeps α in [0, alphaMax] (the bound twoPhaseEulerFoam's MULES
-//!    applies) by scaling down inflows into overfull cells and outflows from negative ones.
+//!    [`bound_alpha`] keeps α in [0, alphaMax] by scaling down inflows into overfull cells
+//!    and outflows from negative ones.
 //!    Each face carries one flux, and α is finally rebuilt from those face fluxes, so Σ α V
 //!    changes only by the boundary fluxes, to round-off (on rotor/stator meshes too).
 //! 2. **Momentum** of each phase: M_k U_k with M_k = (α_k + max(α_r − α_k, 0)) ρ_k/Δt + the
@@ -693,8 +693,7 @@ impl TwoPhaseCase {
                 "p",
             )?;
             for (j, f) in p.range().enumerate() {
-                let ad = self.hydro_weight(st.alpha.boundary[pi][j]);
-                let rm = ad * rho[d] + (1.0 - ad) * rho_c_b(pi, j);
+                let rm = self.rho_h(st.alpha.boundary[pi][j], rho[d], rho_c_b(pi, j));
                 st.p_rgh.boundary[pi][j] = pv[j] - rm * self.ghf[f];
             }
         }
@@ -1039,10 +1038,7 @@ impl TwoPhaseCase {
             // momentum predictor
             // the hydrostatic density ρ_h (ρ_m, or ρ_c with `hydrostaticDensity continuous`)
             let rho_m: Vec<f64> = (0..ncells)
-                .map(|cell| {
-                    let w = self.hydro_weight(alpha_k(d, cell));
-                    w * rho[d][cell] + (1.0 - w) * rho[c][cell]
-                })
+                .map(|cell| self.rho_h(alpha_k(d, cell), rho[d][cell], rho[c][cell]))
                 .collect();
             if self.momentum_predictor {
                 let gp = fvc::grad(mesh, geo, &st.p_rgh);
@@ -1051,9 +1047,11 @@ impl TwoPhaseCase {
                 for (pi, p) in mesh.patches.iter().enumerate() {
                     if rho_m_field.boundary[pi].len() == p.size {
                         for (j, f) in p.range().enumerate() {
-                            let a = self.hydro_weight(st.alpha.boundary[pi][j]);
-                            rho_m_field.boundary[pi][j] =
-                                a * rho_faces[d][f] + (1.0 - a) * rho_faces[c][f];
+                            rho_m_field.boundary[pi][j] = self.rho_h(
+                                st.alpha.boundary[pi][j],
+                                rho_faces[d][f],
+                                rho_faces[c][f],
+                            );
                         }
                     }
                 }
@@ -1169,14 +1167,14 @@ impl TwoPhaseCase {
         })
     }
 
-    /// The weight of the particles' density in the hydrostatic density ρ_h = w ρ_d +
-    /// (1 − w) ρ_c: w = α_d (ρ_h = ρ_m, `hydrostaticDensity mixture`, the default) or 0
-    /// (ρ_h = ρ_c, `continuous`).
-    fn hydro_weight(&self, alpha_d: f64) -> f64 {
+    /// The hydrostatic density ρ_h of p = p_rgh + ρ_h g·x from the dispersed fraction and
+    /// both densities: ρ_m = α_d ρ_d + (1 − α_d) ρ_c (`hydrostaticDensity mixture`, the
+    /// default) or ρ_c (`continuous`).
+    fn rho_h(&self, alpha_d: f64, rho_d: f64, rho_c: f64) -> f64 {
         if self.setup.pimple.hydrostatic_mixture {
-            alpha_d
+            alpha_d * rho_d + (1.0 - alpha_d) * rho_c
         } else {
-            0.0
+            rho_c
         }
     }
 
@@ -1190,15 +1188,17 @@ impl TwoPhaseCase {
         let mesh = &self.mesh;
         let (d, c) = (self.d(), self.c());
         for cell in 0..mesh.n_cells {
-            let a = self.hydro_weight(st.alpha.internal[cell]);
-            let rm = a * rho_cells[d][cell] + (1.0 - a) * rho_cells[c][cell];
+            let rm = self.rho_h(
+                st.alpha.internal[cell],
+                rho_cells[d][cell],
+                rho_cells[c][cell],
+            );
             st.p.internal[cell] = st.p_rgh.internal[cell] + rm * self.gh[cell];
         }
         for (pi, p) in mesh.patches.iter().enumerate() {
             if st.p.boundary[pi].len() == p.size {
                 for (j, f) in p.range().enumerate() {
-                    let a = self.hydro_weight(st.alpha.boundary[pi][j]);
-                    let rm = a * rho_faces[d][f] + (1.0 - a) * rho_faces[c][f];
+                    let rm = self.rho_h(st.alpha.boundary[pi][j], rho_faces[d][f], rho_faces[c][f]);
                     st.p.boundary[pi][j] = st.p_rgh.boundary[pi][j] + rm * self.ghf[f];
                 }
             }
@@ -1553,10 +1553,7 @@ impl TwoPhaseCase {
         let mag_s: Vec<f64> = geo.face_areas.iter().map(|s| s.norm()).collect();
         // ρ_m at faces and its snGrad
         let rho_m_f: Vec<f64> = (0..nf)
-            .map(|f| {
-                let w = self.hydro_weight(alpha_f(d, f));
-                w * rho_faces[d][f] + (1.0 - w) * rho_faces[c][f]
-            })
+            .map(|f| self.rho_h(alpha_f(d, f), rho_faces[d][f], rho_faces[c][f]))
             .collect();
         // zero-area faces (the interface patches of a stitched mesh, slivers) carry
         // nothing: their delta coefficients need not be finite
