@@ -13,7 +13,7 @@
 # --max-dt DT   controlDict's maxDeltaT (the case ships 5e-3; maxCo 0.5 still applies)
 # --threads N   RAYON_NUM_THREADS of the runs (default: rayon's, one per core)
 # --fluctuation-coeff C  SrivastavaSundaresan's fluctuationCoeff (the q_p^2 coefficient of the
-#               frictional denominator; the case ships the seed's 8/3)
+#               frictional denominator; the case ships 0, the seed's is 8/3)
 # --compare-with DIR  also compare each variant's profiles with DIR/<variant>/profile.csv
 #               (an earlier run, e.g. at another time step: the time-step convergence)
 set -euo pipefail
@@ -40,7 +40,7 @@ for v in $variants; do
   d="$work/$v"
   "$root/foam-cases/drum-numerical/prepare.sh" "$d" "$v" "$end" > /dev/null
   [ -n "$maxdt" ] && sed -i "s/^maxDeltaT .*/maxDeltaT       $maxdt;/" "$d/system/controlDict"
-  [ -n "$fcoeff" ] && sed -i "/SrivastavaSundaresanCoeffs/,/}/ s/^\s*{\s*$/&\n            fluctuationCoeff $fcoeff;/" "$d/constant/turbulenceProperties.particles"
+  [ -n "$fcoeff" ] && sed -i "s/^\(\s*fluctuationCoeff\s\+\)[^;]*;/\1$fcoeff;/" "$d/constant/turbulenceProperties.particles"
   t0=$(date +%s.%N)
   if [ -n "$threads" ]; then
     (cd "$d" && RAYON_NUM_THREADS="$threads" "$gf" run -case . > log.granfoam 2>&1)

@@ -9,10 +9,12 @@
 #   scripts/md2-tilt-study.sh [--end T] [--work DIR] [--jobs N] [--cases "baseline C0 ..."]
 #
 # Cases (each one change from the shipped case; A+B applies both, e.g. C0+phi30):
-#   baseline   as shipped: Srivastava-Sundaresan with C = 8/3 (the seed's q_p^2 term),
-#              phi = 25 deg, alphaDelta = 0.01, no slip for the particles at the wall
-#   C0         fluctuationCoeff 0: no q_p^2 term in the frictional denominator (the seed's
-#              suspect for its low tilt)
+#   baseline   as shipped: Srivastava-Sundaresan with C = 0 (no q_p^2 term in the
+#              frictional denominator), phi = 25 deg, alphaDelta = 0.01, no slip for the
+#              particles at the wall
+#   seedC      fluctuationCoeff 8/3: the seed's q_p^2 term (the seed's suspect for its low
+#              tilt; the shipped case until 2026-12-22)
+#   C0         fluctuationCoeff 0 (as shipped now)
 #   C1         fluctuationCoeff 1
 #   phi30      internal friction angle 30 deg
 #   phi35      internal friction angle 35 deg
@@ -28,7 +30,7 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 end=4; work=/tmp/granfoam-md2-tilt-study; jobs=2; prep_only=0; table_only=0
-cases="baseline C0 C1 phi30 phi35 delta002 jjslip co025"
+cases="baseline seedC C1 phi30 phi35 delta002 jjslip co025"
 while [ $# -gt 0 ]; do
   case "$1" in
     --end) end="$2"; shift 2 ;;
@@ -89,6 +91,7 @@ modify() { # change dir
   local c="$1" d="$2"
   case "$c" in
     baseline) ;;
+    seedC) ss_coeff "$d" fluctuationCoeff 2.6666666666666665 ;;
     C0) ss_coeff "$d" fluctuationCoeff 0 ;;
     C1) ss_coeff "$d" fluctuationCoeff 1 ;;
     phi30) ss_coeff "$d" phi 30 ;;

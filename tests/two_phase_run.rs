@@ -132,7 +132,12 @@ fn md2_sliding_wall_without_air_jets_along_the_bed_surface() {
     // chord by set-fields, `hydrostaticDensity continuous`) with the sliding wall on the
     // conformal V1 mesh, to t = 0.1 s. With twoPhaseEulerFoam's mixture density in p_rgh the
     // unbalanced rho_m jump at the bed surface drove air jets of 2.3 m/s along it by then
-    // (and held the time step at 2e-4 s); with the gas's density the air moves at 0.25 m/s.
+    // (and held the time step at 2e-4 s); with the gas's density the air moved at 0.25 m/s
+    // (fluctuationCoeff 8/3). The bed's first collapse (t ~ 0.05 s) with maxCo alone ran at
+    // dt = 3.5e-3 s, the particle-pressure Courant number 14, and blew particles off at up
+    // to 2.6 m/s (2.2 m/s at 0.1 s, dt down to 1.4e-5 s; with fluctuationCoeff 0 the air
+    // then moves at 1.9 m/s at 0.1 s); with the case's maxParticlePressureCo 5: air
+    // 0.18 m/s, particles 0.34 m/s (the wall turns at 0.145 m/s).
     let repo = common::repo();
     let src = repo.join("foam-cases/drum-numerical");
     let dir = tmp("drum-md2-sw");
@@ -141,7 +146,7 @@ fn md2_sliding_wall_without_air_jets_along_the_bed_surface() {
     }
     let md2 = repo.join("foam-cases/drum-md2");
     std::fs::copy(md2.join("constant/g"), dir.join("constant/g")).unwrap();
-    for f in ["setFieldsDict", "fvSolution"] {
+    for f in ["setFieldsDict", "fvSolution", "controlDict"] {
         std::fs::copy(md2.join("system").join(f), dir.join("system").join(f)).unwrap();
     }
     let mesh = drum_mesh(&DrumParams::conformal()).unwrap();
@@ -160,6 +165,10 @@ fn md2_sliding_wall_without_air_jets_along_the_bed_surface() {
     let max_air = ua.internal.iter().map(|u| u.norm()).fold(0.0, f64::max);
     println!("max |U.air| at t = 0.1 s: {max_air} m/s");
     assert!(max_air < 0.5, "air at {max_air} m/s in the drum");
+    let up = read_vol_field::<Vec3>(&dir.join("0.1"), "U.particles", &mesh).unwrap();
+    let max_p = up.internal.iter().map(|u| u.norm()).fold(0.0, f64::max);
+    println!("max |U.particles| at t = 0.1 s: {max_p} m/s");
+    assert!(max_p < 1.0, "particles at {max_p} m/s in the drum");
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -6,6 +6,8 @@
 # horizontal chord (system/setFieldsDict, applied by `granfoam set-fields`); 20 s of rotation.
 # system/fvSolution: V1's, with PBiCGStab/DILU for U and Theta (the packed bed) and
 # hydrostaticDensity continuous (p_rgh about the gas's hydrostatic pressure).
+# system/controlDict: V1's, with maxParticlePressureCo 5 (the bed's compaction wave) and
+# endTime 20.
 #   foam-cases/drum-md2/prepare.sh DIR [slidingWall|rotorStator|mrf] [endTime]
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -13,6 +15,7 @@ dir="$1"; variant="${2:-slidingWall}"; end="${3:-20}"
 gf="${GRANFOAM:-$here/../../target/release/granfoam}"
 GRANFOAM="$gf" "$here/../drum-numerical/prepare.sh" "$dir" "$variant" "$end" > /dev/null
 cp "$here/constant/g" "$dir/constant/"
-cp "$here/system/setFieldsDict" "$here/system/fvSolution" "$dir/system/"
+cp "$here/system/setFieldsDict" "$here/system/fvSolution" "$here/system/controlDict" "$dir/system/"
+sed -i "s/^endTime .*/endTime         $end;/" "$dir/system/controlDict"
 "$gf" set-fields -case "$dir"
 echo "prepared $dir (MD2, $variant)"

@@ -78,6 +78,7 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
     let mut step = 0usize;
     let mut next_write = start.value + cd.write_interval;
     let max_alpha_co = tc.setup.time.max_alpha_co;
+    let max_pp_co = tc.setup.time.max_particle_pressure_co;
     // Courant numbers of the fluxes relative to the mesh
     let co_of = |tc: &TwoPhaseCase, st: &TwoPhaseState, dt: f64| -> (f64, f64) {
         let a = courant(&tc.mesh, &tc.geo, &tc.relative(&st.phi[0]), dt).1;
@@ -92,6 +93,9 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
             let mut fact = cd.max_co / (co + small);
             if let Some(m) = max_alpha_co {
                 fact = fact.min(m / (aco + small));
+            }
+            if let Some(m) = max_pp_co {
+                fact = fact.min(m / (particle_pressure_courant(&tc, &st, dt) + small));
             }
             let f = fact.min(1.0 + 0.1 * fact).min(1.2);
             dt = (f * dt).min(cd.max_delta_t);
@@ -127,8 +131,16 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
         step += 1;
         let tn = time_name(t, cd.time_precision);
         let (co, aco) = co_of(&tc, &st, dt);
+        let pp_co = if max_pp_co.is_some() {
+            format!(
+                "  particle-pressure Courant max: {}",
+                g6(particle_pressure_courant(&tc, &st, dt))
+            )
+        } else {
+            String::new()
+        };
         log.line(&format!(
-            "Courant Number max: {}  alpha Courant max: {}\ndeltaT = {}\nTime = {tn}\n",
+            "Courant Number max: {}  alpha Courant max: {}{pp_co}\ndeltaT = {}\nTime = {tn}\n",
             g6(co),
             g6(aco),
             g6(dt)
@@ -274,13 +286,17 @@ fn move_mesh(
         })
         .collect();
     let star_b = to_base(mm, &st.phi_star);
-    let dps_s: Vec<f64> = st
-        .dps
-        .iter()
-        .zip(&tc.geo.face_areas)
-        .map(|(d, s)| d * s.norm())
-        .collect();
-    let dps_b = to_base(mm, &dps_s);
+    // face coefficients (per unit area) travel as fluxes: times |S| there, divided back
+    let per_area_b = |mm: &MovingMesh, x: &[f64]| {
+        let s: Vec<f64> = x
+            .iter()
+            .zip(&tc.geo.face_areas)
+            .map(|(d, s)| d * s.norm())
+            .collect();
+        to_base(mm, &s)
+    };
+    let dps_b = per_area_b(mm, &st.dps);
+    let mob_b = per_area_b(mm, &st.mob_d);
     mm.stitched.mesh = std::mem::take(&mut tc.mesh);
     mm.move_to(t)?;
     for k in 0..2 {
@@ -303,20 +319,22 @@ fn move_mesh(
     let mut out = vec![];
     mm.stitched.flux_from_base_conservative(&star_b, &mut out);
     st.phi_star = out;
-    let mut out = vec![];
-    mm.stitched.flux_from_base(&dps_b, &mut out);
-    st.dps = out
-        .iter()
-        .zip(&mm.stitched.geo.face_areas)
-        .map(|(d, s)| {
-            let m = s.norm();
-            if m > 0.0 {
-                d / m
-            } else {
-                0.0
-            }
-        })
-        .collect();
+    let per_area_from_base = |mm: &MovingMesh, b: &[f64]| -> Vec<f64> {
+        from_base(mm, b)
+            .iter()
+            .zip(&mm.stitched.geo.face_areas)
+            .map(|(d, s)| {
+                let m = s.norm();
+                if m > 0.0 {
+                    d / m
+                } else {
+                    0.0
+                }
+            })
+            .collect()
+    };
+    st.dps = per_area_from_base(mm, &dps_b);
+    st.mob_d = per_area_from_base(mm, &mob_b);
     st.alpha_phi.resize(st.phi[0].len(), 0.0);
     for r in &mm.stitched.reports {
         log.line(&r.to_string());
@@ -339,4 +357,35 @@ fn move_mesh(
         }
     }
     Ok(())
+}
+
+/// The Courant number of the particle-pressure wave, max over cells of
+/// ½ Σ_f c_f |S_f| Δt / V with c = √(P′/ρ_p) (P′ = ∂P_s/∂α, the larger of the two cells at a
+/// face): a compaction of the bed travels at c, and the α equation's lagged P′ cannot follow
+/// a bed that compacts across cells in one step (the MD2 drum's first collapse with
+/// Δt = 3.5·10⁻³ s on 3 mm cells, c ≈ 1-5 m/s, sent particles off at 15-50 m/s).
+fn particle_pressure_courant(tc: &TwoPhaseCase, st: &TwoPhaseState, dt: f64) -> f64 {
+    let Some(pp) = tc.p_prime_cells(st) else {
+        return 0.0;
+    };
+    let rho = tc.setup.phases[tc.d()].rho;
+    let c: Vec<f64> = pp.iter().map(|p| (p.max(0.0) / rho).sqrt()).collect();
+    let mesh = &tc.mesh;
+    let ni = mesh.n_internal_faces();
+    let mut flux: Vec<f64> = (0..mesh.n_faces())
+        .map(|f| {
+            let o = mesh.owner[f] as usize;
+            let cf = if f < ni {
+                c[o].max(c[mesh.neighbour[f] as usize])
+            } else {
+                c[o]
+            };
+            cf * tc.geo.face_areas[f].norm()
+        })
+        .collect();
+    // no wave crosses the front and back of a 2-D mesh
+    for p in mesh.patches.iter().filter(|p| p.patch_type == "empty") {
+        flux[p.range()].iter_mut().for_each(|x| *x = 0.0);
+    }
+    courant(mesh, &tc.geo, &flux, dt).1
 }

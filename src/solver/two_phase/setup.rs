@@ -238,6 +238,10 @@ pub struct TimeControls {
     pub max_co: f64,
     /// `maxAlphaCo` when given.
     pub max_alpha_co: Option<f64>,
+    /// `maxParticlePressureCo` when given (granfoam's own): the limit of the Courant number
+    /// of the particle-pressure wave, c = √(P′/ρ_p), the speed at which a compaction of the
+    /// bed travels (see `run.rs`).
+    pub max_particle_pressure_co: Option<f64>,
     /// `maxDeltaT` (default unlimited).
     pub max_delta_t: f64,
 }
@@ -1282,11 +1286,16 @@ fn read_time_controls(case: &Path) -> Result<TimeControls, FoamError> {
         Some(v) => Some(pos("maxAlphaCo", v)?),
         None => None,
     };
+    let max_particle_pressure_co = match d.opt_scalar("maxParticlePressureCo")? {
+        Some(v) => Some(pos("maxParticlePressureCo", v)?),
+        None => None,
+    };
     Ok(TimeControls {
         delta_t: cd.delta_t,
         adjust_time_step: cd.adjust_time_step,
         max_co: pos("maxCo", cd.max_co)?,
         max_alpha_co,
+        max_particle_pressure_co,
         max_delta_t: pos("maxDeltaT", cd.max_delta_t)?,
     })
 }

@@ -78,6 +78,13 @@ use crate::{fvc, fvm};
 use std::path::Path;
 use std::sync::Arc;
 
+/// The most α solves of one α step when the particle-pressure coefficient is re-evaluated
+/// for a compacting bed (`solve_alpha`).
+pub const ALPHA_PICARD_MAX: usize = 4;
+/// The growth of a face's implicit diffusion number D α_f |S| δ Δt / V below which the
+/// lagged particle-pressure coefficient is kept (`solve_alpha`).
+pub const ALPHA_PICARD_MIN_DIFFUSION: f64 = 0.1;
+
 /// Mesh, schemes and the per-step constants.
 pub struct TwoPhaseCase {
     /// The dictionaries.
@@ -137,6 +144,9 @@ pub struct TwoPhaseState {
     pub phi_star: Vec<f64>,
     /// The implicit particle-pressure coefficient (a_d/det) P′ at faces.
     pub dps: Vec<f64>,
+    /// The particle mobility a_d/det at faces (`dps` without P′): the α equation
+    /// re-evaluates P′ with it where the bed compacts within a step (see `solve_alpha`).
+    pub mob_d: Vec<f64>,
     /// The conservative particle volume flux α_f φ_d of the last α solve.
     pub alpha_phi: Vec<f64>,
     /// Drag coefficient K per cell \[kg/(m³ s)\].
@@ -318,6 +328,7 @@ impl TwoPhaseCase {
             p,
             theta,
             dps: vec![0.0; nf],
+            mob_d: vec![0.0; nf],
             alpha_phi: vec![0.0; nf],
             k_drag: vec![0.0; self.mesh.n_cells],
             particle_volume0,
@@ -350,6 +361,30 @@ impl TwoPhaseCase {
     }
 
     /// Particle-stress properties from the current fields.
+    /// P′ = ∂P_s/∂α per cell at the current α (and Θ), as [`Self::particle_props`] has it;
+    /// `None` without a particle pressure.
+    pub(super) fn p_prime_cells(&self, st: &TwoPhaseState) -> Option<Vec<f64>> {
+        let ph = &self.setup.phases[self.d()];
+        let a = &st.alpha.internal;
+        match &ph.turbulence {
+            PhaseTurbulence::Particles(ParticleStress::KineticTheory(kt)) => {
+                let th = st.theta.as_ref().map(|t| &t.internal[..]);
+                Some(
+                    (0..a.len())
+                        .map(|c| {
+                            let theta = th.map(|t| t[c].max(0.0)).unwrap_or(0.0);
+                            kt.p_prime(a[c], theta, ph.rho).max(0.0)
+                        })
+                        .collect(),
+                )
+            }
+            PhaseTurbulence::Particles(ParticleStress::PhasePressure(pp)) => {
+                Some(a.iter().map(|&x| pp.pressure_prime(x)).collect())
+            }
+            _ => None,
+        }
+    }
+
     fn particle_props(&self, st: &TwoPhaseState, grad_ud: &[[f64; 9]]) -> ParticleProps {
         let d = self.d();
         let ph = &self.setup.phases[d];
@@ -1336,11 +1371,6 @@ impl TwoPhaseCase {
         let ni = mesh.n_internal_faces();
         let name = format!("alpha.{}", self.setup.phases[self.d()].name);
         let old = st.alpha.old_values().to_vec();
-        let mut m: FvMatrix<f64> = FvMatrix::new(self.addr.clone(), mesh);
-        for cell in 0..mesh.n_cells {
-            m.ldu.diag[cell] = geo.cell_volumes[cell] / dt;
-            m.source[cell] = old[cell] * geo.cell_volumes[cell] / dt;
-        }
         // ALE: the α flux is relative to the mesh. On internal faces it is split as
         // twoPhaseEulerFoam does, into the mixture flux φ_c = α_f φ_d + (1 − α_f) φ_g and
         // the relative flux φ_r = φ_d − φ_g: α_d φ_d = α_d φ_c + α_d α_g φ_r, each α upwind
@@ -1363,36 +1393,45 @@ impl TwoPhaseCase {
             };
             phi_rel[f] = r * (1.0 - st.alpha.internal[up]).clamp(0.0, 1.0);
         }
-        for phi in [&phi_mix, &phi_rel] {
-            m.add_scaled(
-                &fvm::div(
+        let conv: Vec<FvMatrix<f64>> = [&phi_mix, &phi_rel]
+            .iter()
+            .map(|phi| {
+                fvm::div(
                     &self.addr,
                     mesh,
                     geo,
                     phi,
                     &st.alpha,
                     ConvectionScheme::Upwind,
-                ),
-                1.0,
-            );
-        }
-        let af = face_scalar(mesh, geo, &st.alpha.internal, Some(&st.alpha));
-        let gamma: Vec<f64> = st
-            .dps
-            .iter()
-            .zip(&af)
-            .map(|(d, a)| d * a.max(0.0))
+                )
+            })
             .collect();
-        let lap = fvm::laplacian(
-            &self.addr,
-            mesh,
-            geo,
-            &gamma,
-            &st.alpha,
-            LaplacianScheme::Uncorrected,
-            None,
-        );
-        m.add_scaled(&lap, -1.0);
+        let af = face_scalar(mesh, geo, &st.alpha.internal, Some(&st.alpha));
+        // the implicit particle pressure −∇·(D α_f ∇α), D = (a_d/det) P′ from the last
+        // pressure correction (P′ of the α before this solve)
+        let mut dps = st.dps.clone();
+        let build = |dps: &[f64], alpha: &GeoField<f64>| {
+            let mut m: FvMatrix<f64> = FvMatrix::new(self.addr.clone(), mesh);
+            for cell in 0..mesh.n_cells {
+                m.ldu.diag[cell] = geo.cell_volumes[cell] / dt;
+                m.source[cell] = old[cell] * geo.cell_volumes[cell] / dt;
+            }
+            for c in &conv {
+                m.add_scaled(c, 1.0);
+            }
+            let gamma: Vec<f64> = dps.iter().zip(&af).map(|(d, a)| d * a.max(0.0)).collect();
+            let lap = fvm::laplacian(
+                &self.addr,
+                mesh,
+                geo,
+                &gamma,
+                alpha,
+                LaplacianScheme::Uncorrected,
+                None,
+            );
+            m.add_scaled(&lap, -1.0);
+            (m, lap)
+        };
         let controls = self.solution.solver(&name)?;
         // the named div(phi,alpha) scheme: implicit upwind (an M-matrix, so α ≥ 0) plus
         // the scheme's difference from upwind as an explicit face correction evaluated on
@@ -1410,27 +1449,75 @@ impl TwoPhaseCase {
             1 + controls.dict.opt_label("nAlphaCorr")?.unwrap_or(1).max(1) as usize
         };
         let mut corr_flux = vec![0.0; ni];
-        let (mm, b0) = m.component_system(0, mesh);
-        let mut b = b0.clone();
-        for pass in 0..passes {
-            if pass > 0 {
-                self.alpha_correction_flux(st, &phi_mix, scheme, &mut corr_flux);
-                let mut cr = vec![0.0; ni];
-                self.alpha_correction_flux(st, &phi_rel, scheme_r, &mut cr);
-                for (x, y) in corr_flux.iter_mut().zip(&cr) {
-                    *x += y;
+        let mut lap;
+        let mut picard = 0;
+        loop {
+            let (m, l) = build(&dps, &st.alpha);
+            lap = l;
+            let (mm, b0) = m.component_system(0, mesh);
+            let mut b = b0.clone();
+            corr_flux.iter_mut().for_each(|x| *x = 0.0);
+            for pass in 0..passes {
+                if pass > 0 {
+                    self.alpha_correction_flux(st, &phi_mix, scheme, &mut corr_flux);
+                    let mut cr = vec![0.0; ni];
+                    self.alpha_correction_flux(st, &phi_rel, scheme_r, &mut cr);
+                    for (x, y) in corr_flux.iter_mut().zip(&cr) {
+                        *x += y;
+                    }
+                    b.copy_from_slice(&b0);
+                    for (f, cf) in corr_flux.iter().enumerate() {
+                        b[mesh.owner[f] as usize] -= cf;
+                        b[mesh.neighbour[f] as usize] += cf;
+                    }
                 }
-                b.copy_from_slice(&b0);
-                for (f, cf) in corr_flux.iter().enumerate() {
-                    b[mesh.owner[f] as usize] -= cf;
-                    b[mesh.neighbour[f] as usize] += cf;
+                let perf =
+                    self.solvers
+                        .solve(&mm, &mut st.alpha.internal, &b, &controls, &name, &name)?;
+                log.line(&perf.to_string());
+                st.alpha.correct_bcs(mesh, geo);
+            }
+            // A bed compacting within the step stiffens P′ by orders of magnitude
+            // (F (α − α_min)^r/(α_max − α)^s), and the lagged coefficient then lets α run
+            // up to α_max in one step (the MD2 bed's first collapse: α bounded at 0.64 and a
+            // particle-pressure blast of 15-50 m/s). Where P′ of the solved α more than
+            // doubles the coefficient, it is re-evaluated and α solved again (Picard; the
+            // coefficient only grows, so this ends; at most ALPHA_PICARD_MAX solves).
+            picard += 1;
+            if picard >= ALPHA_PICARD_MAX {
+                break;
+            }
+            let Some(pp) = self.p_prime_cells(st) else {
+                break;
+            };
+            let pp_f = face_scalar(mesh, geo, &pp, None);
+            let mut stiffened = 0usize;
+            for f in 0..ni {
+                let g = st.mob_d[f] * pp_f[f];
+                if g <= 2.0 * dps[f] {
+                    continue;
+                }
+                // only where it matters: the face's implicit diffusion number
+                // D α_f |S| δ Δt / V grows by more than ALPHA_PICARD_MIN_DIFFUSION
+                let (o, nb) = (mesh.owner[f] as usize, mesh.neighbour[f] as usize);
+                let v = geo.cell_volumes[o].min(geo.cell_volumes[nb]);
+                let dn = (g - dps[f])
+                    * af[f].max(0.0)
+                    * geo.face_areas[f].norm()
+                    * geo.delta_coeffs[f]
+                    * dt
+                    / v;
+                if dn > ALPHA_PICARD_MIN_DIFFUSION {
+                    dps[f] = g;
+                    stiffened += 1;
                 }
             }
-            let perf =
-                self.solvers
-                    .solve(&mm, &mut st.alpha.internal, &b, &controls, &name, &name)?;
-            log.line(&perf.to_string());
-            st.alpha.correct_bcs(mesh, geo);
+            if stiffened == 0 {
+                break;
+            }
+            log.line(&format!(
+                "{name}: particle-pressure coefficient re-evaluated on {stiffened} compacting faces"
+            ));
         }
         // the conservative flux: upwind convection (+ the scheme's correction) minus the
         // diffusion flux
@@ -1576,6 +1663,7 @@ impl TwoPhaseCase {
         let mut hbya: [Vec<Vec3>; 2] = [vec![], vec![]];
         let mut fixed: [Vec<bool>; 2] = [vec![], vec![]];
         let mut ps_part = vec![0.0; nf];
+        let mut ra_d_f = vec![];
         let mut phi_hbya_ddt: [Vec<f64>; 2] = [vec![0.0; nf], vec![0.0; nf]];
         for k in 0..2 {
             let m = &eqns[k];
@@ -1604,6 +1692,7 @@ impl TwoPhaseCase {
             let rak_f = interp_prod(&|cell| ra[cell] * st.k_drag[cell]);
             let rddt_f = interp_prod(&|cell| ra[cell] * ddt_coeff[k][cell]);
             let rp_f = if k == d {
+                ra_d_f = interp_prod(&|cell| ra[cell]);
                 interp_prod(&|cell| ra[cell] * props.p_prime[cell])
             } else {
                 vec![]
@@ -1753,6 +1842,11 @@ impl TwoPhaseCase {
             st.phi[d][f] = pd;
             st.phi[c][f] = pc;
             st.dps[f] = if fixed[d][f] { 0.0 } else { rp_d[f] / det[f] };
+            st.mob_d[f] = if fixed[d][f] || mag_s[f] == 0.0 {
+                0.0
+            } else {
+                ra_d_f[f] / det[f]
+            };
             st.phi_star[f] = pd + ps_part[f] / det[f];
         }
         for (pi, p) in mesh.patches.iter().enumerate() {
@@ -1762,6 +1856,7 @@ impl TwoPhaseCase {
                     st.phi[1][f] = 0.0;
                     st.phi_star[f] = 0.0;
                     st.dps[f] = 0.0;
+                    st.mob_d[f] = 0.0;
                 }
             }
         }

@@ -172,6 +172,7 @@ fn reads_the_ras_fluidised_bed() {
             adjust_time_step: false,
             max_co: 0.9,
             max_alpha_co: None,
+            max_particle_pressure_co: None,
             max_delta_t: 1e-5
         }
     );
@@ -865,6 +866,29 @@ fn bad_turbulence_and_solution_controls() {
         &c.err(),
         &[&format!(
             "system/controlDict:{l}: 'maxAlphaCo' must be positive, found -1"
+        )],
+    );
+    c.edit(
+        "system/controlDict",
+        "maxAlphaCo -1;",
+        "maxAlphaCo 0.2; maxParticlePressureCo 2;",
+    );
+    assert_eq!(
+        TwoPhaseSetup::read(&c.0)
+            .unwrap()
+            .time
+            .max_particle_pressure_co,
+        Some(2.0)
+    );
+    c.edit(
+        "system/controlDict",
+        "maxParticlePressureCo 2;",
+        "maxParticlePressureCo 0;",
+    );
+    has(
+        &c.err(),
+        &[&format!(
+            "system/controlDict:{l}: 'maxParticlePressureCo' must be positive, found 0"
         )],
     );
 }
