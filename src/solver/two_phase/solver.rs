@@ -27,7 +27,11 @@
 //!    D_f ∇_f α |S_f|, where φ′_r = (1 − α)^up(−φ_r) φ_r (the gas fraction upwind against
 //!    φ_r, from the latest iterate), φ*_d is the particle flux of the last pressure correction
 //!    without its particle-pressure part and D_f = α_d,f (a_d/det) P′_f the implicit
-//!    particle-pressure diffusivity (∇P_s = P′ ∇α). Upwind convection plus diffusion gives an
+//!    particle-pressure diffusivity (∇P_s = P′ ∇α), P′ lagged; where P′ of the solved α
+//!    raises a face's diffusion number by more than 0.1 and its D_f more than twofold (a bed
+//!    compacting within the step: P′ grows like (α_max − α)^−(s+1)), D_f is re-evaluated with
+//!    it and α solved again (Picard, at most [`ALPHA_PICARD_MAX`] solves; D_f only grows).
+//!    Upwind convection plus diffusion gives an
 //!    M-matrix whose columns are diagonally dominant (V/Δt > 0), so α ≥ 0 whatever Δt. The
 //!    named `div(phi,alpha)` / `div(phir,alpha)` schemes enter as an explicit correction
 //!    of each part to the scheme's face value (deferred, `nAlphaCorr` passes). Then
