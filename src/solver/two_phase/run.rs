@@ -87,6 +87,9 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
         (a.max(b), al)
     };
     while t < cd.end_time - 1e-9 * dt {
+        // the particle-pressure Courant number per second of Δt (it is linear in Δt):
+        // evaluated once a step, for the Δt choice and the log
+        let pp_co_rate = max_pp_co.map(|_| particle_pressure_courant(&tc, &st, 1.0));
         if cd.adjust_time_step {
             let (co, aco) = co_of(&tc, &st, dt);
             let small = 1e-15;
@@ -94,8 +97,8 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
             if let Some(m) = max_alpha_co {
                 fact = fact.min(m / (aco + small));
             }
-            if let Some(m) = max_pp_co {
-                fact = fact.min(m / (particle_pressure_courant(&tc, &st, dt) + small));
+            if let (Some(m), Some(rate)) = (max_pp_co, pp_co_rate) {
+                fact = fact.min(m / (rate * dt + small));
             }
             let f = fact.min(1.0 + 0.1 * fact).min(1.2);
             dt = (f * dt).min(cd.max_delta_t);
@@ -131,13 +134,9 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
         step += 1;
         let tn = time_name(t, cd.time_precision);
         let (co, aco) = co_of(&tc, &st, dt);
-        let pp_co = if max_pp_co.is_some() {
-            format!(
-                "  particle-pressure Courant max: {}",
-                g6(particle_pressure_courant(&tc, &st, dt))
-            )
-        } else {
-            String::new()
+        let pp_co = match pp_co_rate {
+            Some(rate) => format!("  particle-pressure Courant max: {}", g6(rate * dt)),
+            None => String::new(),
         };
         log.line(&format!(
             "Courant Number max: {}  alpha Courant max: {}{pp_co}\ndeltaT = {}\nTime = {tn}\n",

@@ -364,7 +364,6 @@ impl TwoPhaseCase {
         )))
     }
 
-    /// Particle-stress properties from the current fields.
     /// P′ = ∂P_s/∂α per cell at the current α (and Θ), as [`Self::particle_props`] has it;
     /// `None` without a particle pressure.
     pub(super) fn p_prime_cells(&self, st: &TwoPhaseState) -> Option<Vec<f64>> {
@@ -389,13 +388,14 @@ impl TwoPhaseCase {
         }
     }
 
+    /// Particle-stress properties from the current fields.
     fn particle_props(&self, st: &TwoPhaseState, grad_ud: &[[f64; 9]]) -> ParticleProps {
         let d = self.d();
         let ph = &self.setup.phases[d];
         let n = self.mesh.n_cells;
         let mut pr = ParticleProps {
             ps: vec![0.0; n],
-            p_prime: vec![0.0; n],
+            p_prime: self.p_prime_cells(st).unwrap_or_else(|| vec![0.0; n]),
             mu: vec![0.0; n],
             lambda: vec![0.0; n],
         };
@@ -407,7 +407,6 @@ impl TwoPhaseCase {
                     let theta = th.map(|t| t[c].max(0.0)).unwrap_or(0.0);
                     let dd = dev_strain_sq(&grad_ud[c]);
                     pr.ps[c] = kt.pressure(a, theta, ph.rho);
-                    pr.p_prime[c] = kt.p_prime(a, theta, ph.rho).max(0.0);
                     pr.mu[c] = kt.mu(a, theta, dd, ph.rho, ph.diameter);
                     pr.lambda[c] = kt.lambda(a, theta, ph.rho, ph.diameter);
                 }
@@ -416,7 +415,6 @@ impl TwoPhaseCase {
                 for c in 0..n {
                     let a = st.alpha.internal[c];
                     pr.ps[c] = pp.pressure(a);
-                    pr.p_prime[c] = pp.pressure_prime(a);
                 }
             }
             _ => {
