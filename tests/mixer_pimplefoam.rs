@@ -100,7 +100,7 @@ fn sample(case: &Path, tn: &str, points: &[Vec3]) -> Vec<Vec3> {
     let mesh = read_poly_mesh_dir(&pm).unwrap();
     let geo = Geometry::new(&mesh);
     let u = read_vol_field::<Vec3>(&case.join(tn), "U", &mesh).unwrap();
-    let cf = &geo.cell_faces;
+    let cf = geo.cell_faces(&mesh);
     points
         .iter()
         .map(|p| {

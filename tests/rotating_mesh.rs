@@ -19,6 +19,7 @@ use granfoam::mesh::{PolyMesh, Vec3};
 use granfoam::meshgen::annulus::{annulus_mesh, AnnulusParams};
 use granfoam::motion::dict::{MotionSpec, RotatingZoneSpec};
 use granfoam::motion::MovingMesh;
+use granfoam::nonconformal::stitch::stitch;
 use std::sync::Arc;
 
 fn spec(omega: f64) -> MotionSpec {
@@ -227,6 +228,108 @@ fn weight_sums_are_one_in_3d_with_different_axial_divisions() {
         .iter()
         .fold(0.0f64, |a, x| a.max((x - 1.0).abs()));
     assert!(e < 1e-12, "{e}");
+}
+
+/// The stitched mesh updated in place every step (base faces kept in their slots, only the
+/// rotor's entries, the sub-faces and a shifted boundary block written) is exactly the mesh
+/// a fresh stitching of the same position gives: in 2-D (160 against 97 faces), in 3-D, and
+/// for 16 against 16 faces whose edges line up every other step (16 and 32 sub-faces: the
+/// boundary block moves), with the geometry recycled one step late as the solvers hand it
+/// back.
+#[test]
+fn restitching_in_place_equals_a_fresh_stitch() {
+    let two_d = AnnulusParams {
+        n_rotor_t: 160,
+        n_stator_t: 97,
+        n_rotor_r: 2,
+        n_stator_r: 2,
+        ..Default::default()
+    };
+    let three_d = AnnulusParams {
+        n_rotor_t: 40,
+        n_stator_t: 29,
+        n_rotor_r: 2,
+        n_stator_r: 2,
+        length: 0.4,
+        layers_rotor: 4,
+        layers_stator: 3,
+        two_d: false,
+        stator_phase: 0.1,
+        ..Default::default()
+    };
+    // 16 against 16 faces: the count of sub-faces halves whenever the edges line up
+    let aligned = AnnulusParams {
+        n_rotor_t: 16,
+        n_stator_t: 16,
+        n_rotor_r: 2,
+        n_stator_r: 2,
+        stator_phase: 0.0,
+        ..Default::default()
+    };
+    let cell = 2.0 * std::f64::consts::PI / 16.0;
+    for (name, p) in [("2-D", two_d), ("3-D", three_d), ("aligned", aligned)] {
+        let base = annulus_mesh(&p).unwrap();
+        let omega = if name == "aligned" { 1.0 } else { 3.0 };
+        let mut mm = MovingMesh::new(base, &spec(omega), 0.0).unwrap().unwrap();
+        let mut held = granfoam::mesh::Geometry::default();
+        let mut counts = std::collections::BTreeSet::new();
+        for step in 1..=40 {
+            // uneven steps: the swept volumes and the sub-faces change every time
+            let t = if name == "aligned" {
+                // a whole cell, then 0.3 of one, alternately
+                cell * (step / 2) as f64 + if step % 2 == 1 { 0.3 * cell } else { 0.0 }
+            } else {
+                0.011 * step as f64 + 0.0007 * (step % 3) as f64
+            };
+            mm.move_to(t).unwrap();
+            let mut at = mm.base.clone();
+            at.points.clone_from(&mm.points);
+            let fresh = stitch(&at, &mm.geo, mm.pairs()).unwrap();
+            let s = &mm.stitched;
+            counts.insert(s.subs.len());
+            let ctx = format!("{name}, step {step}");
+            assert_eq!(s.mesh.points, fresh.mesh.points, "{ctx}");
+            assert_eq!(s.mesh.owner, fresh.mesh.owner, "{ctx}");
+            assert_eq!(s.mesh.neighbour, fresh.mesh.neighbour, "{ctx}");
+            assert_eq!(s.mesh.face_offsets, fresh.mesh.face_offsets, "{ctx}");
+            assert_eq!(s.mesh.face_points, fresh.mesh.face_points, "{ctx}");
+            let starts = |m: &PolyMesh| m.patches.iter().map(|p| p.start).collect::<Vec<_>>();
+            assert_eq!(starts(&s.mesh), starts(&fresh.mesh), "{ctx}");
+            let (g, h) = (&s.geo, &fresh.geo);
+            assert_eq!(g.face_centres, h.face_centres, "{ctx}");
+            assert_eq!(g.face_areas, h.face_areas, "{ctx}");
+            assert_eq!(g.weights, h.weights, "{ctx}");
+            assert_eq!(g.delta_coeffs, h.delta_coeffs, "{ctx}");
+            assert_eq!(g.non_orth_delta_coeffs, h.non_orth_delta_coeffs, "{ctx}");
+            assert_eq!(g.non_orth_correction, h.non_orth_correction, "{ctx}");
+            assert_eq!(g.cell_centres, h.cell_centres, "{ctx}");
+            assert_eq!(g.cell_volumes, h.cell_volumes, "{ctx}");
+            assert_eq!(g.closure, h.closure, "{ctx}");
+            assert_eq!(
+                g.cell_faces(&s.mesh).faces,
+                h.cell_faces(&fresh.mesh).faces,
+                "{ctx}"
+            );
+            assert_eq!(s.base_to_stitched, fresh.base_to_stitched, "{ctx}");
+            assert_eq!(s.runs, fresh.runs, "{ctx}");
+            assert_eq!(s.subs.len(), fresh.subs.len(), "{ctx}");
+            for (a, b) in s.subs.iter().zip(&fresh.subs) {
+                assert_eq!(
+                    (a.face, a.rotor_face, a.stator_face, a.rotor_owns),
+                    (b.face, b.rotor_face, b.stator_face, b.rotor_owns),
+                    "{ctx}"
+                );
+                assert_eq!((a.w_rotor, a.w_stator), (b.w_rotor, b.w_stator), "{ctx}");
+            }
+            // as the solvers do: the new geometry is taken, the one before handed back
+            let new = std::mem::take(&mut mm.stitched.geo);
+            mm.recycle_geometry(std::mem::replace(&mut held, new));
+        }
+        println!("{name}: sub-face counts over the steps {counts:?}");
+        if name == "aligned" {
+            assert!(counts.len() > 1, "the sub-face count should vary");
+        }
+    }
 }
 
 // ------------------------------------------------------------------ bad interfaces

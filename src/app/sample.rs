@@ -254,7 +254,7 @@ impl<'a> CellLocator<'a> {
     pub fn in_cell(&self, c: usize, p: &Vec3) -> bool {
         let cc = self.geo.cell_centres[c];
         let pts = &self.mesh.points;
-        for &f in self.geo.cell_faces.of(c) {
+        for &f in self.geo.cell_faces(self.mesh).of(c) {
             let f = f as usize;
             let fp = self.mesh.face(f);
             let cf = self.geo.face_centres[f];

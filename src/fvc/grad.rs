@@ -111,10 +111,11 @@ pub fn least_squares_quadratic(
     let mut out = least_squares_face_centred(mesh, geo, cells, boundary);
     let mut seen_cells: Vec<usize> = Vec::new();
     let mut seen_faces: Vec<usize> = Vec::new();
+    let cell_faces = geo.cell_faces(mesh);
     for (c, gc) in out.iter_mut().enumerate() {
         seen_cells.clear();
         seen_faces.clear();
-        for &f in geo.cell_faces.of(c) {
+        for &f in cell_faces.of(c) {
             let f = f as usize;
             if f >= ni {
                 seen_faces.push(f);
@@ -122,7 +123,7 @@ pub fn least_squares_quadratic(
             }
             let n = other(c, f);
             seen_cells.push(n);
-            for &f2 in geo.cell_faces.of(n) {
+            for &f2 in cell_faces.of(n) {
                 let f2 = f2 as usize;
                 if f2 >= ni {
                     seen_faces.push(f2);

@@ -93,7 +93,7 @@ pub struct MeshReport {
 
 fn classify(mesh: &PolyMesh, g: &Geometry, c: usize, pts: &mut Vec<u32>) -> usize {
     // 0 hex, 1 prism, 2 wedge, 3 pyramid, 4 tetWedge, 5 tet, 6 poly
-    let fs = g.cell_faces.of(c);
+    let fs = g.cell_faces(mesh).of(c);
     let (mut tri, mut quad, mut other) = (0, 0, 0);
     pts.clear();
     for &f in fs {

@@ -182,8 +182,9 @@ pub struct Geometry {
     pub cell_centres: Vec<Vec3>,
     /// Cell volumes.
     pub cell_volumes: Vec<f64>,
-    /// Cell-to-face addressing.
-    pub cell_faces: CellFaces,
+    /// Cell-to-face addressing, built on first use ([`Geometry::cell_faces`]: a re-stitched
+    /// mesh, whose solvers mostly never ask for it, does not build it every step).
+    cell_faces: std::sync::OnceLock<CellFaces>,
     /// Interpolation weights (owner side) of all faces (1 on the boundary).
     pub weights: Vec<f64>,
     /// Delta coefficients 1/|d| of all faces.
@@ -203,6 +204,17 @@ pub struct Geometry {
 }
 
 impl Geometry {
+    /// The cell-to-face addressing of `mesh`, the mesh this geometry is of (built on the
+    /// first call).
+    pub fn cell_faces(&self, mesh: &PolyMesh) -> &CellFaces {
+        self.cell_faces.get_or_init(|| CellFaces::new(mesh))
+    }
+
+    /// Forget the cell-to-face addressing (the mesh's faces changed).
+    pub fn clear_cell_faces(&mut self) {
+        self.cell_faces = std::sync::OnceLock::new();
+    }
+
     /// Compute everything for `mesh` (rayon-parallel; deterministic).
     pub fn new(mesh: &PolyMesh) -> Self {
         let nf = mesh.n_faces();
@@ -257,7 +269,7 @@ impl Geometry {
             face_areas,
             cell_centres,
             cell_volumes,
-            cell_faces,
+            cell_faces: cell_faces.into(),
             ..Default::default()
         };
         g.weights = per_face.iter().map(|x| x.0).collect();

@@ -12,7 +12,7 @@ use super::rigid::{mesh_fluxes, rotate_geometry, rotate_points, rotation_matrix}
 use crate::io::foam::FoamError;
 use crate::mesh::{Geometry, PolyMesh, Vec3};
 use crate::nonconformal::overlap::Frame;
-use crate::nonconformal::stitch::{interface_patches, stitch_into, Pair, Stitched};
+use crate::nonconformal::stitch::{interface_patches, stitch_into, Moved, Pair, Stitched};
 
 /// A mesh with rotating zone and/or non-conformal interfaces.
 pub struct MovingMesh {
@@ -25,7 +25,8 @@ pub struct MovingMesh {
     /// addressing.
     regions: std::sync::Arc<Vec<u32>>,
     moving_point: Vec<bool>,
-    /// Rotating cells, faces and boundary faces, as lists.
+    /// Rotating points, cells, faces and boundary faces, as lists.
+    moving_points: Vec<u32>,
     moving_cells: Vec<u32>,
     moving_faces: Vec<u32>,
     moving_boundary_faces: Vec<u32>,
@@ -43,6 +44,8 @@ pub struct MovingMesh {
     /// A stitched geometry the solver no longer needs (its arrays are reused by the next
     /// re-stitching; see [`MovingMesh::recycle_geometry`]).
     spare_geo: Geometry,
+    /// Area vectors of the rotating faces (`moving_faces`) before the last step.
+    old_moving_areas: Vec<Vec3>,
     /// Swept-volume fluxes of the base faces over the last step.
     pub base_mesh_phi: Vec<f64>,
     /// The same on the stitched faces.
@@ -272,11 +275,15 @@ impl MovingMesh {
             zone,
             regions: std::sync::Arc::new(moving_cell.iter().map(|&m| m as u32).collect()),
             moving_cell,
+            moving_points: (0..moving_point.len() as u32)
+                .filter(|&p| moving_point[p as usize])
+                .collect(),
             moving_point,
             moving_cells,
             moving_faces,
             moving_boundary_faces,
             swept: None,
+            old_moving_areas: Vec::new(),
             pairs,
             stitched: Stitched::default(),
             spare_geo: Geometry::default(),
@@ -330,7 +337,14 @@ impl MovingMesh {
         if rec.geo.face_centres.is_empty() {
             rec.geo = std::mem::take(&mut self.spare_geo);
         }
-        let r = stitch_into(&self.base, &self.geo, &self.pairs, &mut rec);
+        // every stitched mesh here is of this base, and the positions differ only in the
+        // rotor's entries
+        let moved = Moved {
+            points: &self.moving_points,
+            faces: &self.moving_faces,
+            cells: &self.moving_cells,
+        };
+        let r = stitch_into(&self.base, &self.geo, &self.pairs, &mut rec, Some(&moved));
         std::mem::swap(&mut self.base.points, &mut self.points);
         self.stitched = r?;
         Ok(())
@@ -361,6 +375,12 @@ impl MovingMesh {
             None => (0.0, 0.0),
         };
         std::mem::swap(&mut self.old_points, &mut self.points);
+        self.old_moving_areas.clear();
+        self.old_moving_areas.extend(
+            self.moving_faces
+                .iter()
+                .map(|&f| self.geo.face_areas[f as usize]),
+        );
         let old_cf: Vec<Vec3> = self
             .moving_boundary_faces
             .iter()
@@ -422,6 +442,24 @@ impl MovingMesh {
         Ok(())
     }
 
+    /// Area vectors of the stitched faces at the start of the last step, into `out`: a face
+    /// that is a base face takes the area its base face had at the old position; a sub-face
+    /// or an interface face (zero area) keeps its current one (`new_areas`, the stitched
+    /// geometry's). Only the rotating faces differ from `new_areas`.
+    pub fn old_face_areas(&self, new_areas: &[Vec3], out: &mut Vec<Vec3>) {
+        out.clear();
+        out.extend_from_slice(new_areas);
+        let st = &self.stitched;
+        if self.old_moving_areas.len() != self.moving_faces.len() {
+            return;
+        }
+        for (&f, a) in self.moving_faces.iter().zip(&self.old_moving_areas) {
+            if !st.interface_face[f as usize] {
+                out[st.base_to_stitched[f as usize] as usize] = *a;
+            }
+        }
+    }
+
     /// Give back the stitched geometry of an earlier step, once the solver has replaced it:
     /// the next re-stitching reuses its arrays instead of allocating new ones.
     pub fn recycle_geometry(&mut self, g: Geometry) {
@@ -471,6 +509,11 @@ impl MovingMesh {
     /// Cells that rotate.
     pub fn moving_cells(&self) -> &[bool] {
         &self.moving_cell
+    }
+
+    /// The interface patch pairs (rotor side first).
+    pub fn pairs(&self) -> &[Pair] {
+        &self.pairs
     }
 
     /// The rotating zone.

@@ -9,7 +9,7 @@
 //! computed here, not from points).
 
 use super::overlap::{overlaps, Frame, OverlapError};
-use crate::mesh::geometry::{face_coefficients, CellFaces};
+use crate::mesh::geometry::face_coefficients;
 use crate::mesh::{Geometry, PolyMesh, Vec3};
 use thiserror::Error;
 
@@ -162,17 +162,53 @@ fn onto_plane(frame: &Frame, r_ref: f64, c: [f64; 2], cyl: bool, fc: &Vec3, s: &
 
 /// Stitch `base` (points at their current positions, geometry `geo` of those positions).
 pub fn stitch(base: &PolyMesh, geo: &Geometry, pairs: &[Pair]) -> Result<Stitched, StitchError> {
-    stitch_into(base, geo, pairs, &mut Stitched::default())
+    stitch_into(base, geo, pairs, &mut Stitched::default(), None)
+}
+
+/// What differs between the base mesh's current position and the one an earlier stitched
+/// mesh was built from (a rigid rotor: its points, faces and cells).
+#[derive(Debug, Clone, Copy)]
+pub struct Moved<'a> {
+    /// Points that moved.
+    pub points: &'a [u32],
+    /// Faces whose geometry changed (base numbering).
+    pub faces: &'a [u32],
+    /// Cells whose centre (or volume) changed.
+    pub cells: &'a [u32],
+}
+
+/// Move the block `v[from..from + len]` to `v[to..to + len]` and end `v` there.
+fn shift_tail<T: Copy + Default>(v: &mut Vec<T>, from: usize, to: usize, len: usize) {
+    if to > from {
+        v.resize(to + len, T::default());
+        v.copy_within(from..from + len, to);
+    } else {
+        if to < from {
+            v.copy_within(from..from + len, to);
+        }
+        v.truncate(to + len);
+    }
 }
 
 /// [`stitch`], reusing the arrays of `recycle` (an earlier stitched mesh, or parts of one: an
 /// empty mesh or geometry is fine), which is left empty. A moving mesh re-stitched every step
 /// then allocates nothing of the mesh's size.
+///
+/// Face layout: the base internal faces keep their indices, the sub-faces follow them
+/// (sorted by owner, then neighbour), then the base boundary faces (shifted by the number of
+/// sub-faces). The faces are therefore not in upper-triangular order; the solvers' rows are
+/// sorted by column ([`crate::linear::csr::CsrPattern`]), so nothing depends on it.
+///
+/// With `moved`, `recycle` must come from stitching this same base mesh, at a position that
+/// differs from the current one only in the points, faces and cells `moved` lists: then only
+/// those entries, the sub-faces and (when their number changed) the boundary block are
+/// written, instead of every face.
 pub fn stitch_into(
     base: &PolyMesh,
     geo: &Geometry,
     pairs: &[Pair],
     recycle: &mut Stitched,
+    moved: Option<&Moved>,
 ) -> Result<Stitched, StitchError> {
     let nf = base.n_faces();
     let ni = base.n_internal_faces();
@@ -295,57 +331,10 @@ pub fn stitch_into(
         }
     }
     raw.sort_by_key(|a| (a.o, a.n));
-    // merge the base internal faces (upper-triangular order) with the sub-faces: runs of base
-    // faces are copied whole between the sub-faces, a sub-face going after every base face
-    // of a lower or equal (owner, neighbour)
-    let base_sorted = (1..ni)
-        .all(|f| (base.owner[f - 1], base.neighbour[f - 1]) <= (base.owner[f], base.neighbour[f]));
     let ns = raw.len();
-    // the stitched internal faces as runs: (base faces a..b, then sub-face k or none)
-    let mut runs: Vec<(usize, usize, Option<usize>)> = Vec::with_capacity(ns + 1);
-    if base_sorted {
-        // the first base face after each sub-face's (owner, neighbour), by bisection
-        let key = |f: usize| (base.owner[f], base.neighbour[f]);
-        let mut start = 0usize;
-        for (k, r) in raw.iter().enumerate() {
-            let (mut lo, mut hi) = (start, ni);
-            while lo < hi {
-                let mid = (lo + hi) / 2;
-                if key(mid) <= (r.o, r.n) {
-                    lo = mid + 1;
-                } else {
-                    hi = mid;
-                }
-            }
-            runs.push((start, lo, Some(k)));
-            start = lo;
-        }
-        runs.push((start, ni, None));
-    } else {
-        // an unsorted base: every face sorted by (owner, neighbour), base faces first on ties
-        let mut order: Vec<(bool, u32)> = (0..ni as u32)
-            .map(|f| (false, f))
-            .chain((0..ns as u32).map(|k| (true, k)))
-            .collect();
-        order.sort_by_key(|&(is_sub, i)| {
-            if is_sub {
-                (raw[i as usize].o, raw[i as usize].n, 1u8, i)
-            } else {
-                (base.owner[i as usize], base.neighbour[i as usize], 0u8, i)
-            }
-        });
-        runs.extend(order.into_iter().map(|(is_sub, i)| {
-            if is_sub {
-                (0, 0, Some(i as usize))
-            } else {
-                (i as usize, i as usize + 1, None)
-            }
-        }));
-    }
+    let nb = nf - ni;
     let nif = ni + ns;
     let snf = nf + ns;
-    // the arrays at their final sizes, in the recycled buffers where there are some (only
-    // what they gain is initialised; every entry is written below)
     let Stitched {
         mut mesh,
         geo: mut g,
@@ -353,79 +342,130 @@ pub fn stitch_into(
         mut subs,
         ..
     } = std::mem::take(recycle);
-    mesh.points.clone_from(&base.points);
-    mesh.face_offsets.resize(snf + 1, 0);
-    mesh.face_points.resize(base.face_points.len(), 0);
-    mesh.owner.resize(snf, 0);
+    // the recycled mesh and geometry keep the base faces where they are; each may come from
+    // a step with another number of sub-faces (its boundary block then moves)
+    let mesh_ns = (moved.is_some()
+        && mesh.n_cells == base.n_cells
+        && mesh.points.len() == base.points.len()
+        && mesh.face_points.len() == base.face_points.len()
+        && mesh.owner.len() >= nf
+        && mesh.neighbour.len() >= ni
+        && mesh.owner.len() - nf == mesh.neighbour.len() - ni
+        && mesh.face_offsets.len() == mesh.owner.len() + 1)
+        .then(|| mesh.owner.len() - nf);
+    let gl = g.face_areas.len();
+    let geo_ns = (moved.is_some()
+        && gl >= nf
+        && g.cell_centres.len() == base.n_cells
+        && g.cell_volumes.len() == base.n_cells
+        && [
+            g.face_centres.len(),
+            g.weights.len(),
+            g.delta_coeffs.len(),
+            g.non_orth_delta_coeffs.len(),
+            g.non_orth_correction.len(),
+        ]
+        .iter()
+        .all(|&l| l == gl))
+    .then(|| gl - nf);
+    match (mesh_ns, moved) {
+        (Some(m), Some(mv)) => {
+            for &p in mv.points {
+                mesh.points[p as usize] = base.points[p as usize];
+            }
+            shift_tail(&mut mesh.owner, ni + m, nif, nb);
+            shift_tail(&mut mesh.face_offsets, ni + m, nif, nb + 1);
+            mesh.neighbour.truncate(ni);
+        }
+        _ => {
+            mesh.points.clone_from(&base.points);
+            mesh.face_points.clone_from(&base.face_points);
+            mesh.owner.clear();
+            mesh.owner.extend_from_slice(&base.owner[..ni]);
+            mesh.owner.resize(nif, 0);
+            mesh.owner.extend_from_slice(&base.owner[ni..]);
+            mesh.neighbour.clone_from(&base.neighbour);
+            mesh.face_offsets.clear();
+            mesh.face_offsets
+                .extend_from_slice(&base.face_offsets[..=ni]);
+            mesh.face_offsets.resize(nif, 0);
+            mesh.face_offsets
+                .extend_from_slice(&base.face_offsets[ni..]);
+        }
+    }
+    // the sub-faces: no points, each from its two cells
+    let p_ni = base.face_offsets[ni];
+    mesh.face_offsets[ni..=nif]
+        .iter_mut()
+        .for_each(|o| *o = p_ni);
     mesh.neighbour.resize(nif, 0);
+    for (k, r) in raw.iter().enumerate() {
+        mesh.owner[ni + k] = r.o;
+        mesh.neighbour[ni + k] = r.n;
+    }
     mesh.n_cells = base.n_cells;
     mesh.patches.clone_from(&base.patches);
     mesh.cell_zones.clone_from(&base.cell_zones);
     mesh.point_zones.clone_from(&base.point_zones);
-    g.cell_centres.clone_from(&geo.cell_centres);
-    g.cell_volumes.clone_from(&geo.cell_volumes);
-    g.face_centres.resize(snf, Vec3::zeros());
-    g.face_areas.resize(snf, Vec3::zeros());
-    g.weights.resize(snf, 0.0);
-    g.delta_coeffs.resize(snf, 0.0);
-    g.non_orth_delta_coeffs.resize(snf, 0.0);
-    g.non_orth_correction.resize(snf, Vec3::zeros());
-    base_to_stitched.resize(nf, 0);
-    subs.clear();
-    mesh.face_offsets[0] = 0;
-    // base faces a..b to stitched faces at..at + (b − a), in one piece
-    let copy_run =
-        |a: usize, b: usize, at: usize, mesh: &mut PolyMesh, g: &mut Geometry, b2s: &mut [u32]| {
-            if a >= b {
-                return;
+    match (geo_ns, moved) {
+        (Some(m), Some(mv)) => {
+            let (from, to) = (ni + m, nif);
+            shift_tail(&mut g.face_centres, from, to, nb);
+            shift_tail(&mut g.face_areas, from, to, nb);
+            shift_tail(&mut g.weights, from, to, nb);
+            shift_tail(&mut g.delta_coeffs, from, to, nb);
+            shift_tail(&mut g.non_orth_delta_coeffs, from, to, nb);
+            shift_tail(&mut g.non_orth_correction, from, to, nb);
+            for &f in mv.faces {
+                let f = f as usize;
+                let s = if f < ni { f } else { f + ns };
+                g.face_centres[s] = geo.face_centres[f];
+                g.face_areas[s] = geo.face_areas[f];
+                g.weights[s] = geo.weights[f];
+                g.delta_coeffs[s] = geo.delta_coeffs[f];
+                g.non_orth_delta_coeffs[s] = geo.non_orth_delta_coeffs[f];
+                g.non_orth_correction[s] = geo.non_orth_correction[f];
             }
-            let n = b - a;
-            for (k, x) in b2s[a..b].iter_mut().enumerate() {
-                *x = (at + k) as u32;
-            }
-            let (pa, pb) = (base.face_offsets[a], base.face_offsets[b]);
-            let p0 = mesh.face_offsets[at];
-            mesh.face_points[p0..p0 + (pb - pa)].copy_from_slice(&base.face_points[pa..pb]);
-            for (o, &ob) in mesh.face_offsets[at + 1..=at + n]
-                .iter_mut()
-                .zip(&base.face_offsets[a + 1..=b])
-            {
-                *o = ob - pa + p0;
-            }
-            mesh.owner[at..at + n].copy_from_slice(&base.owner[a..b]);
-            let bi = b.min(ni);
-            if a < bi {
-                mesh.neighbour[at..at + (bi - a)].copy_from_slice(&base.neighbour[a..bi]);
-            }
-            g.face_centres[at..at + n].copy_from_slice(&geo.face_centres[a..b]);
-            g.face_areas[at..at + n].copy_from_slice(&geo.face_areas[a..b]);
-            g.weights[at..at + n].copy_from_slice(&geo.weights[a..b]);
-            g.delta_coeffs[at..at + n].copy_from_slice(&geo.delta_coeffs[a..b]);
-            g.non_orth_delta_coeffs[at..at + n].copy_from_slice(&geo.non_orth_delta_coeffs[a..b]);
-            g.non_orth_correction[at..at + n].copy_from_slice(&geo.non_orth_correction[a..b]);
-        };
-    let mut map_runs: Vec<(u32, u32, u32)> = Vec::with_capacity(runs.len() + 1);
-    let mut at = 0usize;
-    for &(a, b, k) in &runs {
-        copy_run(a, b, at, &mut mesh, &mut g, &mut base_to_stitched);
-        if b > a {
-            match map_runs.last_mut() {
-                // contiguous in both numberings (an unsorted base's faces one by one)
-                Some((ba, sa, n)) if (*ba + *n) as usize == a && (*sa + *n) as usize == at => {
-                    *n += (b - a) as u32
-                }
-                _ => map_runs.push((a as u32, at as u32, (b - a) as u32)),
+            for &c in mv.cells {
+                g.cell_centres[c as usize] = geo.cell_centres[c as usize];
+                g.cell_volumes[c as usize] = geo.cell_volumes[c as usize];
             }
         }
-        at += b - a;
-        let Some(k) = k else { continue };
-        let r = &raw[k];
+        _ => {
+            fn spread<T: Copy + Default>(v: &mut Vec<T>, b: &[T], ni: usize, ns: usize) {
+                v.clear();
+                v.extend_from_slice(&b[..ni]);
+                v.resize(ni + ns, T::default());
+                v.extend_from_slice(&b[ni..]);
+            }
+            spread(&mut g.face_centres, &geo.face_centres, ni, ns);
+            spread(&mut g.face_areas, &geo.face_areas, ni, ns);
+            spread(&mut g.weights, &geo.weights, ni, ns);
+            spread(&mut g.delta_coeffs, &geo.delta_coeffs, ni, ns);
+            spread(
+                &mut g.non_orth_delta_coeffs,
+                &geo.non_orth_delta_coeffs,
+                ni,
+                ns,
+            );
+            spread(&mut g.non_orth_correction, &geo.non_orth_correction, ni, ns);
+            g.cell_centres.clone_from(&geo.cell_centres);
+            g.cell_volumes.clone_from(&geo.cell_volumes);
+        }
+    }
+    debug_assert_eq!(g.face_areas.len(), snf);
+    debug_assert_eq!(mesh.owner.len(), snf);
+    if base_to_stitched.len() != nf || (nb > 0 && base_to_stitched[ni] as usize != nif) {
+        base_to_stitched.clear();
+        base_to_stitched.extend(0..ni as u32);
+        base_to_stitched.extend(nif as u32..snf as u32);
+    }
+    subs.clear();
+    for (k, r) in raw.iter().enumerate() {
+        let at = ni + k;
         let mut sub = r.sub;
         sub.face = at as u32;
         subs.push(sub);
-        mesh.face_offsets[at + 1] = mesh.face_offsets[at];
-        mesh.owner[at] = r.o;
-        mesh.neighbour[at] = r.n;
         let (w, dc, nodc, kv) = face_coefficients(
             &r.s,
             &r.c,
@@ -438,17 +478,17 @@ pub fn stitch_into(
         g.delta_coeffs[at] = dc;
         g.non_orth_delta_coeffs[at] = nodc;
         g.non_orth_correction[at] = kv;
-        at += 1;
     }
-    debug_assert_eq!(at, nif);
-    let bstart = at;
-    copy_run(ni, nf, at, &mut mesh, &mut g, &mut base_to_stitched);
-    if nf > ni {
-        map_runs.push((ni as u32, at as u32, (nf - ni) as u32));
+    let mut map_runs: Vec<(u32, u32, u32)> = Vec::with_capacity(2);
+    if ni > 0 {
+        map_runs.push((0, 0, ni as u32));
+    }
+    if nb > 0 {
+        map_runs.push((ni as u32, nif as u32, nb as u32));
     }
     // interface faces take no part: zero area, no correction
     for f in (ni..nf).filter(|&f| interface_face[f]) {
-        let k = bstart + (f - ni);
+        let k = f + ns;
         g.face_areas[k] = Vec3::zeros();
         g.weights[k] = 1.0;
         g.non_orth_correction[k] = Vec3::zeros();
@@ -467,36 +507,54 @@ pub fn stitch_into(
             z
         })
         .collect();
-    g.cell_faces = CellFaces::new(&mesh);
+    // the stitched mesh's cell-to-face table is built when something asks for it
+    g.clear_cell_faces();
     g.partner_cell.clear();
     g.partner_cell.resize(snf, u32::MAX);
-    // closure defects of the cells next to an interface
-    let mut cells: Vec<u32> = subs
-        .iter()
-        .flat_map(|s| {
-            [
-                base.owner[s.rotor_face as usize],
-                base.owner[s.stator_face as usize],
-            ]
-        })
-        .collect();
-    cells.sort_unstable();
-    cells.dedup();
-    g.closure = cells
-        .into_iter()
-        .map(|c| {
-            let no = g.cell_faces.n_owned[c as usize] as usize;
-            let mut e = Vec3::zeros();
-            for (k, &f) in g.cell_faces.of(c as usize).iter().enumerate() {
-                if k < no {
-                    e += g.face_areas[f as usize];
-                } else {
-                    e -= g.face_areas[f as usize];
-                }
-            }
-            (c, e)
-        })
-        .collect();
+    // closure defects of the cells next to an interface, Σ_f ±S_f over the stitched faces in
+    // the stitched mesh's cell-face order (owned ascending: base internal faces, sub-faces,
+    // boundary faces; then neighboured ascending), from the base mesh's table
+    let mut touch: Vec<(u32, bool, u32)> = Vec::with_capacity(2 * ns);
+    for (k, r) in raw.iter().enumerate() {
+        touch.push((r.o, false, k as u32));
+        touch.push((r.n, true, k as u32));
+    }
+    touch.sort_unstable();
+    let base_cf = geo.cell_faces(base);
+    let mut closure = std::mem::take(&mut g.closure);
+    closure.clear();
+    let mut i = 0;
+    while i < touch.len() {
+        let c = touch[i].0;
+        let mut j = i;
+        while j < touch.len() && touch[j].0 == c {
+            j += 1;
+        }
+        let own_subs = touch[i..j].iter().filter(|t| !t.1).map(|t| t.2 as usize);
+        let nbr_subs = touch[i..j].iter().filter(|t| t.1).map(|t| t.2 as usize);
+        let fs = base_cf.of(c as usize);
+        let (owned, nbrd) = fs.split_at(base_cf.n_owned[c as usize] as usize);
+        let split = owned.partition_point(|&f| (f as usize) < ni);
+        let mut e = Vec3::zeros();
+        for &f in &owned[..split] {
+            e += g.face_areas[f as usize];
+        }
+        for k in own_subs {
+            e += g.face_areas[ni + k];
+        }
+        for &f in &owned[split..] {
+            e += g.face_areas[f as usize + ns];
+        }
+        for &f in nbrd {
+            e -= g.face_areas[f as usize];
+        }
+        for k in nbr_subs {
+            e -= g.face_areas[ni + k];
+        }
+        closure.push((c, e));
+        i = j;
+    }
+    g.closure = closure;
     Ok(Stitched {
         mesh,
         geo: g,
@@ -560,21 +618,18 @@ impl Stitched {
         if self.subs.is_empty() {
             return;
         }
-        // compact numbering of the interface faces
-        let mut slot = vec![u32::MAX; self.base_to_stitched.len()];
-        let mut n = 0usize;
-        let mut number = |f: u32| -> usize {
-            let s = &mut slot[f as usize];
-            if *s == u32::MAX {
-                *s = n as u32;
-                n += 1;
-            }
-            *s as usize
+        // the interface faces as the nodes of the overlap graph (rotor faces and stator
+        // faces alike, numbered as `interface_faces` lists them)
+        let node = |f: u32| -> usize {
+            self.interface_faces
+                .binary_search(&f)
+                .expect("a sub-face's faces are interface faces")
         };
+        let n = self.interface_faces.len();
         let ends: Vec<(usize, usize)> = self
             .subs
             .iter()
-            .map(|sf| (number(sf.rotor_face), number(sf.stator_face)))
+            .map(|sf| (node(sf.rotor_face), node(sf.stator_face)))
             .collect();
         let pairs: Vec<(usize, usize, f64)> = self
             .subs
@@ -608,65 +663,13 @@ impl Stitched {
         if scale == 0.0 {
             return;
         }
-        let apply = |x: &[f64], y: &mut [f64]| {
-            y.iter_mut().for_each(|v| *v = 0.0);
-            for &(i, j, a) in &pairs {
-                let s = a * (x[i] + x[j]);
-                y[i] += s;
-                y[j] += s;
-            }
-        };
-        // CG on the consistent positive semi-definite system. Its null space is z (+1 on
-        // the rotor faces, −1 on the stator faces: λ_i + μ_j = 0 on every pair). In exact
-        // arithmetic r ⟂ z; in floating point r keeps a round-off component along z, on
-        // which CG, once the rest has converged, divides by ever smaller pᵀAp and lets x
-        // grow until the corrected fluxes are garbage (seen on the V1 drum: one cell's net
-        // flux off by 400 1/s). So r and every new residual are projected onto z⊥.
-        let z: Vec<f64> = {
-            let mut z = vec![0.0; n];
-            for &(i, j) in &ends {
-                z[i] = 1.0;
-                z[j] = -1.0;
-            }
-            z
-        };
-        let zz = n as f64;
-        let project = |v: &mut [f64]| {
-            let c = v.iter().zip(&z).map(|(a, b)| a * b).sum::<f64>() / zz;
-            for (a, b) in v.iter_mut().zip(&z) {
-                *a -= c * b;
-            }
-        };
-        let mut x = vec![0.0; n];
-        let mut res = r.clone();
-        project(&mut res);
-        let mut p = res.clone();
-        let mut ap = vec![0.0; n];
-        let mut rr: f64 = res.iter().map(|v| v * v).sum();
-        let tol = (1e-28 * rr).max(1e-300);
-        for _ in 0..4 * n + 100 {
-            if rr <= tol {
-                break;
-            }
-            apply(&p, &mut ap);
-            let pap: f64 = p.iter().zip(&ap).map(|(a, b)| a * b).sum();
-            if pap <= 0.0 {
-                break;
-            }
-            let alpha = rr / pap;
-            for k in 0..n {
-                x[k] += alpha * p[k];
-                res[k] -= alpha * ap[k];
-            }
-            project(&mut res);
-            let rr_new: f64 = res.iter().map(|v| v * v).sum();
-            let beta = rr_new / rr;
-            rr = rr_new;
-            for k in 0..n {
-                p[k] = res[k] + beta * p[k];
-            }
+        // z: +1 on the rotor faces, −1 on the stator faces (a node no sub-face touches: 0)
+        let mut z = vec![0.0; n];
+        for &(i, j) in &ends {
+            z[i] = 1.0;
+            z[j] = -1.0;
         }
-        project(&mut x);
+        let (x, _) = solve_overlap_graph(n, &pairs, &z, &r);
         for (k, sf) in self.subs.iter().enumerate() {
             let (i, j, a) = pairs[k];
             let v = g[k] + a * (x[i] + x[j]);
@@ -704,6 +707,207 @@ impl Stitched {
             out[sf.stator_face as usize] -= r2s;
         }
     }
+}
+
+/// Solve the conservative re-matching's multipliers: Σ_{edges (i,j,a) at k} a (x_i + x_j) =
+/// r_k on the overlap graph (nodes the interface faces, one edge per sub-face).
+///
+/// The matrix is the graph's signless Laplacian; with s_k = z_k (+1 on the rotor faces, −1
+/// on the stator faces; the graph is bipartite) y = S x solves the ordinary weighted
+/// Laplacian system L y = S r, singular along the constants (x along z: λ_i + μ_j = 0 on
+/// every edge, which changes no flux). In exact arithmetic r ⟂ z; in floating point r keeps a
+/// round-off component along z, so r is projected onto z⊥ and one node of every connected
+/// component is held at 0 (grounded): the rest is symmetric positive definite. (A CG on the
+/// singular system without both, once the rest had converged, divided by ever smaller pᵀAp
+/// and let x grow until the corrected fluxes were garbage: seen on the V1 drum, one cell's
+/// net flux off by 400 1/s.)
+///
+/// Solved by conjugate gradients preconditioned by the diagonal incomplete Cholesky
+/// factorisation, in an order that eliminates the trees hanging off the graph leaves first,
+/// then the rest breadth-first from the grounded nodes. The overlaps of a 2-D interface form
+/// a ring (a path for an open arc) with such trees: every elimination then removes a leaf or
+/// an end of the remaining path, nothing fills in, the factorisation is exact and one
+/// iteration converges. On a 3-D interface it is a preconditioner. Stops at
+/// ‖r‖ ≤ 1e-14 ‖r₀‖.
+fn solve_overlap_graph(
+    n: usize,
+    pairs: &[(usize, usize, f64)],
+    z: &[f64],
+    r: &[f64],
+) -> (Vec<f64>, usize) {
+    // adjacency (CSR) with the Laplacian's off-diagonal −a, diagonal Σ a
+    let mut off = vec![0usize; n + 1];
+    for &(i, j, _) in pairs {
+        off[i + 1] += 1;
+        off[j + 1] += 1;
+    }
+    for k in 0..n {
+        off[k + 1] += off[k];
+    }
+    let mut fill = off[..n].to_vec();
+    let mut adj = vec![(0usize, 0.0f64); off[n]];
+    let mut diag = vec![0.0; n];
+    for &(i, j, a) in pairs {
+        adj[fill[i]] = (j, a);
+        fill[i] += 1;
+        adj[fill[j]] = (i, a);
+        fill[j] += 1;
+        diag[i] += a;
+        diag[j] += a;
+    }
+    // elimination order: first the trees hanging off the graph, leaves first (rotor faces
+    // inside one stator face, and so on), then what is left breadth-first from its first
+    // node, which is grounded (one per component)
+    let mut pos = vec![usize::MAX; n];
+    let mut order: Vec<usize> = Vec::with_capacity(n);
+    let mut grounded = vec![false; n];
+    let mut deg: Vec<usize> = (0..n).map(|k| off[k + 1] - off[k]).collect();
+    let mut leaves: Vec<usize> = (0..n).filter(|&k| deg[k] == 1).collect();
+    while let Some(k) = leaves.pop() {
+        if pos[k] != usize::MAX || deg[k] != 1 {
+            continue;
+        }
+        pos[k] = order.len();
+        order.push(k);
+        for &(v, _) in &adj[off[k]..off[k + 1]] {
+            if pos[v] == usize::MAX {
+                deg[v] -= 1;
+                if deg[v] == 1 {
+                    leaves.push(v);
+                }
+            }
+        }
+    }
+    for s in 0..n {
+        if pos[s] != usize::MAX {
+            continue;
+        }
+        grounded[s] = true;
+        pos[s] = order.len();
+        order.push(s);
+        let mut head = order.len() - 1;
+        while head < order.len() {
+            let u = order[head];
+            head += 1;
+            for &(v, _) in &adj[off[u]..off[u + 1]] {
+                if pos[v] == usize::MAX {
+                    pos[v] = order.len();
+                    order.push(v);
+                }
+            }
+        }
+    }
+    let free = |k: usize| !grounded[k] && diag[k] > 0.0;
+    // the right-hand side S r, projected onto the constants' complement
+    let zz: f64 = z.iter().map(|v| v * v).sum();
+    let c = if zz > 0.0 {
+        r.iter().zip(z).map(|(a, b)| a * b).sum::<f64>() / zz
+    } else {
+        0.0
+    };
+    let b: Vec<f64> = (0..n)
+        .map(|k| {
+            if free(k) {
+                z[k] * (r[k] - c * z[k])
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    // DIC: rD_k = d_k − Σ_{earlier neighbours j} a_kj² / rD_j, then its reciprocal
+    let mut rd = diag.clone();
+    for &k in &order {
+        if !free(k) {
+            continue;
+        }
+        for &(j, a) in &adj[off[k]..off[k + 1]] {
+            if pos[j] < pos[k] && free(j) {
+                rd[k] -= a * a / rd[j];
+            }
+        }
+    }
+    for k in 0..n {
+        rd[k] = if free(k) { 1.0 / rd[k] } else { 0.0 };
+    }
+    // A y on the free nodes (L: diagonal d, off-diagonal −a)
+    let apply = |y: &[f64], out: &mut [f64]| {
+        for k in 0..n {
+            out[k] = if free(k) {
+                let mut s = diag[k] * y[k];
+                for &(j, a) in &adj[off[k]..off[k + 1]] {
+                    s -= a * y[j];
+                }
+                s
+            } else {
+                0.0
+            };
+        }
+    };
+    // w = M⁻¹ v: forward (D̃ + L) u = v, backward (D̃ + Lᵀ) w = D̃ u (D̃ = 1/rd)
+    let precondition = |v: &[f64], w: &mut [f64]| {
+        for &k in &order {
+            if !free(k) {
+                w[k] = 0.0;
+                continue;
+            }
+            let mut s = v[k];
+            for &(j, a) in &adj[off[k]..off[k + 1]] {
+                if pos[j] < pos[k] {
+                    s += a * w[j];
+                }
+            }
+            w[k] = s * rd[k];
+        }
+        for &k in order.iter().rev() {
+            if !free(k) {
+                continue;
+            }
+            let mut s = 0.0;
+            for &(j, a) in &adj[off[k]..off[k + 1]] {
+                if pos[j] > pos[k] {
+                    s += a * w[j];
+                }
+            }
+            w[k] += s * rd[k];
+        }
+    };
+    let mut y = vec![0.0; n];
+    let mut res = b;
+    let r0: f64 = res.iter().map(|v| v * v).sum();
+    let tol = (1e-28 * r0).max(1e-300);
+    let mut w = vec![0.0; n];
+    precondition(&res, &mut w);
+    let mut p = w.clone();
+    let mut rw: f64 = res.iter().zip(&w).map(|(a, b)| a * b).sum();
+    let mut ap = vec![0.0; n];
+    let mut rr = r0;
+    let mut iterations = 0;
+    for _ in 0..4 * n + 100 {
+        if rr <= tol {
+            break;
+        }
+        iterations += 1;
+        apply(&p, &mut ap);
+        let pap: f64 = p.iter().zip(&ap).map(|(a, b)| a * b).sum();
+        if pap <= 0.0 {
+            break;
+        }
+        let alpha = rw / pap;
+        for k in 0..n {
+            y[k] += alpha * p[k];
+            res[k] -= alpha * ap[k];
+        }
+        rr = res.iter().map(|v| v * v).sum();
+        precondition(&res, &mut w);
+        let rw_new: f64 = res.iter().zip(&w).map(|(a, b)| a * b).sum();
+        let beta = rw_new / rw;
+        rw = rw_new;
+        for k in 0..n {
+            p[k] = w[k] + beta * p[k];
+        }
+    }
+    // back to the signless unknowns
+    ((0..n).map(|k| z[k] * y[k]).collect(), iterations)
 }
 
 /// The non-conformal patch pairs of a mesh: patches of type `cyclicAMI` with a
@@ -745,10 +949,11 @@ mod tests {
         }]
     }
 
-    /// Sub-faces between the base faces in upper-triangular order; the same faces (as
-    /// (owner, neighbour, area)) whether the base's internal faces come sorted or not.
+    /// The base internal faces keep their indices, the sub-faces follow them (sorted by
+    /// owner, then neighbour), then the boundary faces; the same faces whether the base's
+    /// internal faces come sorted or not.
     #[test]
-    fn sub_faces_merge_into_upper_triangular_order() {
+    fn sub_faces_follow_the_base_internal_faces() {
         let m = annulus_mesh(&AnnulusParams {
             n_rotor_t: 16,
             n_stator_t: 11,
@@ -760,15 +965,20 @@ mod tests {
         let pairs = pair_of(&m);
         let s = stitch(&m, &g, &pairs).unwrap();
         let ni = s.mesh.n_internal_faces();
-        assert_eq!(ni, m.n_internal_faces() + s.subs.len());
-        assert!(s.subs.len() >= 16 + 11 - 1, "{} sub-faces", s.subs.len());
+        let nib = m.n_internal_faces();
+        let ns = s.subs.len();
+        assert_eq!(ni, nib + ns);
+        assert!(ns >= 16 + 11 - 1, "{ns} sub-faces");
         let key = |f: usize| (s.mesh.owner[f], s.mesh.neighbour[f]);
         assert!(
-            (1..ni).all(|f| key(f - 1) < key(f)),
-            "stitched faces sorted"
+            (nib + 1..ni).all(|f| key(f - 1) < key(f)),
+            "sub-faces sorted"
         );
+        assert!((0..ns).all(|k| s.subs[k].face as usize == nib + k));
+        assert!((0..ni).all(|f| s.mesh.owner[f] < s.mesh.neighbour[f]));
         for (f, &k) in s.base_to_stitched.iter().enumerate() {
             let k = k as usize;
+            assert_eq!(k, if f < nib { f } else { f + ns });
             assert_eq!(s.mesh.owner[k], m.owner[f]);
             assert_eq!(s.mesh.face(k), m.face(f));
             if !s.interface_face[f] {
@@ -777,6 +987,24 @@ mod tests {
             } else {
                 assert_eq!(s.geo.face_areas[k], Vec3::zeros());
             }
+        }
+        for (p, q) in s.mesh.patches.iter().zip(&m.patches) {
+            assert_eq!(p.start, q.start + ns);
+        }
+        // the closure defects, as the stitched mesh's own cell-face table sums them
+        let cf = s.geo.cell_faces(&s.mesh);
+        assert!(!s.geo.closure.is_empty());
+        for &(c, e) in &s.geo.closure {
+            let no = cf.n_owned[c as usize] as usize;
+            let mut x = Vec3::zeros();
+            for (k, &f) in cf.of(c as usize).iter().enumerate() {
+                if k < no {
+                    x += s.geo.face_areas[f as usize];
+                } else {
+                    x -= s.geo.face_areas[f as usize];
+                }
+            }
+            assert_eq!(x, e, "cell {c}");
         }
         for sf in &s.subs {
             assert!(s.mesh.face(sf.face as usize).is_empty());
@@ -820,7 +1048,6 @@ mod tests {
         }
         let gu = Geometry::new(&u);
         let su = stitch(&u, &gu, &pair_of(&u)).unwrap();
-        assert_eq!(su.mesh.owner, s.mesh.owner);
         let covered: u32 = su.runs.iter().map(|r| r.2).sum();
         assert_eq!(covered as usize, u.n_faces());
         for &(b, t, n) in &su.runs {
@@ -828,9 +1055,93 @@ mod tests {
                 assert_eq!(su.base_to_stitched[(b + i) as usize], t + i);
             }
         }
-        assert_eq!(su.mesh.neighbour, s.mesh.neighbour);
-        for f in 0..s.mesh.n_faces() {
+        // the same sub-faces, and every base face where its base index puts it
+        assert_eq!(su.mesh.owner[nib..ni], s.mesh.owner[nib..ni]);
+        assert_eq!(su.mesh.neighbour[nib..], s.mesh.neighbour[nib..]);
+        for f in nib..ni {
             assert!((su.geo.face_areas[f] - s.geo.face_areas[f]).norm() < 1e-15);
         }
+        for (fu, &f) in perm.iter().enumerate() {
+            let (a, b) = (
+                su.base_to_stitched[fu] as usize,
+                s.base_to_stitched[f] as usize,
+            );
+            assert_eq!(su.mesh.owner[a], s.mesh.owner[b]);
+            assert!((su.geo.face_areas[a] - s.geo.face_areas[b]).norm() < 1e-15);
+        }
+    }
+
+    /// The overlap-graph solve: exact in one or two iterations on a ring (a 2-D interface:
+    /// 160 rotor against 128 stator faces), convergent on a grid-like graph (a 3-D one), and
+    /// the signless system satisfied to round-off in both.
+    #[test]
+    fn overlap_graph_solve_is_exact_on_a_ring() {
+        let check = |n_r: usize, pairs: &[(usize, usize, f64)], n: usize, max_it: usize| {
+            let mut z = vec![0.0; n];
+            for &(i, j, _) in pairs {
+                z[i] = 1.0;
+                z[j] = -1.0;
+            }
+            // a consistent right-hand side: M x* for some x*
+            let xs: Vec<f64> = (0..n).map(|k| ((k * 7919) % 101) as f64 / 101.0).collect();
+            let mut r = vec![0.0; n];
+            for &(i, j, a) in pairs {
+                r[i] += a * (xs[i] + xs[j]);
+                r[j] += a * (xs[i] + xs[j]);
+            }
+            let (x, it) = solve_overlap_graph(n, pairs, &z, &r);
+            let mut m = vec![0.0; n];
+            for &(i, j, a) in pairs {
+                m[i] += a * (x[i] + x[j]);
+                m[j] += a * (x[i] + x[j]);
+            }
+            let scale = r.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            let err = m
+                .iter()
+                .zip(&r)
+                .fold(0.0f64, |a, (p, q)| a.max((p - q).abs()));
+            assert!(err <= 1e-12 * scale, "{n_r}: residual {err:e} of {scale:e}");
+            assert!(it <= max_it, "{n_r}: {it} iterations");
+            it
+        };
+        // ring: rotor faces [i/160, (i+1)/160), stator faces shifted by 0.3 of one, both
+        // round the circle; one edge per overlap, weight the overlap's length
+        let (nr, ns) = (160usize, 128usize);
+        let mut pairs = vec![];
+        for i in 0..nr {
+            for j in 0..ns {
+                let mut len = 0.0;
+                for shift in [-1.0, 0.0, 1.0] {
+                    let (a0, a1) = (i as f64 / nr as f64, (i + 1) as f64 / nr as f64);
+                    let b0 = (j as f64 + 0.3) / ns as f64 + shift;
+                    let b1 = (j as f64 + 1.3) / ns as f64 + shift;
+                    len += (a1.min(b1) - a0.max(b0)).max(0.0);
+                }
+                if len > 1e-12 {
+                    pairs.push((i, nr + j, len));
+                }
+            }
+        }
+        assert_eq!(pairs.len(), nr + ns, "a ring of overlaps");
+        check(nr, &pairs, nr + ns, 2);
+        // a grid of overlaps (two layers of 40 against 29 tangential faces, 4 against 3
+        // axial): an approximate preconditioner, still convergent
+        let (ar, as_) = (4usize, 3usize);
+        let mut pairs3 = vec![];
+        for i in 0..40 * ar {
+            for j in 0..29 * as_ {
+                let (ti, zi) = (i % 40, i / 40);
+                let (tj, zj) = (j % 29, j / 29);
+                let lo = (ti as f64 / 40.0).max(tj as f64 / 29.0);
+                let hi = ((ti + 1) as f64 / 40.0).min((tj + 1) as f64 / 29.0);
+                let zlo = (zi as f64 / ar as f64).max(zj as f64 / as_ as f64);
+                let zhi = ((zi + 1) as f64 / ar as f64).min((zj + 1) as f64 / as_ as f64);
+                if hi > lo + 1e-12 && zhi > zlo + 1e-12 {
+                    pairs3.push((i, 40 * ar + j, (hi - lo) * (zhi - zlo)));
+                }
+            }
+        }
+        let it = check(40, &pairs3, 40 * ar + 29 * as_, 200);
+        println!("3-D overlap graph: {it} iterations");
     }
 }

@@ -29,7 +29,6 @@ use super::piso::{PisoSetup, PisoState};
 use crate::fields::{GeoField, PatchField};
 use crate::io::foam::FoamError;
 use crate::mesh::{Geometry, PolyMesh, Vec3};
-use crate::nonconformal::stitch::Stitched;
 
 /// Courant number (mean, max) of `phi` relative to the mesh motion of the last step
 /// (`setup.mesh_phi`; the absolute flux on a static mesh).
@@ -41,19 +40,6 @@ pub fn relative_courant(setup: &PisoSetup, phi: &[f64], dt: f64) -> (f64, f64) {
         }
         _ => super::piso::courant(&setup.mesh, &setup.geo, phi, dt),
     }
-}
-
-/// Area vectors of the stitched faces at the start of the step: a face that is a base face
-/// takes the area its base face had at the old position (`old_base_areas`); an interface
-/// sub-face keeps its current one (`new_areas`).
-pub fn old_face_areas(st: &Stitched, old_base_areas: &[Vec3], new_areas: &[Vec3]) -> Vec<Vec3> {
-    let mut out = new_areas.to_vec();
-    st.copy_base_faces(old_base_areas, &mut out);
-    for &f in &st.interface_faces {
-        let s = st.base_to_stitched[f as usize] as usize;
-        out[s] = new_areas[s];
-    }
-    out
 }
 
 /// Flux of an old-time velocity level (`cells`, boundary values `boundary`) for ddtCorr:

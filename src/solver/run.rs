@@ -115,6 +115,7 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
     let mut dt = cd.delta_t;
     let mut t = start.value;
     let mut step = 0usize;
+    let mut scratch = MoveScratch::default();
     let small = 1e-15;
     if cd.adjust_time_step {
         let (_, co) = super::ale::relative_courant(&setup, &st.phi, dt);
@@ -168,7 +169,7 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
             log.line(&format!("deltaT = {}", piso::g6(dt)));
         }
         if let Some(mm) = &mut moving {
-            move_mesh(mm, &mut setup, &mut st, t, &mut log)?;
+            move_mesh(mm, &mut setup, &mut st, t, &mut log, &mut scratch)?;
             if correct_phi {
                 super::ale::correct_phi(&setup, &mut st, &mut log)?;
             }
@@ -217,12 +218,22 @@ pub fn restore_mesh_flux(dir: &Path, mm: &mut MovingMesh) -> Result<bool, FoamEr
     Ok(true)
 }
 
+/// Base-face flux buffers of [`move_mesh`], kept from step to step.
+#[derive(Default)]
+struct MoveScratch {
+    phi_b: Vec<f64>,
+    defect_b: Vec<f64>,
+    phi_old_b: Vec<f64>,
+    phi_old_old_b: Vec<f64>,
+}
+
 fn move_mesh(
     mm: &mut MovingMesh,
     setup: &mut PisoSetup,
     st: &mut PisoState,
     t: f64,
     log: &mut RunLog,
+    scratch: &mut MoveScratch,
 ) -> Result<(), FoamError> {
     if !mm.rotating() {
         return Ok(());
@@ -233,35 +244,35 @@ fn move_mesh(
         setup.mesh_phi = None;
         return Ok(());
     }
-    // the stitched mesh lives in the setup during the step; put it back for the maps
-    let to_base = |mm: &MovingMesh, phi: &[f64]| {
-        let mut b = vec![];
-        mm.stitched.flux_to_base(phi, &mut b);
-        b
-    };
-    let phi_b = to_base(mm, &st.phi);
+    // the stitched mesh lives in the setup during the step; put it back for the maps. Every
+    // field-sized vector here reuses an allocation of the last step (`scratch`, the state's)
+    let MoveScratch {
+        phi_b,
+        defect_b,
+        phi_old_b,
+        phi_old_old_b,
+    } = scratch;
+    mm.stitched.flux_to_base(&st.phi, phi_b);
     // the old-time flux defect in the configuration it belongs to
-    let phi_u = crate::fvc::flux_of(&setup.mesh, &setup.geo, &st.u.internal, &st.u.boundary);
-    let defect: Vec<f64> = st.phi.iter().zip(&phi_u).map(|(a, b)| a - b).collect();
-    let defect_b = to_base(mm, &defect);
+    let mut defect = crate::fvc::flux_of(&setup.mesh, &setup.geo, &st.u.internal, &st.u.boundary);
+    for (d, p) in defect.iter_mut().zip(&st.phi) {
+        *d = p - *d;
+    }
+    mm.stitched.flux_to_base(&defect, defect_b);
     mm.stitched.mesh = std::mem::take(&mut setup.mesh);
-    let phi_old_b = to_base(mm, &st.phi_old);
-    let phi_old_old_b = st.phi_old_old.as_ref().map(|p| to_base(mm, p));
-    let old_base_areas = mm.geo.face_areas.clone();
+    mm.stitched.flux_to_base(&st.phi_old, phi_old_b);
+    if let Some(p) = &st.phi_old_old {
+        mm.stitched.flux_to_base(p, phi_old_old_b);
+    }
     mm.move_to(t)?;
-    let from_base = |mm: &MovingMesh, b: &[f64]| {
-        let mut out = vec![];
-        mm.stitched.flux_from_base(b, &mut out);
-        out
-    };
-    st.phi = {
-        let mut out = vec![];
-        mm.stitched.flux_from_base_conservative(&phi_b, &mut out);
-        out
-    };
-    st.phi_old = from_base(mm, &phi_old_b);
-    st.phi_old_old = phi_old_old_b.map(|b| from_base(mm, &b));
-    st.ddt_defect = Some(from_base(mm, &defect_b));
+    mm.stitched.flux_from_base_conservative(phi_b, &mut st.phi);
+    mm.stitched.flux_from_base(phi_old_b, &mut st.phi_old);
+    if let Some(p) = &mut st.phi_old_old {
+        mm.stitched.flux_from_base(phi_old_old_b, p);
+    }
+    let mut dd = st.ddt_defect.take().unwrap_or(defect);
+    mm.stitched.flux_from_base(defect_b, &mut dd);
+    st.ddt_defect = Some(dd);
 
     for r in &mm.stitched.reports {
         log.line(&r.to_string());
@@ -272,12 +283,12 @@ fn move_mesh(
     setup.addr = std::sync::Arc::new(
         crate::matrix::LduAddressing::from_mesh(&setup.mesh).with_regions(mm.cell_regions()),
     );
-    setup.mesh_phi = Some(mm.mesh_phi.clone());
-    setup.old_face_areas = Some(super::ale::old_face_areas(
-        &mm.stitched,
-        &old_base_areas,
-        &setup.geo.face_areas,
-    ));
+    let mut mp = setup.mesh_phi.take().unwrap_or_default();
+    mp.clone_from(&mm.mesh_phi);
+    setup.mesh_phi = Some(mp);
+    let mut ofa = setup.old_face_areas.take().unwrap_or_default();
+    mm.old_face_areas(&setup.geo.face_areas, &mut ofa);
+    setup.old_face_areas = Some(ofa);
     // the solvers see the new pattern (GAMG keeps its cell agglomeration)
     // movingWallVelocity: the wall moves with the mesh
     for (pi, p) in mm.base.patches.iter().enumerate() {
