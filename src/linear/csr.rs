@@ -95,6 +95,81 @@ impl CsrPattern {
         }
     }
 
+    /// This pattern with the faces (`lower[k]`, `upper[k]`) added, numbered from `nb` (this
+    /// pattern's number of faces) on: what [`CsrPattern::new`] of the joined face lists
+    /// gives, by copying the rows that gain nothing and merging the new entries into the
+    /// others (rows sorted by column, then by entry, as `new` sorts them).
+    pub fn with_appended_faces(&self, nb: usize, lower: &[u32], upper: &[u32]) -> Self {
+        let n = self.n;
+        // the new entries (row, column, source), as `new` orders a row's entries
+        let mut ex: Vec<(u32, u32, u32)> = Vec::with_capacity(2 * lower.len());
+        for (k, (&l, &u)) in lower.iter().zip(upper).enumerate() {
+            let f = (nb + k) as u32;
+            ex.push((l, u, f | OWN));
+            ex.push((u, l, f));
+        }
+        ex.sort_unstable();
+        let nnz = self.cols.len() + ex.len();
+        let mut offsets = Vec::with_capacity(n + 1);
+        let mut lo_end = Vec::with_capacity(n);
+        let mut cols = Vec::with_capacity(nnz);
+        let mut src = Vec::with_capacity(nnz);
+        // rows from..to copied as they are, their offsets shifted to where they land
+        let copy = |from: usize,
+                    to: usize,
+                    offsets: &mut Vec<u32>,
+                    lo_end: &mut Vec<u32>,
+                    cols: &mut Vec<u32>,
+                    src: &mut Vec<u32>| {
+            let (a, b) = (self.offsets[from] as usize, self.offsets[to] as usize);
+            let shift = cols.len() as i64 - a as i64;
+            offsets.extend(self.offsets[from..to].iter().map(|&o| (o as i64 + shift) as u32));
+            lo_end.extend(self.lo_end[from..to].iter().map(|&o| (o as i64 + shift) as u32));
+            cols.extend_from_slice(&self.cols[a..b]);
+            src.extend_from_slice(&self.src[a..b]);
+        };
+        let mut next = 0usize;
+        let mut i = 0;
+        while i < ex.len() {
+            let r = ex[i].0 as usize;
+            let mut j = i;
+            while j < ex.len() && ex[j].0 as usize == r {
+                j += 1;
+            }
+            copy(next, r, &mut offsets, &mut lo_end, &mut cols, &mut src);
+            // row r: its entries and the new ones, merged by (column, source)
+            offsets.push(cols.len() as u32);
+            let (a, b) = (self.offsets[r] as usize, self.offsets[r + 1] as usize);
+            let (mut p, mut q) = (a, i);
+            while p < b || q < j {
+                let take_old = q == j
+                    || (p < b && (self.cols[p], self.src[p]) < (ex[q].1, ex[q].2));
+                if take_old {
+                    cols.push(self.cols[p]);
+                    src.push(self.src[p]);
+                    p += 1;
+                } else {
+                    cols.push(ex[q].1);
+                    src.push(ex[q].2);
+                    q += 1;
+                }
+            }
+            let row = &cols[offsets[r] as usize..];
+            lo_end.push(offsets[r] + row.partition_point(|&c| (c as usize) < r) as u32);
+            next = r + 1;
+            i = j;
+        }
+        copy(next, n, &mut offsets, &mut lo_end, &mut cols, &mut src);
+        offsets.push(cols.len() as u32);
+        CsrPattern {
+            n,
+            offsets,
+            lo_end,
+            cols,
+            src,
+        }
+    }
+
     /// From an LDU addressing.
     pub fn from_ldu(a: &LduAddressing) -> Self {
         Self::new(a.n_cells, &a.lower, &a.upper)

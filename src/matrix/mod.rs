@@ -96,6 +96,72 @@ impl LduAddressing {
         )
     }
 
+    /// This addressing's faces followed by the faces (`lower[k]`, `upper[k]`), numbered from
+    /// [`LduAddressing::n_faces`] on: the addressing of a re-stitched mesh (the base mesh's
+    /// internal faces, then the sub-faces), the same as [`LduAddressing::new`] of the joined
+    /// lists gives, but built by copying this one's rows (and its compressed-row pattern's,
+    /// when it has built one) around the rows that gain faces. No regions.
+    pub fn with_appended_faces(&self, lower: &[u32], upper: &[u32]) -> Self {
+        let n = self.n_cells;
+        let nb = self.n_faces();
+        // the new faces' (cell, face | owner bit), by cell, faces ascending
+        let mut ex: Vec<(u32, u32)> = Vec::with_capacity(2 * lower.len());
+        for (k, (&l, &u)) in lower.iter().zip(upper).enumerate() {
+            let f = (nb + k) as u32;
+            ex.push((l, f | OWNER_BIT));
+            ex.push((u, f));
+        }
+        ex.sort_unstable_by_key(|&(c, f)| (c, f & !OWNER_BIT));
+        let mut cell_offsets = Vec::with_capacity(n + 1);
+        let mut cell_faces = Vec::with_capacity(self.cell_faces.len() + ex.len());
+        let mut next = 0usize; // first cell not yet copied
+        let mut i = 0;
+        while i < ex.len() {
+            let c = ex[i].0 as usize;
+            let mut j = i;
+            while j < ex.len() && ex[j].0 as usize == c {
+                j += 1;
+            }
+            // cells next..=c copied as they are (shifted), then c's new faces
+            let shift = cell_faces.len() as isize - self.cell_offsets[next] as isize;
+            cell_offsets.extend(
+                self.cell_offsets[next..=c]
+                    .iter()
+                    .map(|&o| (o as isize + shift) as usize),
+            );
+            cell_faces.extend_from_slice(&self.cell_faces[self.cell_offsets[next]..self.cell_offsets[c + 1]]);
+            cell_faces.extend(ex[i..j].iter().map(|e| e.1));
+            next = c + 1;
+            i = j;
+        }
+        let shift = cell_faces.len() as isize - self.cell_offsets[next] as isize;
+        cell_offsets.extend(
+            self.cell_offsets[next..=n]
+                .iter()
+                .map(|&o| (o as isize + shift) as usize),
+        );
+        cell_faces.extend_from_slice(&self.cell_faces[self.cell_offsets[next]..]);
+        let mut all_lower = Vec::with_capacity(nb + lower.len());
+        all_lower.extend_from_slice(&self.lower);
+        all_lower.extend_from_slice(lower);
+        let mut all_upper = Vec::with_capacity(nb + upper.len());
+        all_upper.extend_from_slice(&self.upper);
+        all_upper.extend_from_slice(upper);
+        let csr = std::sync::OnceLock::new();
+        if let Some(p) = self.csr.get() {
+            let _ = csr.set(Arc::new(p.with_appended_faces(nb, lower, upper)));
+        }
+        LduAddressing {
+            n_cells: n,
+            lower: all_lower,
+            upper: all_upper,
+            cell_offsets,
+            cell_faces,
+            regions: None,
+            csr,
+        }
+    }
+
     /// The solvers' compressed-row pattern of this addressing (built once).
     pub(crate) fn csr_pattern(&self) -> Arc<crate::linear::csr::CsrPattern> {
         self.csr
@@ -271,6 +337,67 @@ impl LduMatrix {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Faces appended to an addressing (a re-stitched mesh's sub-faces, some between cells
+    /// already joined, in no particular order) give what building from the joined lists
+    /// gives: rows, and the compressed-row pattern whether the base had built one or not.
+    #[test]
+    fn appended_faces_match_a_fresh_addressing() {
+        // a 12 x 10 grid's faces, then 40 extra faces between pseudo-random cell pairs
+        let (nx, ny) = (12u32, 10u32);
+        let n = (nx * ny) as usize;
+        let (mut lo, mut up) = (vec![], vec![]);
+        for j in 0..ny {
+            for i in 0..nx {
+                let c = j * nx + i;
+                if i + 1 < nx {
+                    lo.push(c);
+                    up.push(c + 1);
+                }
+                if j + 1 < ny {
+                    lo.push(c);
+                    up.push(c + nx);
+                }
+            }
+        }
+        let (mut elo, mut eup) = (vec![], vec![]);
+        let mut x = 7u64;
+        while elo.len() < 40 {
+            x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            let a = ((x >> 33) % n as u64) as u32;
+            let b = ((x >> 13) % n as u64) as u32;
+            if a != b {
+                elo.push(a.min(b));
+                eup.push(a.max(b));
+            }
+        }
+        // one duplicate of a base face's pair
+        elo.push(lo[3]);
+        eup.push(up[3]);
+        let joined = LduAddressing::new(
+            n,
+            lo.iter().chain(&elo).copied().collect(),
+            up.iter().chain(&eup).copied().collect(),
+        );
+        let fresh = joined.csr_pattern();
+        for build_base_csr in [false, true] {
+            let base = LduAddressing::new(n, lo.clone(), up.clone());
+            if build_base_csr {
+                base.csr_pattern();
+            }
+            let a = base.with_appended_faces(&elo, &eup);
+            assert_eq!(a.lower, joined.lower);
+            assert_eq!(a.upper, joined.upper);
+            assert_eq!(a.cell_offsets, joined.cell_offsets);
+            assert_eq!(a.cell_faces, joined.cell_faces);
+            assert_eq!(a.csr.get().is_some(), build_base_csr);
+            let p = a.csr_pattern();
+            assert_eq!(p.offsets, fresh.offsets);
+            assert_eq!(p.lo_end, fresh.lo_end);
+            assert_eq!(p.cols, fresh.cols);
+            assert_eq!(p.src, fresh.src);
+        }
+    }
 
     fn line(n: usize) -> LduMatrix {
         // 1-D Laplacian on a line of n cells

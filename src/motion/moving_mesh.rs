@@ -44,6 +44,9 @@ pub struct MovingMesh {
     /// A stitched geometry the solver no longer needs (its arrays are reused by the next
     /// re-stitching; see [`MovingMesh::recycle_geometry`]).
     spare_geo: Geometry,
+    /// The base mesh's internal faces as matrix addressing, its compressed-row pattern
+    /// built: every stitched addressing is this one plus the sub-faces.
+    base_addr: crate::matrix::LduAddressing,
     /// Area vectors of the rotating faces (`moving_faces`) before the last step.
     old_moving_areas: Vec<Vec3>,
     /// Swept-volume fluxes of the base faces over the last step.
@@ -284,6 +287,11 @@ impl MovingMesh {
             moving_boundary_faces,
             swept: None,
             old_moving_areas: Vec::new(),
+            base_addr: {
+                let a = crate::matrix::LduAddressing::from_mesh(&base);
+                a.csr_pattern();
+                a
+            },
             pairs,
             stitched: Stitched::default(),
             spare_geo: Geometry::default(),
@@ -311,13 +319,21 @@ impl MovingMesh {
             None => return,
         };
         let r = rotation_matrix(&axis, theta);
-        rotate_points(
-            &self.base.points,
-            &self.moving_point,
-            &origin,
-            &r,
-            &mut self.points,
-        );
+        if self.points.len() == self.base.points.len() {
+            // the static points are where they were
+            for &p in &self.moving_points {
+                let p = p as usize;
+                self.points[p] = origin + r * (self.base.points[p] - origin);
+            }
+        } else {
+            rotate_points(
+                &self.base.points,
+                &self.moving_point,
+                &origin,
+                &r,
+                &mut self.points,
+            );
+        }
         rotate_geometry(
             &self.base_geo,
             &self.moving_cells,
@@ -458,6 +474,16 @@ impl MovingMesh {
                 out[st.base_to_stitched[f as usize] as usize] = *a;
             }
         }
+    }
+
+    /// The matrix addressing of `mesh`, the current stitched mesh (its regions: the
+    /// rotating zone's): the base mesh's internal faces and their compressed-row pattern,
+    /// copied, with the sub-faces merged in.
+    pub fn addressing(&self, mesh: &PolyMesh) -> crate::matrix::LduAddressing {
+        let (ni, nif) = (self.base.n_internal_faces(), mesh.n_internal_faces());
+        self.base_addr
+            .with_appended_faces(&mesh.owner[ni..nif], &mesh.neighbour[ni..nif])
+            .with_regions(self.cell_regions())
     }
 
     /// Give back the stitched geometry of an earlier step, once the solver has replaced it:

@@ -403,10 +403,33 @@ pub fn stitch_into(
         mesh.owner[ni + k] = r.o;
         mesh.neighbour[ni + k] = r.n;
     }
+    // patches and zones: the recycled mesh's are the base's (patch starts and face-zone
+    // labels shifted by its number of sub-faces)
+    let zones_kept = mesh_ns.is_some() && moved.is_some() && mesh.patches.len() == base.patches.len();
     mesh.n_cells = base.n_cells;
-    mesh.patches.clone_from(&base.patches);
-    mesh.cell_zones.clone_from(&base.cell_zones);
-    mesh.point_zones.clone_from(&base.point_zones);
+    if !zones_kept {
+        mesh.patches.clone_from(&base.patches);
+        mesh.cell_zones.clone_from(&base.cell_zones);
+        mesh.point_zones.clone_from(&base.point_zones);
+    }
+    for (p, b) in mesh.patches.iter_mut().zip(&base.patches) {
+        p.start = b.start + ns;
+    }
+    if !zones_kept || mesh_ns != Some(ns) {
+        mesh.face_zones = base
+            .face_zones
+            .iter()
+            .map(|z| {
+                let mut z = z.clone();
+                for l in &mut z.labels {
+                    if *l as usize >= ni {
+                        *l += ns as u32;
+                    }
+                }
+                z
+            })
+            .collect();
+    }
     match (geo_ns, moved) {
         (Some(m), Some(mv)) => {
             let (from, to) = (ni + m, nif);
@@ -493,20 +516,6 @@ pub fn stitch_into(
         g.weights[k] = 1.0;
         g.non_orth_correction[k] = Vec3::zeros();
     }
-    for p in &mut mesh.patches {
-        p.start += ns;
-    }
-    mesh.face_zones = base
-        .face_zones
-        .iter()
-        .map(|z| {
-            let mut z = z.clone();
-            for l in &mut z.labels {
-                *l = base_to_stitched[*l as usize];
-            }
-            z
-        })
-        .collect();
     // the stitched mesh's cell-to-face table is built when something asks for it
     g.clear_cell_faces();
     g.partner_cell.clear();
@@ -585,9 +594,8 @@ impl Stitched {
     }
 
     /// `out` sized to the stitched faces, the base faces' values from `phi_base` and 0 on
-    /// the interface faces and the sub-faces.
+    /// the interface faces; the sub-faces' entries are left for the caller to write.
     fn base_part(&self, phi_base: &[f64], out: &mut Vec<f64>) {
-        out.clear();
         out.resize(self.n_faces(), 0.0);
         self.copy_base_faces(phi_base, out);
         for &f in &self.interface_faces {
@@ -691,7 +699,7 @@ impl Stitched {
     /// Base-face fluxes from stitched ones: an interface face gets the sum of its sub-faces'
     /// fluxes, out of its own cell.
     pub fn flux_to_base(&self, phi: &[f64], out: &mut Vec<f64>) {
-        out.clear();
+        // the runs cover every base face
         out.resize(self.base_to_stitched.len(), 0.0);
         for &(b, st, n) in &self.runs {
             let (b, st, n) = (b as usize, st as usize, n as usize);

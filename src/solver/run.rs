@@ -280,9 +280,7 @@ fn move_mesh(
     setup.mesh = std::mem::take(&mut mm.stitched.mesh);
     let old_geo = std::mem::replace(&mut setup.geo, std::mem::take(&mut mm.stitched.geo));
     mm.recycle_geometry(old_geo);
-    setup.addr = std::sync::Arc::new(
-        crate::matrix::LduAddressing::from_mesh(&setup.mesh).with_regions(mm.cell_regions()),
-    );
+    setup.addr = std::sync::Arc::new(mm.addressing(&setup.mesh));
     let mut mp = setup.mesh_phi.take().unwrap_or_default();
     mp.clone_from(&mm.mesh_phi);
     setup.mesh_phi = Some(mp);

@@ -359,8 +359,7 @@ fn move_mesh(
     tc.mesh = std::mem::take(&mut mm.stitched.mesh);
     let old_geo = std::mem::replace(&mut tc.geo, std::mem::take(&mut mm.stitched.geo));
     mm.recycle_geometry(old_geo);
-    tc.addr =
-        Arc::new(crate::matrix::LduAddressing::from_mesh(&tc.mesh).with_regions(mm.cell_regions()));
+    tc.addr = Arc::new(mm.addressing(&tc.mesh));
     tc.mesh_phi = Some(mm.mesh_phi.clone());
     tc.wall_velocity = Some(mm.face_velocity.clone());
     tc.update_gh();
