@@ -235,7 +235,8 @@ fn weight_sums_are_one_in_3d_with_different_axial_divisions() {
 /// a fresh stitching of the same position gives: in 2-D (160 against 97 faces), in 3-D, and
 /// for 16 against 16 faces whose edges line up every other step (16 and 32 sub-faces: the
 /// boundary block moves), with the geometry recycled one step late as the solvers hand it
-/// back.
+/// back; and a face field carried over in place equals the same field mapped through the
+/// base faces (plain and conservative).
 #[test]
 fn restitching_in_place_equals_a_fresh_stitch() {
     let two_d = AnnulusParams {
@@ -281,7 +282,40 @@ fn restitching_in_place_equals_a_fresh_stitch() {
             } else {
                 0.011 * step as f64 + 0.0007 * (step % 3) as f64
             };
+            // a face field of the last stitching, carried over both ways
+            let (prev_subs, phi) = {
+                let s = &mm.stitched;
+                // the solvers hold the current geometry (`held`) after the first step
+                let g = if s.geo.face_areas.is_empty() {
+                    &held
+                } else {
+                    &s.geo
+                };
+                let phi: Vec<f64> = (0..s.mesh.n_faces())
+                    .map(|f| {
+                        let c = g.face_centres[f];
+                        g.face_areas[f].dot(&Vec3::new(-c.y + 0.1, c.x, 0.3))
+                    })
+                    .collect();
+                (s.subs.len(), phi)
+            };
+            let mut base = vec![];
+            mm.stitched.flux_to_base(&phi, &mut base);
+            let iv = mm.stitched.interface_values(|f| phi[f]);
             mm.move_to(t).unwrap();
+            for conservative in [false, true] {
+                let mut via_base = vec![];
+                if conservative {
+                    mm.stitched
+                        .flux_from_base_conservative(&base, &mut via_base);
+                } else {
+                    mm.stitched.flux_from_base(&base, &mut via_base);
+                }
+                let mut carried = phi.clone();
+                mm.stitched
+                    .carry_in_place(prev_subs, &iv, &mut carried, conservative);
+                assert_eq!(carried, via_base, "{name}, step {step}: carried in place");
+            }
             let mut at = mm.base.clone();
             at.points.clone_from(&mm.points);
             let fresh = stitch(&at, &mm.geo, mm.pairs()).unwrap();

@@ -123,8 +123,16 @@ impl CsrPattern {
                     src: &mut Vec<u32>| {
             let (a, b) = (self.offsets[from] as usize, self.offsets[to] as usize);
             let shift = cols.len() as i64 - a as i64;
-            offsets.extend(self.offsets[from..to].iter().map(|&o| (o as i64 + shift) as u32));
-            lo_end.extend(self.lo_end[from..to].iter().map(|&o| (o as i64 + shift) as u32));
+            offsets.extend(
+                self.offsets[from..to]
+                    .iter()
+                    .map(|&o| (o as i64 + shift) as u32),
+            );
+            lo_end.extend(
+                self.lo_end[from..to]
+                    .iter()
+                    .map(|&o| (o as i64 + shift) as u32),
+            );
             cols.extend_from_slice(&self.cols[a..b]);
             src.extend_from_slice(&self.src[a..b]);
         };
@@ -142,8 +150,8 @@ impl CsrPattern {
             let (a, b) = (self.offsets[r] as usize, self.offsets[r + 1] as usize);
             let (mut p, mut q) = (a, i);
             while p < b || q < j {
-                let take_old = q == j
-                    || (p < b && (self.cols[p], self.src[p]) < (ex[q].1, ex[q].2));
+                let take_old =
+                    q == j || (p < b && (self.cols[p], self.src[p]) < (ex[q].1, ex[q].2));
                 if take_old {
                     cols.push(self.cols[p]);
                     src.push(self.src[p]);

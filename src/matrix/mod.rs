@@ -129,7 +129,9 @@ impl LduAddressing {
                     .iter()
                     .map(|&o| (o as isize + shift) as usize),
             );
-            cell_faces.extend_from_slice(&self.cell_faces[self.cell_offsets[next]..self.cell_offsets[c + 1]]);
+            cell_faces.extend_from_slice(
+                &self.cell_faces[self.cell_offsets[next]..self.cell_offsets[c + 1]],
+            );
             cell_faces.extend(ex[i..j].iter().map(|e| e.1));
             next = c + 1;
             i = j;
@@ -363,7 +365,9 @@ mod tests {
         let (mut elo, mut eup) = (vec![], vec![]);
         let mut x = 7u64;
         while elo.len() < 40 {
-            x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             let a = ((x >> 33) % n as u64) as u32;
             let b = ((x >> 13) % n as u64) as u32;
             if a != b {

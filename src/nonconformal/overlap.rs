@@ -377,6 +377,7 @@ pub fn mean_radius(frame: &Frame, faces: &[&[Vec<Vec3>]]) -> f64 {
 }
 
 /// Uniform bins over the parameter plane of one family.
+#[derive(Debug, Clone)]
 struct Bins {
     u0: f64,
     v0: f64,
@@ -478,37 +479,92 @@ pub fn overlaps(
     source: &[Vec<Vec3>],
     target: &[Vec<Vec3>],
 ) -> Result<Overlaps, OverlapError> {
-    let r_ref = mean_radius(frame, &[source, target]);
-    let sp = parameterise(frame, source, r_ref, "source")?;
-    let tp = parameterise(frame, target, r_ref, "target")?;
-    let period = TWO_PI * r_ref;
-    let cyl: Vec<u32> = (0..tp.len() as u32)
-        .filter(|&j| tp[j as usize].family == Family::Cylinder)
-        .collect();
-    let disc: Vec<u32> = (0..tp.len() as u32)
-        .filter(|&j| matches!(tp[j as usize].family, Family::Disc(_)))
-        .collect();
-    let cyl_bins = Bins::new(&tp, &cyl, Some(period));
-    let disc_bins = Bins::new(&tp, &disc, None);
-    // convex decomposition of the targets
-    let pieces: Vec<Vec<Vec<[f64; 2]>>> = tp
-        .iter()
-        .map(|t| {
-            if is_convex_ccw(&t.poly) {
-                vec![t.poly.clone()]
-            } else {
-                let n = t.poly.len() as f64;
-                let c = t
-                    .poly
-                    .iter()
-                    .fold([0.0, 0.0], |a, p| [a[0] + p[0] / n, a[1] + p[1] / n]);
-                (0..t.poly.len())
-                    .map(|k| vec![t.poly[k], t.poly[(k + 1) % t.poly.len()], c])
-                    .filter(|tri| area_centroid(tri).0 > 0.0)
-                    .collect()
-            }
+    overlaps_with(frame, source, &Target::new(frame, target)?)
+}
+
+/// The target side of [`overlaps`], prepared once for any number of source positions (a
+/// static stator against a rotor re-matched every step): faces mapped to the parameter
+/// plane with the reference radius of the target's points, binned, and cut into convex
+/// pieces.
+#[derive(Debug, Clone)]
+pub struct Target {
+    r_ref: f64,
+    tp: Vec<ParamFace>,
+    cyl_bins: Bins,
+    disc_bins: Bins,
+    pieces: Vec<Vec<Vec<[f64; 2]>>>,
+}
+
+impl Target {
+    /// Prepare the target faces (polygons, as [`overlaps`] takes them).
+    pub fn new(frame: &Frame, target: &[Vec<Vec3>]) -> Result<Self, OverlapError> {
+        let r_ref = mean_radius(frame, &[target]);
+        let tp = parameterise(frame, target, r_ref, "target")?;
+        let period = TWO_PI * r_ref;
+        let cyl: Vec<u32> = (0..tp.len() as u32)
+            .filter(|&j| tp[j as usize].family == Family::Cylinder)
+            .collect();
+        let disc: Vec<u32> = (0..tp.len() as u32)
+            .filter(|&j| matches!(tp[j as usize].family, Family::Disc(_)))
+            .collect();
+        let cyl_bins = Bins::new(&tp, &cyl, Some(period));
+        let disc_bins = Bins::new(&tp, &disc, None);
+        // convex decomposition of the targets
+        let pieces: Vec<Vec<Vec<[f64; 2]>>> = tp
+            .iter()
+            .map(|t| {
+                if is_convex_ccw(&t.poly) {
+                    vec![t.poly.clone()]
+                } else {
+                    let n = t.poly.len() as f64;
+                    let c = t
+                        .poly
+                        .iter()
+                        .fold([0.0, 0.0], |a, p| [a[0] + p[0] / n, a[1] + p[1] / n]);
+                    (0..t.poly.len())
+                        .map(|k| vec![t.poly[k], t.poly[(k + 1) % t.poly.len()], c])
+                        .filter(|tri| area_centroid(tri).0 > 0.0)
+                        .collect()
+                }
+            })
+            .collect();
+        Ok(Target {
+            r_ref,
+            tp,
+            cyl_bins,
+            disc_bins,
+            pieces,
         })
-        .collect();
+    }
+
+    /// Number of target faces.
+    pub fn len(&self) -> usize {
+        self.tp.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.tp.is_empty()
+    }
+}
+
+/// [`overlaps`] of `source` with a prepared target (the parameter plane's reference radius
+/// is the target's).
+pub fn overlaps_with(
+    frame: &Frame,
+    source: &[Vec<Vec3>],
+    target: &Target,
+) -> Result<Overlaps, OverlapError> {
+    let Target {
+        r_ref,
+        tp,
+        cyl_bins,
+        disc_bins,
+        pieces,
+    } = target;
+    let r_ref = *r_ref;
+    let sp = parameterise(frame, source, r_ref, "source")?;
+    let period = TWO_PI * r_ref;
     let mut res = Overlaps {
         source_area: sp.iter().map(|f| f.area).collect(),
         target_area: tp.iter().map(|f| f.area).collect(),

@@ -8,7 +8,7 @@
 //! area: they take no part in any operator. Sub-faces have no point list (their geometry is
 //! computed here, not from points).
 
-use super::overlap::{overlaps, Frame, OverlapError};
+use super::overlap::{overlaps_with, Frame, OverlapError, Target};
 use crate::mesh::geometry::face_coefficients;
 use crate::mesh::{Geometry, PolyMesh, Vec3};
 use thiserror::Error;
@@ -127,6 +127,13 @@ pub struct Stitched {
     pub runs: Vec<(u32, u32, u32)>,
     /// The interface faces' base indices.
     pub interface_faces: Vec<u32>,
+    /// The stator side of each interface, prepared for the overlap engine (static: kept by
+    /// every re-stitching of a moving mesh).
+    targets: Vec<std::sync::Arc<Target>>,
+    /// The base mesh's number of internal faces (the first sub-face's index).
+    base_internal: usize,
+    /// Each sub-face's rotor and stator face as positions in `interface_faces`.
+    sub_nodes: Vec<(u32, u32)>,
 }
 
 /// Below this deviation of a weight sum from 1 nothing is renormalised.
@@ -221,9 +228,16 @@ pub fn stitch_into(
         c: Vec3,
         sub: SubFace,
     }
-    let mut raw: Vec<Raw> = Vec::new();
+    let mut raw: Vec<Raw> = Vec::with_capacity(recycle.subs.len() + 16);
     let mut reports = Vec::new();
-    for pair in pairs {
+    // the stators do not move: their prepared sides are kept from the recycled mesh
+    let kept = if moved.is_some() && recycle.targets.len() == pairs.len() {
+        std::mem::take(&mut recycle.targets)
+    } else {
+        Vec::new()
+    };
+    let mut targets = Vec::with_capacity(pairs.len());
+    for (pk, pair) in pairs.iter().enumerate() {
         let (rp, sp) = (
             &base.patches[pair.rotor_patch],
             &base.patches[pair.stator_patch],
@@ -242,16 +256,21 @@ pub fn stitch_into(
                 })
                 .collect()
         };
-        let rpoly = polys(rp);
-        let spoly = polys(sp);
-        let ov = overlaps(&pair.frame, &rpoly, &spoly).map_err(|e| StitchError::Overlap {
+        let engine_error = |e: OverlapError| StitchError::Overlap {
             interface: name.clone(),
             message: e
                 .to_string()
                 .replacen("source face", &format!("patch '{}', face", rp.name), 1)
                 .replacen("target face", &format!("patch '{}', face", sp.name), 1),
             source: e,
-        })?;
+        };
+        let target = match kept.get(pk) {
+            Some(t) if t.len() == sp.size => t.clone(),
+            _ => std::sync::Arc::new(Target::new(&pair.frame, &polys(sp)).map_err(engine_error)?),
+        };
+        let rpoly = polys(rp);
+        let ov = overlaps_with(&pair.frame, &rpoly, &target).map_err(engine_error)?;
+        targets.push(target);
         let rs = ov.source_range();
         let ss = ov.target_range();
         for (side, sums, patch, other) in [(0, &ov.source_sum, rp, sp), (1, &ov.target_sum, sp, rp)]
@@ -405,7 +424,8 @@ pub fn stitch_into(
     }
     // patches and zones: the recycled mesh's are the base's (patch starts and face-zone
     // labels shifted by its number of sub-faces)
-    let zones_kept = mesh_ns.is_some() && moved.is_some() && mesh.patches.len() == base.patches.len();
+    let zones_kept =
+        mesh_ns.is_some() && moved.is_some() && mesh.patches.len() == base.patches.len();
     mesh.n_cells = base.n_cells;
     if !zones_kept {
         mesh.patches.clone_from(&base.patches);
@@ -564,17 +584,26 @@ pub fn stitch_into(
         i = j;
     }
     g.closure = closure;
+    let interface_faces: Vec<u32> = (0..nf as u32)
+        .filter(|&f| interface_face[f as usize])
+        .collect();
+    let node = |f: u32| interface_faces.binary_search(&f).unwrap_or(0) as u32;
+    let sub_nodes: Vec<(u32, u32)> = subs
+        .iter()
+        .map(|sf| (node(sf.rotor_face), node(sf.stator_face)))
+        .collect();
     Ok(Stitched {
         mesh,
         geo: g,
         base_to_stitched,
         subs,
         reports,
-        interface_faces: (0..nf as u32)
-            .filter(|&f| interface_face[f as usize])
-            .collect(),
+        interface_faces,
         interface_face,
         runs: map_runs,
+        targets,
+        base_internal: ni,
+        sub_nodes,
     })
 }
 
@@ -607,10 +636,14 @@ impl Stitched {
     /// neighbour) ½ (w_r φ_i − w_s φ_j), each φ out of its own cell.
     pub fn flux_from_base(&self, phi_base: &[f64], out: &mut Vec<f64>) {
         self.base_part(phi_base, out);
+        self.sub_face_fluxes(|f| phi_base[f as usize], out);
+    }
+
+    /// The sub-faces' fluxes ½ (w_r φ_i − w_s φ_j) from the interface faces' (`value` of a
+    /// base face index).
+    fn sub_face_fluxes(&self, value: impl Fn(u32) -> f64, out: &mut [f64]) {
         for sf in &self.subs {
-            let x = 0.5
-                * (sf.w_rotor * phi_base[sf.rotor_face as usize]
-                    - sf.w_stator * phi_base[sf.stator_face as usize]);
+            let x = 0.5 * (sf.w_rotor * value(sf.rotor_face) - sf.w_stator * value(sf.stator_face));
             out[sf.face as usize] = if sf.rotor_owns { x } else { -x };
         }
     }
@@ -619,31 +652,25 @@ impl Stitched {
     /// its flux: Σ_j φ_ij = φ_i on the rotor side and Σ_i φ_ij = −φ_j on the stator side
     /// (each cell's net flux is what it was before the re-matching). Minimum-norm
     /// correction φ_ij = g_ij + a_ij (λ_i + μ_j) (a_ij the overlap area fraction), the
-    /// multipliers from the interface graph's (signless) Laplacian by conjugate gradients;
-    /// solvable because the old fluxes balance: Σ_i φ_i = −Σ_j φ_j.
+    /// multipliers from the interface graph's (signless) Laplacian
+    /// ([`solve_overlap_graph`]); solvable because the old fluxes balance: Σ_i φ_i = −Σ_j φ_j.
     pub fn flux_from_base_conservative(&self, phi_base: &[f64], out: &mut Vec<f64>) {
         self.flux_from_base(phi_base, out);
+        self.conserve(|f| phi_base[f as usize], out);
+    }
+
+    /// The conservative correction of the sub-faces' fluxes in `out` (see
+    /// [`Stitched::flux_from_base_conservative`]), the interface faces' fluxes by `value`.
+    fn conserve(&self, value: impl Fn(u32) -> f64, out: &mut [f64]) {
         if self.subs.is_empty() {
             return;
         }
-        // the interface faces as the nodes of the overlap graph (rotor faces and stator
-        // faces alike, numbered as `interface_faces` lists them)
-        let node = |f: u32| -> usize {
-            self.interface_faces
-                .binary_search(&f)
-                .expect("a sub-face's faces are interface faces")
-        };
         let n = self.interface_faces.len();
-        let ends: Vec<(usize, usize)> = self
-            .subs
-            .iter()
-            .map(|sf| (node(sf.rotor_face), node(sf.stator_face)))
-            .collect();
         let pairs: Vec<(usize, usize, f64)> = self
             .subs
             .iter()
-            .zip(&ends)
-            .map(|(sf, &(i, j))| (i, j, 0.5 * (sf.w_rotor + sf.w_stator)))
+            .zip(&self.sub_nodes)
+            .map(|(sf, &(i, j))| (i as usize, j as usize, 0.5 * (sf.w_rotor + sf.w_stator)))
             .collect();
         let g: Vec<f64> = self
             .subs
@@ -659,9 +686,9 @@ impl Stitched {
             .collect();
         // residuals of the marginals
         let mut r = vec![0.0; n];
-        for (sf, &(i, j)) in self.subs.iter().zip(&ends) {
-            r[i] = phi_base[sf.rotor_face as usize];
-            r[j] = -phi_base[sf.stator_face as usize];
+        for (sf, &(i, j)) in self.subs.iter().zip(&self.sub_nodes) {
+            r[i as usize] = value(sf.rotor_face);
+            r[j as usize] = -value(sf.stator_face);
         }
         for (k, &(i, j, _)) in pairs.iter().enumerate() {
             r[i] -= g[k];
@@ -673,15 +700,67 @@ impl Stitched {
         }
         // z: +1 on the rotor faces, −1 on the stator faces (a node no sub-face touches: 0)
         let mut z = vec![0.0; n];
-        for &(i, j) in &ends {
-            z[i] = 1.0;
-            z[j] = -1.0;
+        for &(i, j) in &self.sub_nodes {
+            z[i as usize] = 1.0;
+            z[j as usize] = -1.0;
         }
         let (x, _) = solve_overlap_graph(n, &pairs, &z, &r);
         for (k, sf) in self.subs.iter().enumerate() {
             let (i, j, a) = pairs[k];
             let v = g[k] + a * (x[i] + x[j]);
             out[sf.face as usize] = if sf.rotor_owns { v } else { -v };
+        }
+    }
+
+    /// The interface faces' values of a stitched face field (`value` of a stitched face):
+    /// each the sum of its sub-faces', out of its own cell, as [`Stitched::flux_to_base`]
+    /// gives them; in the order of [`Stitched::interface_faces`]. What
+    /// [`Stitched::carry_in_place`] rebuilds the next stitching's sub-faces from.
+    pub fn interface_values(&self, value: impl Fn(usize) -> f64) -> Vec<f64> {
+        let mut out = vec![0.0; self.interface_faces.len()];
+        for (sf, &(i, j)) in self.subs.iter().zip(&self.sub_nodes) {
+            let x = value(sf.face as usize);
+            let r2s = if sf.rotor_owns { x } else { -x };
+            out[i as usize] += r2s;
+            out[j as usize] -= r2s;
+        }
+        out
+    }
+
+    /// Carry a face field of the previous stitching (with `prev_subs` sub-faces) over to this
+    /// one in place: what [`Stitched::flux_to_base`] on the previous stitching and then
+    /// [`Stitched::flux_from_base`] (`conservative`: [`Stitched::flux_from_base_conservative`])
+    /// give, without copying the base faces: they keep their values (the boundary block moves
+    /// when the number of sub-faces changed), the interface faces get 0, and the sub-faces
+    /// are rebuilt from `iface` ([`Stitched::interface_values`] of the previous stitching).
+    pub fn carry_in_place(
+        &self,
+        prev_subs: usize,
+        iface: &[f64],
+        phi: &mut Vec<f64>,
+        conservative: bool,
+    ) {
+        let ni = self.base_internal;
+        let nb = self.base_to_stitched.len() - ni;
+        let ns = self.subs.len();
+        assert_eq!(
+            phi.len(),
+            ni + prev_subs + nb,
+            "a face field of the previous stitching"
+        );
+        shift_tail(phi, ni + prev_subs, ni + ns, nb);
+        for &f in &self.interface_faces {
+            phi[self.base_to_stitched[f as usize] as usize] = 0.0;
+        }
+        let value = |f: u32| -> f64 {
+            iface[self
+                .interface_faces
+                .binary_search(&f)
+                .expect("an interface face")]
+        };
+        self.sub_face_fluxes(value, phi);
+        if conservative {
+            self.conserve(value, phi);
         }
     }
 

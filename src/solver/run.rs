@@ -115,7 +115,9 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
     let mut dt = cd.delta_t;
     let mut t = start.value;
     let mut step = 0usize;
-    let mut scratch = MoveScratch::default();
+    // time-loop and mesh-motion wall time, logged at the end for a rotating mesh
+    let run_start = std::time::Instant::now();
+    let mut mesh_seconds = 0.0f64;
     let small = 1e-15;
     if cd.adjust_time_step {
         let (_, co) = super::ale::relative_courant(&setup, &st.phi, dt);
@@ -169,7 +171,9 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
             log.line(&format!("deltaT = {}", piso::g6(dt)));
         }
         if let Some(mm) = &mut moving {
-            move_mesh(mm, &mut setup, &mut st, t, &mut log, &mut scratch)?;
+            let t_mesh = std::time::Instant::now();
+            move_mesh(mm, &mut setup, &mut st, t, &mut log)?;
+            mesh_seconds += t_mesh.elapsed().as_secs_f64();
             if correct_phi {
                 super::ale::correct_phi(&setup, &mut st, &mut log)?;
             }
@@ -199,6 +203,13 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
             break;
         }
     }
+    if moving.as_ref().is_some_and(|m| m.rotating()) {
+        let total = run_start.elapsed().as_secs_f64();
+        log.line(&format!(
+            "Mesh motion (rotation, re-matching, flux maps): {mesh_seconds:.3} s of {total:.3} s ({:.1} %)",
+            100.0 * mesh_seconds / total.max(1e-300)
+        ));
+    }
     log.line("End\n");
     Ok(t)
 }
@@ -218,22 +229,12 @@ pub fn restore_mesh_flux(dir: &Path, mm: &mut MovingMesh) -> Result<bool, FoamEr
     Ok(true)
 }
 
-/// Base-face flux buffers of [`move_mesh`], kept from step to step.
-#[derive(Default)]
-struct MoveScratch {
-    phi_b: Vec<f64>,
-    defect_b: Vec<f64>,
-    phi_old_b: Vec<f64>,
-    phi_old_old_b: Vec<f64>,
-}
-
 fn move_mesh(
     mm: &mut MovingMesh,
     setup: &mut PisoSetup,
     st: &mut PisoState,
     t: f64,
     log: &mut RunLog,
-    scratch: &mut MoveScratch,
 ) -> Result<(), FoamError> {
     if !mm.rotating() {
         return Ok(());
@@ -244,35 +245,29 @@ fn move_mesh(
         setup.mesh_phi = None;
         return Ok(());
     }
-    // the stitched mesh lives in the setup during the step; put it back for the maps. Every
-    // field-sized vector here reuses an allocation of the last step (`scratch`, the state's)
-    let MoveScratch {
-        phi_b,
-        defect_b,
-        phi_old_b,
-        phi_old_old_b,
-    } = scratch;
-    mm.stitched.flux_to_base(&st.phi, phi_b);
+    // the fluxes are carried over in place: base faces keep their values, the sub-faces are
+    // rebuilt from their interface faces' (Stitched::carry_in_place)
+    let prev_subs = mm.stitched.subs.len();
+    let iv = |phi: &[f64]| mm.stitched.interface_values(|f| phi[f]);
+    let iv_phi = iv(&st.phi);
+    let iv_old = iv(&st.phi_old);
+    let iv_old_old = st.phi_old_old.as_ref().map(|p| iv(p));
     // the old-time flux defect in the configuration it belongs to
     let mut defect = crate::fvc::flux_of(&setup.mesh, &setup.geo, &st.u.internal, &st.u.boundary);
     for (d, p) in defect.iter_mut().zip(&st.phi) {
         *d = p - *d;
     }
-    mm.stitched.flux_to_base(&defect, defect_b);
+    let iv_defect = iv(&defect);
     mm.stitched.mesh = std::mem::take(&mut setup.mesh);
-    mm.stitched.flux_to_base(&st.phi_old, phi_old_b);
-    if let Some(p) = &st.phi_old_old {
-        mm.stitched.flux_to_base(p, phi_old_old_b);
-    }
     mm.move_to(t)?;
-    mm.stitched.flux_from_base_conservative(phi_b, &mut st.phi);
-    mm.stitched.flux_from_base(phi_old_b, &mut st.phi_old);
-    if let Some(p) = &mut st.phi_old_old {
-        mm.stitched.flux_from_base(phi_old_old_b, p);
+    let s = &mm.stitched;
+    s.carry_in_place(prev_subs, &iv_phi, &mut st.phi, true);
+    s.carry_in_place(prev_subs, &iv_old, &mut st.phi_old, false);
+    if let (Some(p), Some(v)) = (&mut st.phi_old_old, &iv_old_old) {
+        s.carry_in_place(prev_subs, v, p, false);
     }
-    let mut dd = st.ddt_defect.take().unwrap_or(defect);
-    mm.stitched.flux_from_base(defect_b, &mut dd);
-    st.ddt_defect = Some(dd);
+    s.carry_in_place(prev_subs, &iv_defect, &mut defect, false);
+    st.ddt_defect = Some(defect);
 
     for r in &mm.stitched.reports {
         log.line(&r.to_string());

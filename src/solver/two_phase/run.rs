@@ -94,6 +94,9 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
     let mut dt = cd.delta_t;
     let mut t = start.value;
     let mut step = 0usize;
+    // time-loop and mesh-motion wall time, logged at the end for a rotating mesh
+    let run_start = std::time::Instant::now();
+    let mut mesh_seconds = 0.0f64;
     let mut next_write = start.value + cd.write_interval;
     let max_alpha_co = tc.setup.time.max_alpha_co;
     let max_pp_co = tc.setup.time.max_particle_pressure_co;
@@ -163,7 +166,9 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
             g6(dt)
         ));
         if let Some(mm) = &mut moving {
+            let t_mesh = std::time::Instant::now();
             move_mesh(mm, &mut tc, &mut st, t, &mut log)?;
+            mesh_seconds += t_mesh.elapsed().as_secs_f64();
         }
         tc.update_mrf_frame_flux(t);
         tc.step(&mut st, t, dt, &mut log)?;
@@ -189,6 +194,13 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
             log.line(&format!("Interrupted: wrote time {tn} and stopped"));
             break;
         }
+    }
+    if moving.as_ref().is_some_and(|m| m.rotating()) {
+        let total = run_start.elapsed().as_secs_f64();
+        log.line(&format!(
+            "Mesh motion (rotation, re-matching, flux maps): {mesh_seconds:.3} s of {total:.3} s ({:.1} %)",
+            100.0 * mesh_seconds / total.max(1e-300)
+        ));
     }
     log.line("End\n");
     Ok(t)
@@ -286,72 +298,57 @@ fn move_mesh(
         tc.mesh_phi = None;
         return Ok(());
     }
-    let to_base = |mm: &MovingMesh, phi: &[f64]| {
-        let mut b = vec![];
-        mm.stitched.flux_to_base(phi, &mut b);
-        b
-    };
-    let phi_b = [to_base(mm, &st.phi[0]), to_base(mm, &st.phi[1])];
+    // every face field is carried over in place: base faces keep their values, the sub-faces
+    // are rebuilt from their interface faces' (Stitched::carry_in_place)
+    let prev_subs = mm.stitched.subs.len();
+    let iv = |mm: &MovingMesh, phi: &[f64]| mm.stitched.interface_values(|f| phi[f]);
+    let iv_phi = [iv(mm, &st.phi[0]), iv(mm, &st.phi[1])];
     // the old-time flux defect φ − S·U_f of each phase in the configuration it belongs to
-    let defect_b: Vec<Vec<f64>> = (0..2)
+    let mut defect: Vec<Vec<f64>> = (0..2)
         .map(|k| {
             let fixed = super::solver::fixed_faces(&tc.mesh, &st.u[k]);
             let fu =
                 super::solver::flux_cells(&tc.mesh, &tc.geo, &st.u[k].internal, &st.u[k], &fixed);
-            let d: Vec<f64> = st.phi[k].iter().zip(&fu).map(|(a, b)| a - b).collect();
-            to_base(mm, &d)
+            st.phi[k].iter().zip(&fu).map(|(a, b)| a - b).collect()
         })
         .collect();
-    let star_b = to_base(mm, &st.phi_star);
-    // face coefficients (per unit area) travel as fluxes: times |S| there, divided back
-    let per_area_b = |mm: &MovingMesh, x: &[f64]| {
-        let s: Vec<f64> = x
-            .iter()
-            .zip(&tc.geo.face_areas)
-            .map(|(d, s)| d * s.norm())
-            .collect();
-        to_base(mm, &s)
+    let iv_defect = [iv(mm, &defect[0]), iv(mm, &defect[1])];
+    let iv_star = iv(mm, &st.phi_star);
+    // face coefficients (per unit area) travel as fluxes on the sub-faces: times |S| there,
+    // divided back by the new |S| (a base face's |S| does not change)
+    let per_area_iv = |mm: &MovingMesh, x: &[f64]| {
+        mm.stitched
+            .interface_values(|f| x[f] * tc.geo.face_areas[f].norm())
     };
-    let dps_b = per_area_b(mm, &st.dps);
-    let mob_b = per_area_b(mm, &st.mob_d);
+    let iv_dps = per_area_iv(mm, &st.dps);
+    let iv_mob = per_area_iv(mm, &st.mob_d);
     mm.stitched.mesh = std::mem::take(&mut tc.mesh);
     mm.move_to(t)?;
+    let s = &mm.stitched;
     for k in 0..2 {
-        let mut out = vec![];
-        mm.stitched.flux_from_base_conservative(&phi_b[k], &mut out);
-        st.phi[k] = out;
+        s.carry_in_place(prev_subs, &iv_phi[k], &mut st.phi[k], true);
     }
-    let from_base = |mm: &MovingMesh, b: &[f64]| {
-        let mut out = vec![];
-        mm.stitched.flux_from_base(b, &mut out);
-        out
-    };
     // the defect is carried on every face, the re-matched sub-faces included: there it is
     // interpolated from the two sides' base faces as the fluxes are (per area, averaged),
     // so the sub-faces' old fluxes keep their pressure-consistent part like every other
     // face's (with the defect dropped there, the V1 rotor/stator alpha_p profile at t = 3 s
     // was 2.2 % from the sliding wall's, with it 1.6 %)
-    let defect = [from_base(mm, &defect_b[0]), from_base(mm, &defect_b[1])];
-    st.ddt_defect = Some(defect);
-    let mut out = vec![];
-    mm.stitched.flux_from_base_conservative(&star_b, &mut out);
-    st.phi_star = out;
-    let per_area_from_base = |mm: &MovingMesh, b: &[f64]| -> Vec<f64> {
-        from_base(mm, b)
-            .iter()
-            .zip(&mm.stitched.geo.face_areas)
-            .map(|(d, s)| {
-                let m = s.norm();
-                if m > 0.0 {
-                    d / m
-                } else {
-                    0.0
-                }
-            })
-            .collect()
+    for k in 0..2 {
+        s.carry_in_place(prev_subs, &iv_defect[k], &mut defect[k], false);
+    }
+    let [d0, d1] = <[Vec<f64>; 2]>::try_from(defect).expect("two phases");
+    st.ddt_defect = Some([d0, d1]);
+    s.carry_in_place(prev_subs, &iv_star, &mut st.phi_star, true);
+    let per_area = |x: &mut Vec<f64>, v: &[f64]| {
+        s.carry_in_place(prev_subs, v, x, false);
+        for sf in &s.subs {
+            let f = sf.face as usize;
+            let m = s.geo.face_areas[f].norm();
+            x[f] = if m > 0.0 { x[f] / m } else { 0.0 };
+        }
     };
-    st.dps = per_area_from_base(mm, &dps_b);
-    st.mob_d = per_area_from_base(mm, &mob_b);
+    per_area(&mut st.dps, &iv_dps);
+    per_area(&mut st.mob_d, &iv_mob);
     st.alpha_phi.resize(st.phi[0].len(), 0.0);
     for r in &mm.stitched.reports {
         log.line(&r.to_string());
