@@ -13,7 +13,9 @@
 # configuration runs --repeat times, interleaved (round robin, so that load from other
 # processes spreads over all of them); the minimum wall time is used for the ratios, the
 # median printed too. Figures: moving/static overhead (target <= 10 %), granfoam/pimpleFoam
-# (target < 1). Targets are reported, not enforced (exit 0 unless a run fails).
+# (target < 1), and the mesh work's share as granfoam times it in the moving runs ("Mesh
+# motion" in the log) against the static rotor's wall time. Targets are reported, not
+# enforced (exit 0 unless a run fails).
 #
 #   scripts/bench-rotating.sh [--end T] [--repeat N] [--tolerance TOL] [--work DIR] [--perf]
 #                             [--no-openfoam]
@@ -167,6 +169,19 @@ echo "== linear-solver iterations (last run): p (all correctors), Ux + Uy, pcorr
 for c in "${configs[@]}"; do
     printf '%-36s %8s %8s %8s\n' "$(label "$c")" "$(iters "$work/$c" p)" \
         "$(iters "$work/$c" 'U[xyz]')" "$(iters "$work/$c" pcorr)"
+done
+
+# granfoam's own timing of the mesh work in the moving runs (less disturbed by the machine's
+# drift than the difference of two wall times)
+echo
+echo "== granfoam's mesh motion (rotation, re-matching, flux maps), last run, from its log"
+for c in gf-moving-1 gf-moving-2; do
+    line="$(grep -E '^Mesh motion' "$work/$c/log.run" | tail -1)"
+    ms="$(echo "$line" | sed -E 's/.*: ([0-9.]+) s of.*/\1/')"
+    s="$(stat "gf-static-${c##*-}" min)"
+    printf '%-36s %s; against the static rotor run (min %s s): %s %%\n' "$(label "$c")" \
+        "${line#Mesh motion (rotation, re-matching, flux maps): }" "$s" \
+        "$(awk "BEGIN { printf \"%.1f\", 100 * $ms / $s }")"
 done
 
 if [ "$do_perf" = 1 ]; then

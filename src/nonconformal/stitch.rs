@@ -2,11 +2,15 @@
 //! ("sub-faces") of a stitched mesh (equations in [`super`]).
 //!
 //! The stitched mesh has the base mesh's cells, internal faces and patches, plus one internal
-//! face per overlap, merged into OpenFOAM's upper-triangular order (by owner, then
-//! neighbour) so that every matrix, smoother and preconditioner treats them as ordinary
-//! faces. The interface patches keep their faces (so fields keep their sizes) but with zero
-//! area: they take no part in any operator. Sub-faces have no point list (their geometry is
-//! computed here, not from points).
+//! face per overlap. The base internal faces keep their indices, the sub-faces follow them
+//! (sorted by owner, then neighbour), then the boundary faces (shifted by the number of
+//! sub-faces): a moving mesh re-stitched every step then rewrites only the rotor's entries,
+//! the sub-faces and, when their number changes, the place of the boundary block. Every
+//! matrix, smoother and preconditioner treats sub-faces as ordinary internal faces (the
+//! solvers' compressed rows are sorted by column, so the faces need not be in
+//! upper-triangular order). The interface patches keep their faces (so fields keep their
+//! sizes) but with zero area: they take no part in any operator. Sub-faces have no point list
+//! (their geometry is computed here, not from points).
 
 use super::overlap::{overlaps_with, Frame, OverlapError, Target};
 use crate::mesh::geometry::face_coefficients;
@@ -173,7 +177,8 @@ pub fn stitch(base: &PolyMesh, geo: &Geometry, pairs: &[Pair]) -> Result<Stitche
 }
 
 /// What differs between the base mesh's current position and the one an earlier stitched
-/// mesh was built from (a rigid rotor: its points, faces and cells).
+/// mesh was built from: the points, faces and cells of a rigidly moved rotor (its faces'
+/// and cells' vectors differ; weights, delta coefficients and volumes do not).
 #[derive(Debug, Clone, Copy)]
 pub struct Moved<'a> {
     /// Points that moved.
@@ -459,19 +464,17 @@ pub fn stitch_into(
             shift_tail(&mut g.delta_coeffs, from, to, nb);
             shift_tail(&mut g.non_orth_delta_coeffs, from, to, nb);
             shift_tail(&mut g.non_orth_correction, from, to, nb);
+            // a rigid motion changes the vectors only (weights, delta coefficients and
+            // volumes stay)
             for &f in mv.faces {
                 let f = f as usize;
                 let s = if f < ni { f } else { f + ns };
                 g.face_centres[s] = geo.face_centres[f];
                 g.face_areas[s] = geo.face_areas[f];
-                g.weights[s] = geo.weights[f];
-                g.delta_coeffs[s] = geo.delta_coeffs[f];
-                g.non_orth_delta_coeffs[s] = geo.non_orth_delta_coeffs[f];
                 g.non_orth_correction[s] = geo.non_orth_correction[f];
             }
             for &c in mv.cells {
                 g.cell_centres[c as usize] = geo.cell_centres[c as usize];
-                g.cell_volumes[c as usize] = geo.cell_volumes[c as usize];
             }
         }
         _ => {
