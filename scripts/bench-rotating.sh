@@ -14,8 +14,9 @@
 # processes spreads over all of them); the minimum wall time is used for the ratios, the
 # median printed too. Figures: moving/static overhead (target <= 10 %), granfoam/pimpleFoam
 # (target < 1), and the mesh work's share as granfoam times it in the moving runs ("Mesh
-# motion" in the log) against the static rotor's wall time. Targets are reported, not
-# enforced (exit 0 unless a run fails).
+# motion" in the log) against the static rotor's wall time; the p solves by their place in
+# the step (mean iterations and initial residual). Targets are reported, not enforced (exit
+# 0 unless a run fails).
 #
 #   scripts/bench-rotating.sh [--end T] [--repeat N] [--tolerance TOL] [--work DIR] [--perf]
 #                             [--no-openfoam]
@@ -169,6 +170,22 @@ echo "== linear-solver iterations (last run): p (all correctors), Ux + Uy, pcorr
 for c in "${configs[@]}"; do
     printf '%-36s %8s %8s %8s\n' "$(label "$c")" "$(iters "$work/$c" p)" \
         "$(iters "$work/$c" 'U[xyz]')" "$(iters "$work/$c" pcorr)"
+done
+# the p solves by their place in the step (corrector 1: passes 1 and 2, corrector 2: passes 3
+# and 4 with nNonOrthogonalCorrectors 1): mean iterations and initial residual of each
+echo
+echo "== p solves by their place in the time step (last run): mean iterations (mean initial residual)"
+for c in "${configs[@]}"; do
+    printf '%-36s %s\n' "$(label "$c")" "$(awk '
+        /^Time = / { k = 0 }
+        /Solving for p,/ {
+            k++
+            match($0, /Initial residual = [^,]+/); r = substr($0, RSTART + 19, RLENGTH - 19)
+            match($0, /No Iterations [0-9]+/); i = substr($0, RSTART + 14, RLENGTH - 14)
+            it[k] += i; res[k] += r; n[k]++; if (k > kmax) kmax = k
+        }
+        END { for (j = 1; j <= kmax; j++) printf "  %d: %.1f (%.1e)", j, it[j] / n[j], res[j] / n[j] }
+    ' "$work/$c/log.run")"
 done
 
 # granfoam's own timing of the mesh work in the moving runs (less disturbed by the machine's
