@@ -290,6 +290,7 @@ fn move_mesh(
     t: f64,
     log: &mut RunLog,
 ) -> Result<(), FoamError> {
+    tc.rotor_turn = None;
     if !mm.rotating() {
         return Ok(());
     }
@@ -323,6 +324,12 @@ fn move_mesh(
     let iv_dps = per_area_iv(mm, &st.dps);
     let iv_mob = per_area_iv(mm, &st.mob_d);
     mm.stitched.mesh = std::mem::take(&mut tc.mesh);
+    tc.rotor_turn = mm.zone().map(|z| {
+        (
+            crate::motion::rigid::rotation_matrix(&z.axis, z.angle(t) - z.angle(mm.time)),
+            mm.cell_regions(),
+        )
+    });
     mm.move_to(t)?;
     let s = &mm.stitched;
     for k in 0..2 {

@@ -121,6 +121,9 @@ pub struct TwoPhaseCase {
     pub mesh_phi: Option<Vec<f64>>,
     /// Face velocities of a moving mesh (the wall velocity of moving walls).
     pub wall_velocity: Option<Vec<Vec3>>,
+    /// The rotor's turn over the step (rotation matrix) and its cells (region 1): the first
+    /// outer iteration starts from the old velocities turned with their cells.
+    pub rotor_turn: Option<(nalgebra::Matrix3<f64>, std::sync::Arc<Vec<u32>>)>,
 }
 
 /// The fields of a run.
@@ -241,6 +244,7 @@ impl TwoPhaseCase {
             mrf,
             mesh_phi: None,
             wall_velocity: None,
+            rotor_turn: None,
         })
     }
 
@@ -899,6 +903,27 @@ impl TwoPhaseCase {
             th.rho_c_old = th.rho_c.internal.clone();
         }
         st.phi_old = st.phi.clone();
+        // A rotor turned by R over the step: its cells' velocities (old level kept as it was
+        // for the ALE time derivative) start the first outer iteration turned with the cells,
+        // u ← R u⁰. Material at rest in the rotor's frame then starts at its new velocity. From
+        // u⁰ itself, the cells next to the moving wall saw the wall's new velocity against
+        // their old one, a spurious strain rate |S| ~ Δθ |u| / Δx, so the frictional viscosity
+        // μ_f ∝ p_f / |S| of the nearly rigid crown dropped far below its value of the steps
+        // before and after (the V1 drum: Σ |A u − Ā u| of the particles' momentum in the crown's
+        // wall cells 6.4 at the first outer iteration against 535 at the second). The first
+        // outer iteration then solved a different equation, the second had to undo it, and the
+        // particles' momentum took 16.0 / 10.3 PBiCGStab iterations from initial residuals
+        // 3.6e-3 / 1.2e-4; from R u⁰: 5.0 / 4.9 from 7.1e-6 / 5.0e-6, as the sliding wall's
+        // 6.6 / 4.8 (0.25 s restarted at t = 20 s).
+        if let Some((r, regions)) = &self.rotor_turn {
+            for k in 0..2 {
+                for (u, &g) in st.u[k].internal.iter_mut().zip(regions.iter()) {
+                    if g == 1 {
+                        *u = r * *u;
+                    }
+                }
+            }
+        }
         let n_outer = self.setup.pimple.n_outer.max(1);
         let n_corr = self.setup.pimple.n_correctors.max(1);
         let mut alpha_phi_sum = vec![0.0; nf];
