@@ -89,6 +89,34 @@ fn transport(mm: &MovingMesh, psi: &mut GeoField<f64>, phi: &[f64], dt: f64, s: 
     psi.correct_bcs(&st.mesh, &st.geo);
 }
 
+/// The 2-D annulus with 160 rotor-side against 97 stator-side interface faces.
+fn annulus_160_97() -> AnnulusParams {
+    AnnulusParams {
+        n_rotor_t: 160,
+        n_stator_t: 97,
+        n_rotor_r: 2,
+        n_stator_r: 2,
+        ..Default::default()
+    }
+}
+
+/// A 3-D annulus whose sides differ in tangential (40 against 29) and axial (4 against 3)
+/// divisions.
+fn annulus_3d() -> AnnulusParams {
+    AnnulusParams {
+        n_rotor_t: 40,
+        n_stator_t: 29,
+        n_rotor_r: 2,
+        n_stator_r: 2,
+        length: 0.4,
+        layers_rotor: 4,
+        layers_stator: 3,
+        two_d: false,
+        stator_phase: 0.1,
+        ..Default::default()
+    }
+}
+
 fn check_sums(mm: &MovingMesh, step: usize) {
     for r in &mm.stitched.reports {
         for (lo, hi) in [r.rotor_sum, r.stator_sum] {
@@ -103,13 +131,7 @@ fn check_sums(mm: &MovingMesh, step: usize) {
 
 #[test]
 fn uniform_field_stays_uniform_on_rotating_mesh() {
-    let p = AnnulusParams {
-        n_rotor_t: 160,
-        n_stator_t: 97,
-        n_rotor_r: 2,
-        n_stator_r: 2,
-        ..Default::default()
-    };
+    let p = annulus_160_97();
     let base = annulus_mesh(&p).unwrap();
     let omega = 2.0;
     let mut mm = MovingMesh::new(base, &spec(omega), 0.0).unwrap().unwrap();
@@ -192,18 +214,7 @@ fn scalar_is_conserved_across_the_interface_over_a_revolution() {
 
 #[test]
 fn weight_sums_are_one_in_3d_with_different_axial_divisions() {
-    let p = AnnulusParams {
-        n_rotor_t: 40,
-        n_stator_t: 29,
-        n_rotor_r: 2,
-        n_stator_r: 2,
-        length: 0.4,
-        layers_rotor: 4,
-        layers_stator: 3,
-        two_d: false,
-        stator_phase: 0.1,
-        ..Default::default()
-    };
+    let p = annulus_3d();
     let base = annulus_mesh(&p).unwrap();
     let mut mm = MovingMesh::new(base, &spec(3.0), 0.0).unwrap().unwrap();
     for step in 0..50 {
@@ -239,25 +250,8 @@ fn weight_sums_are_one_in_3d_with_different_axial_divisions() {
 /// base faces (plain and conservative).
 #[test]
 fn restitching_in_place_equals_a_fresh_stitch() {
-    let two_d = AnnulusParams {
-        n_rotor_t: 160,
-        n_stator_t: 97,
-        n_rotor_r: 2,
-        n_stator_r: 2,
-        ..Default::default()
-    };
-    let three_d = AnnulusParams {
-        n_rotor_t: 40,
-        n_stator_t: 29,
-        n_rotor_r: 2,
-        n_stator_r: 2,
-        length: 0.4,
-        layers_rotor: 4,
-        layers_stator: 3,
-        two_d: false,
-        stator_phase: 0.1,
-        ..Default::default()
-    };
+    let two_d = annulus_160_97();
+    let three_d = annulus_3d();
     // 16 against 16 faces: the count of sub-faces halves whenever the edges line up
     let aligned = AnnulusParams {
         n_rotor_t: 16,
