@@ -639,14 +639,14 @@ impl Stitched {
     /// neighbour) ½ (w_r φ_i − w_s φ_j), each φ out of its own cell.
     pub fn flux_from_base(&self, phi_base: &[f64], out: &mut Vec<f64>) {
         self.base_part(phi_base, out);
-        self.sub_face_fluxes(|f| phi_base[f as usize], out);
+        self.sub_face_fluxes(|i| phi_base[self.interface_faces[i] as usize], out);
     }
 
     /// The sub-faces' fluxes ½ (w_r φ_i − w_s φ_j) from the interface faces' (`value` of a
-    /// base face index).
-    fn sub_face_fluxes(&self, value: impl Fn(u32) -> f64, out: &mut [f64]) {
-        for sf in &self.subs {
-            let x = 0.5 * (sf.w_rotor * value(sf.rotor_face) - sf.w_stator * value(sf.stator_face));
+    /// position in [`Stitched::interface_faces`]).
+    fn sub_face_fluxes(&self, value: impl Fn(usize) -> f64, out: &mut [f64]) {
+        for (sf, &(i, j)) in self.subs.iter().zip(&self.sub_nodes) {
+            let x = 0.5 * (sf.w_rotor * value(i as usize) - sf.w_stator * value(j as usize));
             out[sf.face as usize] = if sf.rotor_owns { x } else { -x };
         }
     }
@@ -659,12 +659,13 @@ impl Stitched {
     /// ([`solve_overlap_graph`]); solvable because the old fluxes balance: Σ_i φ_i = −Σ_j φ_j.
     pub fn flux_from_base_conservative(&self, phi_base: &[f64], out: &mut Vec<f64>) {
         self.flux_from_base(phi_base, out);
-        self.conserve(|f| phi_base[f as usize], out);
+        self.conserve(|i| phi_base[self.interface_faces[i] as usize], out);
     }
 
     /// The conservative correction of the sub-faces' fluxes in `out` (see
-    /// [`Stitched::flux_from_base_conservative`]), the interface faces' fluxes by `value`.
-    fn conserve(&self, value: impl Fn(u32) -> f64, out: &mut [f64]) {
+    /// [`Stitched::flux_from_base_conservative`]), the interface faces' fluxes by `value` (of
+    /// a position in [`Stitched::interface_faces`]).
+    fn conserve(&self, value: impl Fn(usize) -> f64, out: &mut [f64]) {
         if self.subs.is_empty() {
             return;
         }
@@ -689,9 +690,9 @@ impl Stitched {
             .collect();
         // residuals of the marginals
         let mut r = vec![0.0; n];
-        for (sf, &(i, j)) in self.subs.iter().zip(&self.sub_nodes) {
-            r[i as usize] = value(sf.rotor_face);
-            r[j as usize] = -value(sf.stator_face);
+        for &(i, j) in &self.sub_nodes {
+            r[i as usize] = value(i as usize);
+            r[j as usize] = -value(j as usize);
         }
         for (k, &(i, j, _)) in pairs.iter().enumerate() {
             r[i] -= g[k];
@@ -755,12 +756,7 @@ impl Stitched {
         for &f in &self.interface_faces {
             phi[self.base_to_stitched[f as usize] as usize] = 0.0;
         }
-        let value = |f: u32| -> f64 {
-            iface[self
-                .interface_faces
-                .binary_search(&f)
-                .expect("an interface face")]
-        };
+        let value = |i: usize| iface[i];
         self.sub_face_fluxes(value, phi);
         if conservative {
             self.conserve(value, phi);
