@@ -107,7 +107,11 @@ def v1_section(work, variants, out, md):
                 la = l2(col(prof[a], "alpha.particles"), col(prof[b], "alpha.particles"))
                 lu = l2(col(prof[a], "U.particles_1"), col(prof[b], "U.particles_1"))
                 md.append(f"| {a} vs {b} | {100 * la:.2f} % | {100 * lu:.2f} % |\n")
-        md.append("\nTarget (issue 6): the two methods within 2 % (relative L2).\n")
+        md.append("\nTarget (issue 6): the two methods within 2 % (relative L2). "
+                  "staticRotor is the sliding wall on the rotor/stator's mesh (the crown held "
+                  "static): rotorStator vs staticRotor is the methods' own difference, "
+                  "rotorStator vs slidingWall (the conformal mesh) adds the two meshes' "
+                  "difference.\n")
     return True
 
 

@@ -7,8 +7,15 @@
 # rotor/stator's wall time to the sliding wall's (when both are in WORK); PNG figures and a
 # Markdown report in WORK/report by converters/drum_report.py.
 #
-#   scripts/drum-numerical.sh [--end T] [--sample-time T] [--work DIR] [--variants "slidingWall rotorStator mrf"]
-#                             (staticRotor too: the sliding wall on the rotor/stator's mesh)
+# The two methods are compared twice. On the same mesh (rotorStator against staticRotor: the
+# sliding wall on the rotor/stator's mesh, the crown held static and the wall turning by
+# rotatingWallVelocity; the seed ran both methods on its one 5120-cell mesh, SPEC §5 "one
+# keyword apart for the same drum"): the methods' own difference and the cost of the motion.
+# And each on its own mesh (rotorStator against slidingWall, the conformal mesh whose crown has
+# 128 x 10 cells against 160 x 8): the methods' difference plus the two meshes'.
+#
+#   scripts/drum-numerical.sh [--end T] [--sample-time T] [--work DIR]
+#                             [--variants "slidingWall rotorStator staticRotor mrf"]
 #                             [--max-dt DT] [--threads N] [--compare-with DIR]
 #                             [--fluctuation-coeff C] [--refine N]
 #
@@ -22,7 +29,7 @@
 #               (an earlier run, e.g. at another time step: the time-step convergence)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-end=40; ts=30; work=/tmp/granfoam-drum-numerical; variants="slidingWall rotorStator mrf"
+end=40; ts=30; work=/tmp/granfoam-drum-numerical; variants="slidingWall rotorStator staticRotor mrf"
 maxdt=""; threads=""; other=""; fcoeff=""
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -69,7 +76,7 @@ fi
 if [ -f "$work/rotorStator/wall.txt" ] && [ -f "$work/staticRotor/wall.txt" ]; then
   rs=$(cat "$work/rotorStator/wall.txt"); sr=$(cat "$work/staticRotor/wall.txt")
   echo "rotorStator / staticRotor wall time: $(echo "scale=3; $rs / $sr" | bc)" \
-    "(the cost of the motion on the same mesh)"
+    "(the cost of the motion on the same mesh; target <= 1.05, issue 6)"
 fi
 py="$root/converters/.venv/bin/python"; [ -x "$py" ] || py=python3
 "$py" - "$work" "$other" $variants <<'PY'
@@ -85,6 +92,12 @@ def l2(a, b):
 for i, a in enumerate(vs):
     for b in vs[i + 1:]:
         print(f"{a} vs {b}: relative L2 alpha_p {100 * l2(p[a][0], p[b][0]):.3f} %, u_theta {100 * l2(p[a][1], p[b][1]):.3f} %")
+for a, b, what in (("rotorStator", "staticRotor", "the two methods on the same mesh"),
+                   ("rotorStator", "slidingWall", "each method on its own mesh")):
+    if a in p and b in p:
+        la, lu = 100 * l2(p[a][0], p[b][0]), 100 * l2(p[a][1], p[b][1])
+        ok = "met" if max(la, lu) <= 2.0 else "NOT met"
+        print(f"{what} ({a} vs {b}): alpha_p {la:.2f} %, u_theta {lu:.2f} % (target <= 2 %: {ok})")
 for v in vs:
     if other and os.path.exists(f"{other}/{v}/profile.csv"):
         q = load(v, other)
