@@ -292,7 +292,11 @@ fn run(cli: Cli) -> Result<i32, AppError> {
 
 fn main() {
     let cli = Cli::parse_from(foam_args());
-    match run(cli) {
+    // the whole command runs on one of rayon's worker threads: a parallel loop then starts
+    // on the current thread and the other workers steal from it, instead of the main thread
+    // handing every loop to the pool and sleeping until it is done (two thread switches per
+    // parallel loop, which on a small mesh cost as much as the loop saves)
+    match rayon::scope(|_| run(cli)) {
         Ok(code) => std::process::exit(code),
         Err(e) => {
             eprintln!("granfoam: error: {e}");

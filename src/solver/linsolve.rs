@@ -44,18 +44,28 @@ impl SolverCache {
             "asymmetric"
         };
         let key = format!("{field}/{entry}/{}/{kind}", m.n());
-        let mut map = self.solvers.lock().unwrap_or_else(|e| e.into_inner());
-        if !map.contains_key(&key) {
-            let s = linear::select(controls, field, m).map_err(|e| {
+        // the solver is taken out of the map for the solve, so that solves of other fields
+        // (a vector's components) can run at the same time
+        let taken = self
+            .solvers
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .remove(&key);
+        let mut solver = match taken {
+            Some(s) => s,
+            None => linear::select(controls, field, m).map_err(|e| {
                 FoamError::content(
                     controls.dict.location("solver"),
                     strip_location(&e.to_string()),
                 )
-            })?;
-            map.insert(key.clone(), s);
-        }
-        let solver = map.get_mut(&key).expect("inserted");
-        Ok(solve_about_mean(solver.as_mut(), m, x, b))
+            })?,
+        };
+        let perf = solve_about_mean(solver.as_mut(), m, x, b);
+        self.solvers
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .insert(key, solver);
+        Ok(perf)
     }
 }
 

@@ -79,6 +79,7 @@ use crate::models::ParticleStress;
 use crate::solver::log::RunLog;
 use crate::solver::piso::g6;
 use crate::{fvc, fvm};
+use rayon::prelude::*;
 use std::path::Path;
 use std::sync::Arc;
 
@@ -1374,17 +1375,26 @@ impl TwoPhaseCase {
         } else {
             name.to_string()
         };
-        for k in 0..3 {
-            if !self.directions[k] {
-                continue;
-            }
-            let (mk, bk) = m.component_system(k, &self.mesh);
-            let mut x: Vec<f64> = u.internal.iter().map(|v| v[k]).collect();
-            let cname = format!("{name}{}", ["x", "y", "z"][k]);
-            let perf = self
-                .solvers
-                .solve(&mk, &mut x, &bk, &controls, &cname, &entry)?;
-            log.line(&perf.to_string());
+        // the components are independent systems, solved side by side (a 5120-cell drum is
+        // below the size where the kernels themselves go parallel); each is solved exactly as
+        // alone, so the result does not depend on the number of threads
+        let ks: Vec<usize> = (0..3).filter(|&k| self.directions[k]).collect();
+        let internal = &u.internal;
+        let solved: Vec<Result<(Vec<f64>, String), FoamError>> = ks
+            .par_iter()
+            .map(|&k| {
+                let (mk, bk) = m.component_system(k, &self.mesh);
+                let mut x: Vec<f64> = internal.iter().map(|v| v[k]).collect();
+                let cname = format!("{name}{}", ["x", "y", "z"][k]);
+                let perf = self
+                    .solvers
+                    .solve(&mk, &mut x, &bk, &controls, &cname, &entry)?;
+                Ok((x, perf.to_string()))
+            })
+            .collect();
+        for (&k, r) in ks.iter().zip(solved) {
+            let (x, line) = r?;
+            log.line(&line);
             for (v, xi) in u.internal.iter_mut().zip(&x) {
                 v[k] = *xi;
             }
