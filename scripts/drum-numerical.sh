@@ -16,10 +16,11 @@
 #
 #   scripts/drum-numerical.sh [--end T] [--sample-time T] [--work DIR]
 #                             [--variants "slidingWall rotorStator staticRotor mrf"]
-#                             [--max-dt DT] [--threads N] [--compare-with DIR]
+#                             [--max-dt DT] [--outer N] [--threads N] [--compare-with DIR]
 #                             [--fluctuation-coeff C] [--refine N]
 #
 # --max-dt DT   controlDict's maxDeltaT (the case ships 5e-3; maxCo 0.5 still applies)
+# --outer N     fvSolution's nOuterCorrectors (the case ships 1)
 # --threads N   RAYON_NUM_THREADS of the runs (default: rayon's, one per core)
 # --fluctuation-coeff C  SrivastavaSundaresan's fluctuationCoeff (the q_p^2 coefficient of the
 #               frictional denominator; the case ships 0, the seed's is 8/3)
@@ -30,7 +31,7 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 end=40; ts=30; work=/tmp/granfoam-drum-numerical; variants="slidingWall rotorStator staticRotor mrf"
-maxdt=""; threads=""; other=""; fcoeff=""
+maxdt=""; threads=""; other=""; fcoeff=""; outer=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --end) end="$2"; shift 2 ;;
@@ -38,6 +39,7 @@ while [ $# -gt 0 ]; do
     --work) work="$2"; shift 2 ;;
     --variants) variants="$2"; shift 2 ;;
     --max-dt) maxdt="$2"; shift 2 ;;
+    --outer) outer="$2"; shift 2 ;;
     --threads) threads="$2"; shift 2 ;;
     --compare-with) other="$2"; shift 2 ;;
     --fluctuation-coeff) fcoeff="$2"; shift 2 ;;
@@ -52,6 +54,11 @@ for v in $variants; do
   d="$work/$v"
   "$root/foam-cases/drum-numerical/prepare.sh" "$d" "$v" "$end" > /dev/null
   [ -n "$maxdt" ] && sed -i "s/^maxDeltaT .*/maxDeltaT       $maxdt;/" "$d/system/controlDict"
+  if [ -n "$outer" ]; then
+    sed -i -E "s/^(\s*nOuterCorrectors\s+)[0-9]+;/\1$outer;/" "$d/system/fvSolution"
+    grep -Eq "^\s*nOuterCorrectors\s+$outer;" "$d/system/fvSolution" \
+      || { echo "drum-numerical: nOuterCorrectors not set" >&2; exit 2; }
+  fi
   [ -n "$fcoeff" ] && sed -i "s/^\(\s*fluctuationCoeff\s\+\)[^;]*;/\1$fcoeff;/" "$d/constant/turbulenceProperties.particles"
   t0=$(date +%s.%N)
   if [ -n "$threads" ]; then
