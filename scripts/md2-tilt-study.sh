@@ -31,6 +31,7 @@
 #   refine2    the conformal drum mesh refined twice in each direction (20480 cells; about
 #              8x the cost)
 #   mixture    hydrostaticDensity mixture (twoPhaseEulerFoam's p_rgh; slow: dt ~2e-4 s)
+#   outer1, outer2  nOuterCorrectors 1 or 2 (the cost and effect of the outer iterations)
 # --jobs N runs N cases at once (default 2, 1 thread each); --prepare-only writes the cases
 # and stops; --table-only writes the table from the cases already run in WORK.
 set -euo pipefail
@@ -135,6 +136,10 @@ modify() { # change dir
       "$gf" set-fields -case "$d" > /dev/null
       ;;
     mixture) sed -i "s/^\(\s*hydrostaticDensity\s*\).*/\1mixture;/" "$d/system/fvSolution" ;;
+    outer1|outer2)
+      sed -i -E "s/^(\s*nOuterCorrectors\s+)[0-9]+;/\1${c#outer};/" "$d/system/fvSolution"
+      grep -Eq "^\s*nOuterCorrectors\s+${c#outer};" "$d/system/fvSolution" \
+        || { echo "$d: nOuterCorrectors not set" >&2; return 2; } ;;
     *) echo "unknown case $c" >&2; return 2 ;;
   esac
 }
