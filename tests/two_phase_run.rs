@@ -606,7 +606,11 @@ fn final_outer_iteration_takes_the_final_solver_dictionary() {
     let text = re.replace(&text, "${1}0.5;").into_owned();
     // two outer iterations (the case ships one): the first with "U.*", the last with "U.*Final"
     let outer_re = regex::Regex::new(r"(nOuterCorrectors\s+)\d+;").unwrap();
-    assert!(outer_re.is_match(&text), "no nOuterCorrectors in {}", fvs.display());
+    assert!(
+        outer_re.is_match(&text),
+        "no nOuterCorrectors in {}",
+        fvs.display()
+    );
     let text = outer_re.replace(&text, "${1}2;").into_owned();
     let text = text.replacen(
         "\"Theta.*\"",
