@@ -29,6 +29,10 @@ use crate::linear::par;
 pub(crate) struct DiagonalIlu {
     /// 1/D_P.
     pub rd: Vec<f64>,
+    /// a_Pj / D_P for every stored entry of row P (the row order of the matrix's values):
+    /// the substitutions then chain one fused multiply–add per neighbour and no division
+    /// or scaling on the recurrence's critical path.
+    scaled: Vec<f64>,
     /// Cells per block.
     pub block: usize,
 }
@@ -38,6 +42,7 @@ impl DiagonalIlu {
     pub fn new(block: usize) -> Self {
         DiagonalIlu {
             rd: Vec::new(),
+            scaled: Vec::new(),
             block,
         }
     }
@@ -58,10 +63,21 @@ impl DiagonalIlu {
                 rd[i] = 1.0 / d;
             }
         });
+        self.scaled.resize(a.vals.len(), 0.0);
+        let rd = &self.rd;
+        for (r, &d) in rd.iter().enumerate() {
+            let (o, e) = (pat.offsets[r] as usize, pat.offsets[r + 1] as usize);
+            for (s, &v) in self.scaled[o..e].iter_mut().zip(&a.vals[o..e]) {
+                *s = d * v;
+            }
+        }
     }
 
     /// w = M⁻¹ r (`transpose`: w = M⁻ᵀ r).
     pub fn apply(&self, a: &Csr, r: &[f64], w: &mut [f64], transpose: bool) {
+        if !transpose || a.symmetric {
+            return self.apply_scaled(a, r, w);
+        }
         let pat = &*a.pat;
         let rd = &self.rd;
         // the coefficients a_Pj (or a_jP), chosen once: the inner loops are branch-free
@@ -94,6 +110,41 @@ impl DiagonalIlu {
                     }
                 }
                 wb[c - s] -= rd[c] * t;
+            }
+        });
+    }
+}
+
+impl DiagonalIlu {
+    /// w = M⁻¹ r with the scaled coefficients: forward w_P = r_P/D_P − Σ_{j<P} (a_Pj/D_P) w_j,
+    /// backward w_P ← w_P − Σ_{j>P} (a_Pj/D_P) w_j.
+    fn apply_scaled(&self, a: &Csr, r: &[f64], w: &mut [f64]) {
+        let pat = &*a.pat;
+        let rd = &self.rd;
+        let vals = &self.scaled;
+        par::for_blocks(w, self.block, |s, wb| {
+            let e = s + wb.len();
+            for c in s..e {
+                let (o, l) = (pat.offsets[c] as usize, pat.lo_end[c] as usize);
+                let mut t = rd[c] * r[c];
+                for (&j, &v) in pat.cols[o..l].iter().zip(&vals[o..l]) {
+                    let j = j as usize;
+                    if j >= s {
+                        t -= v * wb[j - s];
+                    }
+                }
+                wb[c - s] = t;
+            }
+            for c in (s..e).rev() {
+                let (l, o) = (pat.lo_end[c] as usize, pat.offsets[c + 1] as usize);
+                let mut t = wb[c - s];
+                for (&j, &v) in pat.cols[l..o].iter().zip(&vals[l..o]) {
+                    let j = j as usize;
+                    if j < e {
+                        t -= v * wb[j - s];
+                    }
+                }
+                wb[c - s] = t;
             }
         });
     }
