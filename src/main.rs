@@ -296,6 +296,11 @@ fn main() {
     // on the current thread and the other workers steal from it, instead of the main thread
     // handing every loop to the pool and sleeping until it is done (two thread switches per
     // parallel loop, which on a small mesh cost as much as the loop saves)
+    // (with the main thread's stack size, not rayon's default 2 MiB; the thread count is
+    // rayon's: RAYON_NUM_THREADS, or one per core)
+    let _ = rayon::ThreadPoolBuilder::new()
+        .stack_size(8 << 20)
+        .build_global();
     match rayon::scope(|_| run(cli)) {
         Ok(code) => std::process::exit(code),
         Err(e) => {
