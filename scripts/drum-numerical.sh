@@ -16,12 +16,17 @@
 #
 #   scripts/drum-numerical.sh [--end T] [--sample-time T] [--work DIR]
 #                             [--variants "slidingWall rotorStator staticRotor mrf"]
-#                             [--max-dt DT] [--outer N] [--threads N] [--compare-with DIR]
+#                             [--max-dt DT] [--outer N] [--threads N] [--side-by-side]
+#                             [--compare-with DIR]
 #                             [--fluctuation-coeff C] [--refine N]
 #
 # --max-dt DT   controlDict's maxDeltaT (the case ships 5e-3; maxCo 0.5 still applies)
 # --outer N     fvSolution's nOuterCorrectors (the case ships 1)
-# --threads N   RAYON_NUM_THREADS of the runs (default: rayon's, one per core)
+# --threads N   RAYON_NUM_THREADS of the runs (default: rayon's, one per core; 1 with
+#               --side-by-side)
+# --side-by-side  run the variants at the same time instead of one after another (e.g.
+#               --variants "rotorStator staticRotor": 2 runs of 1 thread on 2 cores), so that
+#               the machine's drift falls on all of them alike: the wall-time ratios to quote
 # --fluctuation-coeff C  SrivastavaSundaresan's fluctuationCoeff (the q_p^2 coefficient of the
 #               frictional denominator; the case ships 0, the seed's is 8/3)
 # --refine N    every cell count of the drum mesh times N (N = 2: four times the cells; the
@@ -31,7 +36,7 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 end=40; ts=30; work=/tmp/granfoam-drum-numerical; variants="slidingWall rotorStator staticRotor mrf"
-maxdt=""; threads=""; other=""; fcoeff=""; outer=""
+maxdt=""; threads=""; other=""; fcoeff=""; outer=""; side_by_side=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --end) end="$2"; shift 2 ;;
@@ -41,6 +46,7 @@ while [ $# -gt 0 ]; do
     --max-dt) maxdt="$2"; shift 2 ;;
     --outer) outer="$2"; shift 2 ;;
     --threads) threads="$2"; shift 2 ;;
+    --side-by-side) side_by_side=1; shift ;;
     --compare-with) other="$2"; shift 2 ;;
     --fluctuation-coeff) fcoeff="$2"; shift 2 ;;
     --refine) export DRUM_REFINE="$2"; shift 2 ;;
@@ -50,8 +56,8 @@ done
 gf="${GRANFOAM:-$root/target/release/granfoam}"  # GRANFOAM=path runs another build
 [ -x "$gf" ] || (cd "$root" && cargo build --release)
 mkdir -p "$work"
-for v in $variants; do
-  d="$work/$v"
+prepare_variant() { # variant
+  local v="$1" d="$work/$1"
   "$root/foam-cases/drum-numerical/prepare.sh" "$d" "$v" "$end" > /dev/null
   [ -n "$maxdt" ] && sed -i "s/^maxDeltaT .*/maxDeltaT       $maxdt;/" "$d/system/controlDict"
   if [ -n "$outer" ]; then
@@ -60,6 +66,10 @@ for v in $variants; do
       || { echo "drum-numerical: nOuterCorrectors not set" >&2; exit 2; }
   fi
   [ -n "$fcoeff" ] && sed -i "s/^\(\s*fluctuationCoeff\s\+\)[^;]*;/\1$fcoeff;/" "$d/constant/turbulenceProperties.particles"
+  return 0
+}
+run_variant() { # variant: run it, its wall time to WORK/<variant>/wall.txt
+  local d="$work/$1" t0 t1
   t0=$(date +%s.%N)
   if [ -n "$threads" ]; then
     (cd "$d" && RAYON_NUM_THREADS="$threads" "$gf" run -case . > log.granfoam 2>&1)
@@ -67,8 +77,23 @@ for v in $variants; do
     (cd "$d" && "$gf" run -case . > log.granfoam 2>&1)
   fi
   t1=$(date +%s.%N)
-  w=$(echo "$t1 - $t0" | bc)
-  echo "$w" > "$d/wall.txt"
+  echo "$t1 - $t0" | bc > "$d/wall.txt"
+}
+for v in $variants; do prepare_variant "$v"; done
+if [ "$side_by_side" = 1 ]; then
+  # all variants at once, so that the machine's drift (±15 % over minutes here) falls on
+  # all of them alike; their ratios are then comparable, their absolute times are not
+  # those of a run alone
+  [ -n "$threads" ] || threads=1
+  pids=()
+  for v in $variants; do run_variant "$v" & pids+=($!); done
+  for p in "${pids[@]}"; do wait "$p"; done
+else
+  for v in $variants; do run_variant "$v"; done
+fi
+for v in $variants; do
+  d="$work/$v"
+  w=$(cat "$d/wall.txt")
   ref=730; [ "$v" = slidingWall ] || [ "$v" = staticRotor ] && ref=590
   echo "$v: $end s physical in $w s wall; seed table 3 ($ref s) / granfoam = $(echo "scale=2; $ref * $end / 40 / $w" | bc)"
   grep 'alpha.particles min' "$d/log.granfoam" | tail -1
