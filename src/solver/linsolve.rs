@@ -69,6 +69,46 @@ impl SolverCache {
     }
 }
 
+/// Solve the components of a vector equation (those of `directions`) for `u`'s internal
+/// values, each as its own scalar system with the solver of fvSolution's `entry` (cached as
+/// `<name>x`, `<name>y`, `<name>z`). The components are independent systems and are solved
+/// side by side (a small mesh is below the size where the kernels themselves go parallel);
+/// each is solved exactly as alone, so the result does not depend on the number of threads.
+/// The performance lines are logged in component order. Boundary values are not corrected.
+#[allow(clippy::too_many_arguments)]
+pub fn solve_components(
+    cache: &SolverCache,
+    m: &crate::matrix::FvMatrix<crate::mesh::Vec3>,
+    u: &mut crate::fields::GeoField<crate::mesh::Vec3>,
+    mesh: &crate::mesh::PolyMesh,
+    directions: [bool; 3],
+    controls: &SolverControls,
+    (name, entry): (&str, &str),
+    log: &mut crate::solver::log::RunLog,
+) -> Result<(), FoamError> {
+    use rayon::prelude::*;
+    let ks: Vec<usize> = (0..3).filter(|&k| directions[k]).collect();
+    let internal = &u.internal;
+    let solved: Vec<Result<(Vec<f64>, String), FoamError>> = ks
+        .par_iter()
+        .map(|&k| {
+            let (mk, bk) = m.component_system(k, mesh);
+            let mut x: Vec<f64> = internal.iter().map(|v| v[k]).collect();
+            let cname = format!("{name}{}", ["x", "y", "z"][k]);
+            let perf = cache.solve(&mk, &mut x, &bk, controls, &cname, entry)?;
+            Ok((x, perf.to_string()))
+        })
+        .collect();
+    for (&k, r) in ks.iter().zip(solved) {
+        let (x, line) = r?;
+        log.line(&line);
+        for (v, xi) in u.internal.iter_mut().zip(&x) {
+            v[k] = *xi;
+        }
+    }
+    Ok(())
+}
+
 /// Solve `m x = b` for the deviation of x from its mean when that mean dwarfs x's spread
 /// (a pressure of 1e5 Pa that varies by a few Pa): x = x̄ + x′ with m x′ = b − m x̄. The
 /// normalised residuals (OpenFOAM's, which measure A x − A x̄) are the same quantities, but

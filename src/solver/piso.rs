@@ -722,22 +722,17 @@ fn solve_vector(
     } else {
         s.solution.solver(name)?
     };
-    for k in 0..3 {
-        if !s.directions[k] {
-            continue;
-        }
-        let (mk, bk) = m.component_system(k, &s.mesh);
-        let mut x: Vec<f64> = u.internal.iter().map(|v| v[k]).collect();
-        let cname = format!("{name}{}", ["x", "y", "z"][k]);
-        let entry = if final_iter { "UFinal" } else { "U" };
-        let perf = s
-            .solvers
-            .solve(&mk, &mut x, &bk, &controls, &cname, entry)?;
-        log.line(&perf.to_string());
-        for (v, xi) in u.internal.iter_mut().zip(&x) {
-            v[k] = *xi;
-        }
-    }
+    let entry = if final_iter { "UFinal" } else { "U" };
+    super::linsolve::solve_components(
+        &s.solvers,
+        m,
+        u,
+        &s.mesh,
+        s.directions,
+        &controls,
+        (name, entry),
+        log,
+    )?;
     u.correct_bcs(&s.mesh, &s.geo);
     Ok(())
 }

@@ -79,7 +79,6 @@ use crate::models::ParticleStress;
 use crate::solver::log::RunLog;
 use crate::solver::piso::g6;
 use crate::{fvc, fvm};
-use rayon::prelude::*;
 use std::path::Path;
 use std::sync::Arc;
 
@@ -1375,30 +1374,16 @@ impl TwoPhaseCase {
         } else {
             name.to_string()
         };
-        // the components are independent systems, solved side by side (a 5120-cell drum is
-        // below the size where the kernels themselves go parallel); each is solved exactly as
-        // alone, so the result does not depend on the number of threads
-        let ks: Vec<usize> = (0..3).filter(|&k| self.directions[k]).collect();
-        let internal = &u.internal;
-        let solved: Vec<Result<(Vec<f64>, String), FoamError>> = ks
-            .par_iter()
-            .map(|&k| {
-                let (mk, bk) = m.component_system(k, &self.mesh);
-                let mut x: Vec<f64> = internal.iter().map(|v| v[k]).collect();
-                let cname = format!("{name}{}", ["x", "y", "z"][k]);
-                let perf = self
-                    .solvers
-                    .solve(&mk, &mut x, &bk, &controls, &cname, &entry)?;
-                Ok((x, perf.to_string()))
-            })
-            .collect();
-        for (&k, r) in ks.iter().zip(solved) {
-            let (x, line) = r?;
-            log.line(&line);
-            for (v, xi) in u.internal.iter_mut().zip(&x) {
-                v[k] = *xi;
-            }
-        }
+        crate::solver::linsolve::solve_components(
+            &self.solvers,
+            m,
+            u,
+            &self.mesh,
+            self.directions,
+            &controls,
+            (name, &entry),
+            log,
+        )?;
         u.correct_bcs(&self.mesh, &self.geo);
         Ok(())
     }
