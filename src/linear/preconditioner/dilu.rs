@@ -75,76 +75,48 @@ impl DiagonalIlu {
 
     /// w = M⁻¹ r (`transpose`: w = M⁻ᵀ r).
     pub fn apply(&self, a: &Csr, r: &[f64], w: &mut [f64], transpose: bool) {
-        if !transpose || a.symmetric {
-            return self.apply_scaled(a, r, w);
-        }
-        let pat = &*a.pat;
-        let rd = &self.rd;
-        // the coefficients a_Pj (or a_jP), chosen once: the inner loops are branch-free
-        // slices over each row's lower and upper entries
-        let vals: &[f64] = if transpose && !a.symmetric {
-            &a.vals_t
+        if transpose && !a.symmetric {
+            // M⁻ᵀ (PBiCG only): the coefficients a_jP, not pre-scaled
+            self.substitute::<false>(a, &a.vals_t, r, w);
         } else {
-            &a.vals
-        };
-        par::for_blocks(w, self.block, |s, wb| {
-            let e = s + wb.len();
-            for c in s..e {
-                let (o, l) = (pat.offsets[c] as usize, pat.lo_end[c] as usize);
-                let mut t = r[c];
-                for (&j, &v) in pat.cols[o..l].iter().zip(&vals[o..l]) {
-                    let j = j as usize;
-                    if j >= s {
-                        t -= v * wb[j - s];
-                    }
-                }
-                wb[c - s] = rd[c] * t;
-            }
-            for c in (s..e).rev() {
-                let (l, o) = (pat.lo_end[c] as usize, pat.offsets[c + 1] as usize);
-                let mut t = 0.0;
-                for (&j, &v) in pat.cols[l..o].iter().zip(&vals[l..o]) {
-                    let j = j as usize;
-                    if j < e {
-                        t += v * wb[j - s];
-                    }
-                }
-                wb[c - s] -= rd[c] * t;
-            }
-        });
+            self.substitute::<true>(a, &self.scaled, r, w);
+        }
     }
-}
 
-impl DiagonalIlu {
-    /// w = M⁻¹ r with the scaled coefficients: forward w_P = r_P/D_P − Σ_{j<P} (a_Pj/D_P) w_j,
-    /// backward w_P ← w_P − Σ_{j>P} (a_Pj/D_P) w_j.
-    fn apply_scaled(&self, a: &Csr, r: &[f64], w: &mut [f64]) {
+    /// The forward and backward substitutions with the coefficients `vals` (row order of
+    /// the matrix's values). `SCALED`: `vals` are a_Pj/D_P, so w_P = r_P/D_P − Σ_{j<P} vals w_j
+    /// and w_P ← w_P − Σ_{j>P} vals w_j (one fused multiply–add per neighbour on the
+    /// recurrence); otherwise they are a_Pj and each row is scaled by 1/D_P.
+    fn substitute<const SCALED: bool>(&self, a: &Csr, vals: &[f64], r: &[f64], w: &mut [f64]) {
         let pat = &*a.pat;
         let rd = &self.rd;
-        let vals = &self.scaled;
         par::for_blocks(w, self.block, |s, wb| {
             let e = s + wb.len();
             for c in s..e {
                 let (o, l) = (pat.offsets[c] as usize, pat.lo_end[c] as usize);
-                let mut t = rd[c] * r[c];
+                let mut t = if SCALED { rd[c] * r[c] } else { r[c] };
                 for (&j, &v) in pat.cols[o..l].iter().zip(&vals[o..l]) {
                     let j = j as usize;
                     if j >= s {
                         t -= v * wb[j - s];
                     }
                 }
-                wb[c - s] = t;
+                wb[c - s] = if SCALED { t } else { rd[c] * t };
             }
             for c in (s..e).rev() {
                 let (l, o) = (pat.lo_end[c] as usize, pat.offsets[c + 1] as usize);
-                let mut t = wb[c - s];
+                let mut t = if SCALED { wb[c - s] } else { 0.0 };
                 for (&j, &v) in pat.cols[l..o].iter().zip(&vals[l..o]) {
                     let j = j as usize;
                     if j < e {
-                        t -= v * wb[j - s];
+                        if SCALED {
+                            t -= v * wb[j - s];
+                        } else {
+                            t += v * wb[j - s];
+                        }
                     }
                 }
-                wb[c - s] = t;
+                wb[c - s] = if SCALED { t } else { wb[c - s] - rd[c] * t };
             }
         });
     }
