@@ -16,7 +16,8 @@
 #
 #   scripts/drum-numerical.sh [--end T] [--sample-time T] [--work DIR]
 #                             [--variants "slidingWall rotorStator staticRotor mrf"]
-#                             [--max-dt DT] [--outer N] [--p-smoother S] [--threads N]
+#                             [--max-dt DT] [--outer N] [--p-smoother S] [--alpha-subcycles N]
+#                             [--threads N]
 #                             [--side-by-side]
 #                             [--compare-with DIR]
 #                             [--fluctuation-coeff C] [--refine N]
@@ -24,6 +25,7 @@
 # --max-dt DT   controlDict's maxDeltaT (the case ships 5e-3; maxCo 0.5 still applies)
 # --outer N     fvSolution's nOuterCorrectors (the case ships 1)
 # --p-smoother S  the smoother of p_rgh's GAMG (the case ships GaussSeidel; DIC before)
+# --alpha-subcycles N  fvSolution's nAlphaSubCycles (the α equation in N sub-steps a step)
 # --threads N   RAYON_NUM_THREADS of the runs (default: rayon's, one per core; 1 with
 #               --side-by-side)
 # --side-by-side  run the variants at the same time instead of one after another (e.g.
@@ -38,7 +40,7 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 end=40; ts=30; work=/tmp/granfoam-drum-numerical; variants="slidingWall rotorStator staticRotor mrf"
-maxdt=""; threads=""; other=""; fcoeff=""; outer=""; side_by_side=0; psmoother=""
+maxdt=""; threads=""; other=""; fcoeff=""; outer=""; side_by_side=0; psmoother=""; subcycles=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --end) end="$2"; shift 2 ;;
@@ -48,6 +50,7 @@ while [ $# -gt 0 ]; do
     --max-dt) maxdt="$2"; shift 2 ;;
     --outer) outer="$2"; shift 2 ;;
     --p-smoother) psmoother="$2"; shift 2 ;;
+    --alpha-subcycles) subcycles="$2"; shift 2 ;;
     --threads) threads="$2"; shift 2 ;;
     --side-by-side) side_by_side=1; shift ;;
     --compare-with) other="$2"; shift 2 ;;
@@ -72,6 +75,11 @@ prepare_variant() { # variant
     sed -i -E "/^\s*p_rgh\s*$/,/\}/ s/^(\s*smoother\s+)[A-Za-z]+;/\1$psmoother;/" "$d/system/fvSolution"
     grep -A6 -E "^\s*p_rgh\s*$" "$d/system/fvSolution" | grep -Eq "^\s*smoother\s+$psmoother;" \
       || { echo "drum-numerical: p_rgh smoother not set" >&2; exit 2; }
+  fi
+  if [ -n "$subcycles" ]; then
+    sed -i -E "s/^(\s*nAlphaSubCycles\s+)[0-9]+;/\1$subcycles;/" "$d/system/fvSolution"
+    grep -Eq "^\s*nAlphaSubCycles\s+$subcycles;" "$d/system/fvSolution" \
+      || { echo "drum-numerical: nAlphaSubCycles not set" >&2; exit 2; }
   fi
   [ -n "$fcoeff" ] && sed -i "s/^\(\s*fluctuationCoeff\s\+\)[^;]*;/\1$fcoeff;/" "$d/constant/turbulenceProperties.particles"
   return 0

@@ -676,3 +676,55 @@ fn final_outer_iteration_takes_the_final_solver_dictionary() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `nAlphaSubCycles n` (every twoPhaseEulerFoam tutorial sets 2): the α equation in n
+/// sub-steps of Δt/n over the step's phase fluxes. On the V1 drum (sliding wall, small mesh)
+/// to 0.05 s with n = 1 and n = 3: both keep α in [0, α_max] and the particle volume, and the
+/// sub-steps change α (they were once read and ignored), by far less than α itself.
+#[test]
+fn alpha_sub_cycles_split_the_alpha_step() {
+    let mut alphas = Vec::new();
+    for n in [1, 3] {
+        let dir = drum_v1_case(Variant::SlidingWall, &format!("drum-v1-subcycles-{n}"));
+        let fs = dir.join("system/fvSolution");
+        edit(&fs, "nAlphaSubCycles 1;", &format!("nAlphaSubCycles {n};"));
+        run_to(&dir, "0.05");
+        let mesh = read_poly_mesh(&dir).unwrap();
+        let geo = granfoam::mesh::Geometry::new(&mesh);
+        let a0 = read_vol_field::<f64>(&dir.join("0"), "alpha.particles", &mesh).unwrap();
+        let a1 = read_vol_field::<f64>(&dir.join("0.05"), "alpha.particles", &mesh).unwrap();
+        let (lo, hi) = a1
+            .internal
+            .iter()
+            .fold((f64::MAX, f64::MIN), |(l, h), &a| (l.min(a), h.max(a)));
+        println!("nAlphaSubCycles {n}: alpha_p in [{lo}, {hi}]");
+        assert!(
+            lo >= 0.0 && hi <= 0.64,
+            "alpha_p out of [0, 0.64]: [{lo}, {hi}]"
+        );
+        assert_particle_volume_kept(&a0.internal, &a1.internal, &geo.cell_volumes, 1e-12);
+        alphas.push((a0.internal.clone(), a1.internal.clone()));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+    let (a0, one) = &alphas[0];
+    let (_, three) = &alphas[1];
+    let diff = one
+        .iter()
+        .zip(three)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    let change = one
+        .iter()
+        .zip(a0)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    println!("max |alpha(n=3) - alpha(n=1)| = {diff:e}; max |alpha - alpha0| = {change:e}");
+    assert!(
+        diff > 1e-9,
+        "nAlphaSubCycles 3 gave the same alpha as 1 ({diff:e})"
+    );
+    assert!(
+        diff < 0.1 * change,
+        "sub-steps moved alpha by {diff:e} (the step changes it by {change:e})"
+    );
+}

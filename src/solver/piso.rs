@@ -8,6 +8,8 @@
 //! U = HbyA − ∇p/A. The face flux φ is the primary variable (momentum interpolation, no
 //! checkerboarding). ddtCorr = c (φ⁰ − S·U⁰_f)/Δt with c = 1 − min(|φ⁰ − S·U⁰_f|/|φ⁰|, 1)
 //! (0 on patches that fix U).
+//! The step's first p solve starts from p + (Δt/Δt⁰)(p − p⁰) (`extrapolatePressure`, default
+//! on; the converged p does not depend on it).
 
 use super::log::RunLog;
 use crate::case::{ControlDict, FvSchemes, FvSolution};
@@ -50,6 +52,9 @@ pub struct PisoState {
     /// held over the step's correctors: (time, (face, flux) list). See
     /// [`pressure_corrector`].
     pub interface_correction: Option<(f64, Vec<(u32, f64)>)>,
+    /// The pressure at the end of the step before the last one and the last step's Δt
+    /// (`extrapolatePressure`).
+    pub p_prev_step: Option<(Vec<f64>, f64)>,
 }
 
 /// The constant inputs.
@@ -72,6 +77,9 @@ pub struct PisoSetup {
     pub n_non_orth: usize,
     /// Whether to solve the momentum predictor.
     pub momentum_predictor: bool,
+    /// `extrapolatePressure` (granfoam's own switch, default on): the first p solve of a step
+    /// starts from p + (Δt/Δt⁰)(p − p⁰), p⁰ the pressure at the end of the step before.
+    pub extrapolate_pressure: bool,
     /// Pressure reference cell and value (when no patch fixes p).
     pub p_ref: Option<(usize, f64)>,
     /// Solved components of U.
@@ -167,6 +175,7 @@ impl PisoSetup {
                 .unwrap_or(0)
                 .max(0) as usize,
             momentum_predictor: alg.opt_switch("momentumPredictor")?.unwrap_or(true),
+            extrapolate_pressure: alg.opt_switch("extrapolatePressure")?.unwrap_or(true),
             mesh,
             geo,
             addr,
@@ -255,6 +264,7 @@ impl PisoState {
             ddt_defect: None,
             phi_before_correct: None,
             interface_correction: None,
+            p_prev_step: None,
         })
     }
 }
@@ -350,6 +360,19 @@ pub fn step(
     let nu_f = vec![s.nu; mesh.n_faces()];
     let p_fixed = st.p.bcs.iter().any(|b| b.fixes_value());
 
+    let p_guess: Option<Vec<f64>> = match &st.p_prev_step {
+        Some((p1, dt1)) if s.extrapolate_pressure => Some(
+            st.p.internal
+                .iter()
+                .zip(p1)
+                .map(|(a, b)| a + (dt / dt1) * (a - b))
+                .collect(),
+        ),
+        _ => None,
+    };
+    st.p_prev_step = Some((st.p.internal.clone(), dt));
+    // extrapolatePressure: the starting vector of the step's first p solve only
+    let mut p_guess = p_guess;
     for outer in 0..s.n_outer {
         let final_outer = outer + 1 == s.n_outer;
         if s.n_outer > 1 {
@@ -426,6 +449,7 @@ pub fn step(
                 p_fixed,
                 lap_p,
                 (&p_prev, relax_p),
+                p_guess.take(),
                 log,
             )?;
         }
@@ -444,6 +468,7 @@ fn pressure_corrector(
     p_fixed: bool,
     lap_p: crate::discretisation::LaplacianScheme,
     (p_prev, relax_p): (&[f64], Option<f64>),
+    mut p_guess: Option<Vec<f64>>,
     log: &mut RunLog,
 ) -> Result<(), FoamError> {
     let mesh = &s.mesh;
@@ -563,6 +588,9 @@ fn pressure_corrector(
             .solution
             .solver(name)
             .or_else(|_| s.solution.solver("p"))?;
+        if let Some(g) = p_guess.take() {
+            st.p.internal = g;
+        }
         let perf = s
             .solvers
             .solve(&m, &mut st.p.internal, &b, &controls, "p", name)?;

@@ -16,7 +16,7 @@
 //! | constant/turbulenceProperties.&lt;phase&gt; | particles: `laminar`, or `RAS` with `kineticTheory` / `phasePressure` ([`crate::models::particle_stress`]); gas: `laminar` (`Stokes`), `RAS` with `kEpsilon` (solved, [`k_epsilon`]; `kEpsilonCoeffs` optional; then 0/k.&lt;gas&gt; and 0/epsilon.&lt;gas&gt; with `kqRWallFunction` / `epsilonWallFunction` walls are read and written), or another `RAS` model name of OpenFOAM's phase models (recorded, the gas solved laminar with a warning) |
 //! | 0/T.&lt;phase&gt;, 0/p | the initial temperatures and pressure (first time directory); both phases at one uniform temperature with no boundary bringing another one: isothermal, no energy equation; otherwise both phases' temperature equations are solved and written |
 //! | constant/g | `value (gx gy gz)` |
-//! | system/fvSolution | `PIMPLE { nOuterCorrectors nCorrectors nNonOrthogonalCorrectors nEnergyCorrectors faceMomentum pRefCell pRefValue }`, `solvers { "alpha.*" { nAlphaCorr nAlphaSubCycles cAlpha implicitPhasePressure } }` |
+//! | system/fvSolution | `PIMPLE { nOuterCorrectors nCorrectors nNonOrthogonalCorrectors nEnergyCorrectors faceMomentum pRefCell pRefValue hydrostaticDensity extrapolatePressure }`, `solvers { "alpha.*" { nAlphaCorr nAlphaSubCycles cAlpha implicitPhasePressure } }` |
 //! | system/controlDict | `deltaT adjustTimeStep maxCo maxAlphaCo maxDeltaT` |
 //! | constant/MRFProperties, constant/dynamicMeshDict | as the single-phase solvers read them ([`crate::solver::mrf`], [`crate::motion::dict`]) |
 //!

@@ -209,6 +209,12 @@ pub struct PimpleControls {
     /// (drums): the gas then sees no ρ_m jump at a free surface, whose discrete imbalance
     /// drives spurious gas currents along it.
     pub hydrostatic_mixture: bool,
+    /// `extrapolatePressure` (granfoam's own switch, default on): the first pressure solve
+    /// of a step starts from the pressure extrapolated linearly in time from the last two
+    /// steps' ends, p + (Δt/Δt⁰)(p − p⁰), instead of from the last step's. Only the solver's
+    /// starting vector changes (the solution, to the solver's tolerance, does not); fewer
+    /// iterations where the pressure evolves smoothly (V1: 33 % fewer V-cycles).
+    pub extrapolate_pressure: bool,
 }
 
 /// The values of PIMPLE's `hydrostaticDensity`.
@@ -1243,6 +1249,7 @@ fn read_pimple(sol: &FvSolution) -> Result<PimpleControls, FoamError> {
         } else {
             true
         },
+        extrapolate_pressure: d.opt_switch("extrapolatePressure")?.unwrap_or(true),
     })
 }
 

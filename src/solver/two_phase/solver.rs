@@ -39,6 +39,8 @@
 //!    and outflows from negative ones.
 //!    Each face carries one flux, and α is finally rebuilt from those face fluxes, so Σ α V
 //!    changes only by the boundary fluxes, to round-off (on rotor/stator meshes too).
+//!    With `nAlphaSubCycles n` this is done n times over Δt/n (the phase fluxes held), each
+//!    from the last α; the step's α flux is the sub-steps' mean.
 //! 2. **Momentum** of each phase: M_k U_k with M_k = (α_k + max(α_r − α_k, 0)) ρ_k/Δt + the
 //!    bounded convection ∇·(α_k ρ_k φ_k U) − U ∇·(α_k ρ_k φ_k) − ∇·(μ_k,f ∇U) + K (drag
 //!    implicit in U_k), explicit stress parts in the source. Optional predictor (the
@@ -134,6 +136,11 @@ pub struct TwoPhaseState {
     pub u: [GeoField<Vec3>; 2],
     /// p − ρ_m g·x.
     pub p_rgh: GeoField<f64>,
+    /// p_rgh at the end of the step before the last one and the last step's Δt
+    /// (PIMPLE's `extrapolatePressure`).
+    pub p_rgh_prev_step: Option<(Vec<f64>, f64)>,
+    /// The starting vector of the step's first p_rgh solve (`extrapolatePressure`).
+    pub p_rgh_guess: Option<Vec<f64>>,
     /// The static pressure p (written; `calculated`).
     pub p: GeoField<f64>,
     /// Granular temperature (kinetic theory only).
@@ -329,6 +336,8 @@ impl TwoPhaseCase {
             phi_star: phi[d].clone(),
             phi_old: phi.clone(),
             ddt_defect: None,
+            p_rgh_prev_step: None,
+            p_rgh_guess: None,
             phi,
             alpha,
             u,
@@ -903,6 +912,19 @@ impl TwoPhaseCase {
             th.rho_c_old = th.rho_c.internal.clone();
         }
         st.phi_old = st.phi.clone();
+        // extrapolatePressure: the first p_rgh solve starts from p + (Δt/Δt⁰)(p − p⁰)
+        st.p_rgh_guess = match &st.p_rgh_prev_step {
+            Some((p1, dt1)) if self.setup.pimple.extrapolate_pressure => Some(
+                st.p_rgh
+                    .internal
+                    .iter()
+                    .zip(p1)
+                    .map(|(a, b)| a + (dt / dt1) * (a - b))
+                    .collect(),
+            ),
+            _ => None,
+        };
+        st.p_rgh_prev_step = Some((st.p_rgh.internal.clone(), dt));
         // A rotor turned by R over the step: its cells' velocities (old level kept as it was
         // for the ALE time derivative) start the first outer iteration turned with the cells,
         // u ← R u⁰. Material at rest in the rotor's frame then starts at its new velocity. From
@@ -1388,10 +1410,42 @@ impl TwoPhaseCase {
         Ok(())
     }
 
-    /// The implicit, bounded α equation (see the module documentation).
+    /// The implicit, bounded α equation (see the module documentation), in `nAlphaSubCycles`
+    /// sub-steps of Δt/n over the step's fixed phase fluxes: each sub-step starts from the
+    /// last one's α, and the step's α flux (the particles' mass flux of the momentum
+    /// equations) is the mean of the sub-steps'; Σ α V still changes only by the boundary
+    /// fluxes.
     fn solve_alpha(
         &self,
         st: &mut TwoPhaseState,
+        dt: f64,
+        log: &mut RunLog,
+    ) -> Result<(), FoamError> {
+        let n = self.setup.alpha.n_alpha_sub_cycles.max(1);
+        let mut old = st.alpha.old_values().to_vec();
+        if n == 1 {
+            return self.alpha_sub_step(st, &old, dt, log);
+        }
+        let dts = dt / n as f64;
+        let mut mean = vec![0.0; self.mesh.n_faces()];
+        for _ in 0..n {
+            self.alpha_sub_step(st, &old, dts, log)?;
+            for (m, x) in mean.iter_mut().zip(&st.alpha_phi) {
+                *m += x / n as f64;
+            }
+            old.copy_from_slice(&st.alpha.internal);
+        }
+        // α stays the last sub-step's (bounded exactly; α⁰ minus the sum of the sub-steps'
+        // flux divergences, i.e. minus Δt times the mean's, to round-off)
+        st.alpha_phi = mean;
+        Ok(())
+    }
+
+    /// One α sub-step from `old` over `dt`.
+    fn alpha_sub_step(
+        &self,
+        st: &mut TwoPhaseState,
+        old: &[f64],
         dt: f64,
         log: &mut RunLog,
     ) -> Result<(), FoamError> {
@@ -1399,7 +1453,6 @@ impl TwoPhaseCase {
         let geo = &self.geo;
         let ni = mesh.n_internal_faces();
         let name = format!("alpha.{}", self.setup.phases[self.d()].name);
-        let old = st.alpha.old_values().to_vec();
         // ALE: the α flux is relative to the mesh. On internal faces it is split as
         // twoPhaseEulerFoam does, into the mixture flux φ_c = α_f φ_d + (1 − α_f) φ_g and
         // the relative flux φ_r = φ_d − φ_g: α_d φ_d = α_d φ_c + α_d α_g φ_r, each α upwind
@@ -1566,7 +1619,7 @@ impl TwoPhaseCase {
         }
         // α from its face fluxes, V (α − α⁰)/Δt + Σ_f F_f = 0 exactly: the linear solver's
         // tolerance then leaves no trace in Σ α V (the fluxes telescope)
-        st.alpha.internal.copy_from_slice(&old);
+        st.alpha.internal.copy_from_slice(old);
         for f in 0..mesh.n_faces() {
             let o = mesh.owner[f] as usize;
             st.alpha.internal[o] -= st.alpha_phi[f] * dt / geo.cell_volumes[o];
@@ -1848,6 +1901,9 @@ impl TwoPhaseCase {
                 .solution
                 .solver(name)
                 .or_else(|_| self.solution.solver("p_rgh"))?;
+            if let Some(g) = st.p_rgh_guess.take() {
+                st.p_rgh.internal = g;
+            }
             let perf =
                 self.solvers
                     .solve(&mm, &mut st.p_rgh.internal, &b, &controls, "p_rgh", name)?;

@@ -154,6 +154,7 @@ fn reads_the_ras_fluidised_bed() {
             face_momentum: false,
             p_ref: None,
             hydrostatic_mixture: true,
+            extrapolate_pressure: true,
         }
     );
     assert_eq!(
