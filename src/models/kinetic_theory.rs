@@ -77,6 +77,17 @@ pub struct KineticTheory {
     pub frictional_stress: Box<dyn FrictionalStressModel>,
 }
 
+/// α at a point with g0(α), built once by [`KineticTheory::at`] for all the closures there.
+#[derive(Clone, Copy, Debug)]
+pub struct Contact {
+    /// α as given (the frictional closures take it unclipped).
+    pub alpha: f64,
+    /// max(α, 0), the kinetic closures' α.
+    pub a: f64,
+    /// g0(max(α, 0)).
+    pub g0: f64,
+}
+
 /// Effective restitution of frictional spheres, e − (3/2) μ_c exp(−3 μ_c) (module docs).
 pub fn effective_restitution(e: f64, mu_c: f64) -> f64 {
     e - 1.5 * mu_c * (-3.0 * mu_c).exp()
@@ -154,34 +165,62 @@ impl KineticTheory {
         self.radial.g0(alpha.max(0.0))
     }
 
+    /// The state at one point that every closure starts from: α and g0(α), g0 evaluated
+    /// once (its cube root is the costliest part of the closures). The `*_at` methods take
+    /// it; the methods without the suffix build it themselves.
+    pub fn at(&self, alpha: f64) -> Contact {
+        let a = alpha.max(0.0);
+        Contact {
+            alpha,
+            a,
+            g0: self.radial.g0(a),
+        }
+    }
+
     /// Kinetic–collisional pressure p_s \[Pa\].
     pub fn kinetic_pressure(&self, alpha: f64, theta: f64, rho: f64) -> f64 {
-        let a = alpha.max(0.0);
+        self.kinetic_pressure_at(&self.at(alpha), theta, rho)
+    }
+
+    /// [`Self::kinetic_pressure`] at a [`Contact`].
+    pub fn kinetic_pressure_at(&self, c: &Contact, theta: f64, rho: f64) -> f64 {
         self.granular_pressure
-            .pressure(a, theta, self.radial.g0(a), rho, self.e)
+            .pressure(c.a, theta, c.g0, rho, self.e)
     }
 
     /// Total particle pressure p_s + p_f \[Pa\].
     pub fn pressure(&self, alpha: f64, theta: f64, rho: f64) -> f64 {
-        self.kinetic_pressure(alpha, theta, rho) + self.frictional_stress.pressure(alpha)
+        self.pressure_at(&self.at(alpha), theta, rho)
+    }
+
+    /// [`Self::pressure`] at a [`Contact`].
+    pub fn pressure_at(&self, c: &Contact, theta: f64, rho: f64) -> f64 {
+        self.kinetic_pressure_at(c, theta, rho) + self.frictional_stress.pressure(c.alpha)
     }
 
     /// ∂(p_s + p_f)/∂α at fixed Θ \[Pa\]: OpenFOAM's `pPrime` (Θ C'(α) + dp_f/dα), with
     /// granfoam's exact derivatives (see [`crate::models::radial`] and
     /// [`crate::models::frictional_stress`]).
     pub fn p_prime(&self, alpha: f64, theta: f64, rho: f64) -> f64 {
-        let a = alpha.max(0.0);
-        let (g0, g0p) = (self.radial.g0(a), self.radial.g0_prime(a));
+        self.p_prime_at(&self.at(alpha), theta, rho)
+    }
+
+    /// [`Self::p_prime`] at a [`Contact`].
+    pub fn p_prime_at(&self, c: &Contact, theta: f64, rho: f64) -> f64 {
+        let g0p = self.radial.g0_prime(c.a);
         self.granular_pressure
-            .pressure_prime(a, theta, g0, g0p, rho, self.e)
-            + self.frictional_stress.pressure_prime(alpha)
+            .pressure_prime(c.a, theta, c.g0, g0p, rho, self.e)
+            + self.frictional_stress.pressure_prime(c.alpha)
     }
 
     /// Kinetic–collisional shear viscosity μ_s \[Pa s\] (before the `maxNut` limit).
     pub fn mu_kinetic(&self, alpha: f64, theta: f64, rho: f64, d: f64) -> f64 {
-        let a = alpha.max(0.0);
-        self.viscosity
-            .mu(a, theta, self.radial.g0(a), rho, d, self.e)
+        self.mu_kinetic_at(&self.at(alpha), theta, rho, d)
+    }
+
+    /// [`Self::mu_kinetic`] at a [`Contact`].
+    pub fn mu_kinetic_at(&self, c: &Contact, theta: f64, rho: f64, d: f64) -> f64 {
+        self.viscosity.mu(c.a, theta, c.g0, rho, d, self.e)
     }
 
     /// Frictional viscosity μ_f \[Pa s\] (before the `maxNut` limit); `dd` = D_dev:D_dev.
@@ -200,9 +239,14 @@ impl KineticTheory {
 
     /// Total shear viscosity μ_s + μ_f \[Pa s\], limited as OpenFOAM does.
     pub fn mu(&self, alpha: f64, theta: f64, dd: f64, rho: f64, d: f64) -> f64 {
+        self.mu_at(&self.at(alpha), theta, dd, rho, d)
+    }
+
+    /// [`Self::mu`] at a [`Contact`].
+    pub fn mu_at(&self, c: &Contact, theta: f64, dd: f64, rho: f64, d: f64) -> f64 {
         let (k, f) = self.limit_viscosity(
-            self.mu_kinetic(alpha, theta, rho, d),
-            self.mu_frictional(alpha, theta, dd, d),
+            self.mu_kinetic_at(c, theta, rho, d),
+            self.mu_frictional(c.alpha, theta, dd, d),
             rho,
         );
         k + f
@@ -210,21 +254,28 @@ impl KineticTheory {
 
     /// Bulk viscosity λ \[Pa s\].
     pub fn lambda(&self, alpha: f64, theta: f64, rho: f64, d: f64) -> f64 {
-        let a = alpha.max(0.0);
-        gt::bulk_viscosity(a, theta, self.radial.g0(a), rho, d, self.e)
+        self.lambda_at(&self.at(alpha), theta, rho, d)
+    }
+
+    /// [`Self::lambda`] at a [`Contact`].
+    pub fn lambda_at(&self, c: &Contact, theta: f64, rho: f64, d: f64) -> f64 {
+        gt::bulk_viscosity(c.a, theta, c.g0, rho, d, self.e)
     }
 
     /// Conductivity κ \[kg/(m s)\].
     pub fn kappa(&self, alpha: f64, theta: f64, rho: f64, d: f64) -> f64 {
-        let a = alpha.max(0.0);
-        self.conductivity
-            .kappa(a, theta, self.radial.g0(a), rho, d, self.e)
+        self.kappa_at(&self.at(alpha), theta, rho, d)
+    }
+
+    /// [`Self::kappa`] at a [`Contact`].
+    pub fn kappa_at(&self, c: &Contact, theta: f64, rho: f64, d: f64) -> f64 {
+        self.conductivity.kappa(c.a, theta, c.g0, rho, d, self.e)
     }
 
     /// Collisional dissipation γ \[W/m³\].
     pub fn gamma(&self, alpha: f64, theta: f64, rho: f64, d: f64) -> f64 {
-        let a = alpha.max(0.0);
-        gt::dissipation(a, theta, self.radial.g0(a), rho, d, self.e)
+        let c = self.at(alpha);
+        gt::dissipation(c.a, theta, c.g0, rho, d, self.e)
     }
 
     /// Equilibrium Θ (`equilibrium on`), clipped to \[0, THETA_MAX\] as OpenFOAM does;

@@ -419,9 +419,10 @@ impl TwoPhaseCase {
                     let a = st.alpha.internal[c];
                     let theta = th.map(|t| t[c].max(0.0)).unwrap_or(0.0);
                     let dd = dev_strain_sq(&grad_ud[c]);
-                    pr.ps[c] = kt.pressure(a, theta, ph.rho);
-                    pr.mu[c] = kt.mu(a, theta, dd, ph.rho, ph.diameter);
-                    pr.lambda[c] = kt.lambda(a, theta, ph.rho, ph.diameter);
+                    let ct = kt.at(a);
+                    pr.ps[c] = kt.pressure_at(&ct, theta, ph.rho);
+                    pr.mu[c] = kt.mu_at(&ct, theta, dd, ph.rho, ph.diameter);
+                    pr.lambda[c] = kt.lambda_at(&ct, theta, ph.rho, ph.diameter);
                 }
             }
             PhaseTurbulence::Particles(ParticleStress::PhasePressure(pp)) => {

@@ -68,15 +68,11 @@ pub fn solve_theta(
     let dv = crate::fvc::div_flux(mesh, geo, &mass);
     let neg: Vec<f64> = dv.iter().map(|x| -x).collect();
     m.add_scaled(&fvm::sp(&case.addr, mesh, geo, &neg), 1.0);
+    // α and g0 per cell, once for κ and the source terms
+    let contacts: Vec<crate::models::kinetic_theory::Contact> =
+        st.alpha.internal.iter().map(|&a| kt.at(a)).collect();
     let kappa: Vec<f64> = (0..n)
-        .map(|cell| {
-            kt.kappa(
-                st.alpha.internal[cell],
-                theta.internal[cell].max(0.0),
-                rho,
-                dp,
-            )
-        })
+        .map(|cell| kt.kappa_at(&contacts[cell], theta.internal[cell].max(0.0), rho, dp))
         .collect();
     let kappa_f = crate::fvc::interpolate(mesh, geo, &kappa);
     m.add_scaled(
@@ -99,15 +95,16 @@ pub fn solve_theta(
         let t = &g[cell];
         let tr = t[0] + t[4] + t[8];
         let dd = super::solver::dev_strain_sq(t);
-        let (mu_k, _) = kt.limit_viscosity(kt.mu_kinetic(a, th, rho, dp), 0.0, rho);
-        let lambda = kt.lambda(a, th, rho, dp);
+        let ct = contacts[cell];
+        let (mu_k, _) = kt.limit_viscosity(kt.mu_kinetic_at(&ct, th, rho, dp), 0.0, rho);
+        let lambda = kt.lambda_at(&ct, th, rho, dp);
         // τ_kc : ∇U = 2 μ D_dev:D_dev + λ (tr D)²
         src[cell] += 2.0 * mu_k * dd + lambda * tr * tr;
         // −p_kc ∇·U with p_kc = Θ (p_kc/Θ)
         let ps_coeff = if th > 0.0 {
-            kt.kinetic_pressure(a, th, rho) / th
+            kt.kinetic_pressure_at(&ct, th, rho) / th
         } else {
-            kt.kinetic_pressure(a, 1.0, rho)
+            kt.kinetic_pressure_at(&ct, 1.0, rho)
         };
         let sink = ps_coeff * tr;
         if sink > 0.0 {
@@ -115,7 +112,7 @@ pub fn solve_theta(
         } else {
             src[cell] -= sink * th;
         }
-        let g0 = kt.g0(a);
+        let g0 = ct.g0;
         let gamma_c = gtm::dissipation_coeff(a, th, g0, rho, dp, kt.e, ra);
         m.ldu.diag[cell] += (gamma_c + gtm::drag_damping_coeff(st.k_drag[cell])) * v;
         let slip = (st.u[d].internal[cell] - st.u[c].internal[cell]).norm();
