@@ -728,3 +728,47 @@ fn alpha_sub_cycles_split_the_alpha_step() {
         "sub-steps moved alpha by {diff:e} (the step changes it by {change:e})"
     );
 }
+
+/// PIMPLE's `extrapolatePressure yes` changes only the first p_rgh solve's starting vector:
+/// on the V1 drum (sliding wall, small mesh) to 0.05 s the fields differ from those of `no`
+/// (the switch acts) by no more than the solvers' tolerances allow.
+#[test]
+fn extrapolate_pressure_changes_only_the_starting_vector() {
+    let mut runs = Vec::new();
+    for on in ["no", "yes"] {
+        let dir = drum_v1_case(Variant::SlidingWall, &format!("drum-v1-extrapolate-{on}"));
+        edit(
+            &dir.join("system/fvSolution"),
+            "nOuterCorrectors",
+            &format!("extrapolatePressure {on};\n    nOuterCorrectors"),
+        );
+        run_to(&dir, "0.05");
+        let mesh = read_poly_mesh(&dir).unwrap();
+        let a = read_vol_field::<f64>(&dir.join("0.05"), "alpha.particles", &mesh).unwrap();
+        let p = read_vol_field::<f64>(&dir.join("0.05"), "p_rgh", &mesh).unwrap();
+        runs.push((a.internal.clone(), p.internal.clone()));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+    let max_diff = |x: &[f64], y: &[f64]| {
+        x.iter()
+            .zip(y)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max)
+    };
+    let da = max_diff(&runs[0].0, &runs[1].0);
+    let dp = max_diff(&runs[0].1, &runs[1].1);
+    let range = runs[0].1.iter().fold(f64::MIN, |m, &x| m.max(x))
+        - runs[0].1.iter().fold(f64::MAX, |m, &x| m.min(x));
+    println!(
+        "extrapolatePressure yes vs no: max |d alpha| {da:e}, max |d p_rgh| {dp:e} of {range:e}"
+    );
+    assert!(
+        da > 0.0 || dp > 0.0,
+        "extrapolatePressure yes gave bit-identical fields"
+    );
+    assert!(da < 1e-6, "alpha moved by {da:e}");
+    assert!(
+        dp < 1e-4 * range,
+        "p_rgh moved by {dp:e} of a range {range:e}"
+    );
+}

@@ -8,8 +8,8 @@
 //! U = HbyA − ∇p/A. The face flux φ is the primary variable (momentum interpolation, no
 //! checkerboarding). ddtCorr = c (φ⁰ − S·U⁰_f)/Δt with c = 1 − min(|φ⁰ − S·U⁰_f|/|φ⁰|, 1)
 //! (0 on patches that fix U).
-//! The step's first p solve starts from p + (Δt/Δt⁰)(p − p⁰) (`extrapolatePressure`, default
-//! on; the converged p does not depend on it).
+//! With `extrapolatePressure yes` the step's first p solve starts from p + (Δt/Δt⁰)(p − p⁰)
+//! (the converged p does not depend on it).
 
 use super::log::RunLog;
 use crate::case::{ControlDict, FvSchemes, FvSolution};
@@ -77,8 +77,9 @@ pub struct PisoSetup {
     pub n_non_orth: usize,
     /// Whether to solve the momentum predictor.
     pub momentum_predictor: bool,
-    /// `extrapolatePressure` (granfoam's own switch, default on): the first p solve of a step
-    /// starts from p + (Δt/Δt⁰)(p − p⁰), p⁰ the pressure at the end of the step before.
+    /// `extrapolatePressure` (granfoam's own switch, default off): the first p solve of a step
+    /// starts from p + (Δt/Δt⁰)(p − p⁰), p⁰ the pressure at the end of the step before (see
+    /// [`super::two_phase::setup::PimpleControls::extrapolate_pressure`]).
     pub extrapolate_pressure: bool,
     /// Pressure reference cell and value (when no patch fixes p).
     pub p_ref: Option<(usize, f64)>,
@@ -175,7 +176,7 @@ impl PisoSetup {
                 .unwrap_or(0)
                 .max(0) as usize,
             momentum_predictor: alg.opt_switch("momentumPredictor")?.unwrap_or(true),
-            extrapolate_pressure: alg.opt_switch("extrapolatePressure")?.unwrap_or(true),
+            extrapolate_pressure: alg.opt_switch("extrapolatePressure")?.unwrap_or(false),
             mesh,
             geo,
             addr,

@@ -209,11 +209,13 @@ pub struct PimpleControls {
     /// (drums): the gas then sees no ρ_m jump at a free surface, whose discrete imbalance
     /// drives spurious gas currents along it.
     pub hydrostatic_mixture: bool,
-    /// `extrapolatePressure` (granfoam's own switch, default on): the first pressure solve
+    /// `extrapolatePressure` (granfoam's own switch, default off): the first pressure solve
     /// of a step starts from the pressure extrapolated linearly in time from the last two
     /// steps' ends, p + (Δt/Δt⁰)(p − p⁰), instead of from the last step's. Only the solver's
-    /// starting vector changes (the solution, to the solver's tolerance, does not); fewer
-    /// iterations where the pressure evolves smoothly (V1: 33 % fewer V-cycles).
+    /// starting vector changes (the solution, to the solver's tolerance, does not). It pays
+    /// where the pressure evolves smoothly and costs where it changes noisily from step to
+    /// step: V1 (rotor/stator), p_rgh's mean V-cycles a solve 15.8 → 10.7 over the first
+    /// 5 s but 20.0 → 21.2 after 10 s; over the 40 s 18.1 → 18.2.
     pub extrapolate_pressure: bool,
 }
 
@@ -1249,7 +1251,7 @@ fn read_pimple(sol: &FvSolution) -> Result<PimpleControls, FoamError> {
         } else {
             true
         },
-        extrapolate_pressure: d.opt_switch("extrapolatePressure")?.unwrap_or(true),
+        extrapolate_pressure: d.opt_switch("extrapolatePressure")?.unwrap_or(false),
     })
 }
 

@@ -91,6 +91,29 @@ pub const ALPHA_PICARD_MAX: usize = 4;
 /// lagged particle-pressure coefficient is kept (`solve_alpha`).
 pub const ALPHA_PICARD_MIN_DIFFUSION: f64 = 0.1;
 
+/// The two-fluid step integrates in time with implicit Euler only: every ddtSchemes entry
+/// (`default` and each term) must name `Euler`, and any other scheme is refused where it is
+/// written rather than run as Euler.
+pub(super) fn check_ddt_schemes(schemes: &FvSchemes) -> Result<(), FoamError> {
+    let d = schemes.dict.req_dict("ddtSchemes")?;
+    for key in d.keys() {
+        let first = d
+            .stream(key)
+            .and_then(|v| v.first())
+            .and_then(|i| i.as_word())
+            .unwrap_or("");
+        if first != "Euler" {
+            return Err(FoamError::content(
+                d.location(key),
+                format!(
+                    "ddtSchemes '{key}': '{first}' is not supported by the two-fluid solver, which integrates in time with implicit Euler (valid: Euler)"
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Mesh, schemes and the per-step constants.
 pub struct TwoPhaseCase {
     /// The dictionaries.
@@ -226,6 +249,7 @@ impl TwoPhaseCase {
     ) -> Result<Self, FoamError> {
         let addr = Arc::new(LduAddressing::from_mesh(&mesh));
         let schemes = FvSchemes::read(&setup.case)?;
+        check_ddt_schemes(&schemes)?;
         let solution = FvSolution::read(&setup.case)?;
         let dirs = solution_directions(&mesh, &geo);
         let g = setup.g;

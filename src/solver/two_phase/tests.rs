@@ -154,7 +154,7 @@ fn reads_the_ras_fluidised_bed() {
             face_momentum: false,
             p_ref: None,
             hydrostatic_mixture: true,
-            extrapolate_pressure: true,
+            extrapolate_pressure: false,
         }
     );
     assert_eq!(
@@ -934,4 +934,35 @@ fn gravity_mrf_and_rotating_mesh() {
         &s.log_lines().join("\n"),
         &["rotating cellZone rotor", "has no dynamic mesh"],
     );
+}
+
+#[test]
+fn ddt_schemes_other_than_euler_are_refused() {
+    let schemes = |text: &str| crate::case::FvSchemes {
+        dict: crate::io::foam::parse_str(text, "system/fvSchemes")
+            .unwrap()
+            .dict,
+    };
+    assert!(super::solver::check_ddt_schemes(&schemes("ddtSchemes { default Euler; }")).is_ok());
+    for (text, key, got) in [
+        ("ddtSchemes\n{\n    default backward;\n}\n", "default", "backward"),
+        (
+            "ddtSchemes\n{\n    default Euler;\n    ddt(alpha.air,rho.air,U.air) CrankNicolson 0.9;\n}\n",
+            "ddt(alpha.air,rho.air,U.air)",
+            "CrankNicolson",
+        ),
+    ] {
+        let line = text.lines().position(|l| l.contains(got)).unwrap() + 1;
+        let e = super::solver::check_ddt_schemes(&schemes(text))
+            .unwrap_err()
+            .to_string();
+        has(
+            &e,
+            &[
+                &format!("system/fvSchemes:{line}"),
+                &format!("ddtSchemes '{key}': '{got}' is not supported by the two-fluid solver"),
+                "(valid: Euler)",
+            ],
+        );
+    }
 }
