@@ -17,7 +17,7 @@
 #   scripts/drum-numerical.sh [--end T] [--sample-time T] [--work DIR]
 #                             [--variants "slidingWall rotorStator staticRotor mrf"]
 #                             [--max-dt DT] [--outer N] [--p-smoother S] [--alpha-subcycles N]
-#                             [--threads N]
+#                             [--ddt-u SCHEME] [--threads N]
 #                             [--side-by-side]
 #                             [--compare-with DIR]
 #                             [--fluctuation-coeff C] [--refine N]
@@ -26,6 +26,8 @@
 # --outer N     fvSolution's nOuterCorrectors (the case ships 1)
 # --p-smoother S  the smoother of p_rgh's GAMG (the case ships GaussSeidel; DIC before)
 # --alpha-subcycles N  fvSolution's nAlphaSubCycles (the α equation in N sub-steps a step)
+# --ddt-u SCHEME  the momentum equations' time scheme (Euler as shipped, or backward: the
+#               ddtSchemes entries ddt(alpha.<phase>,thermo:rho.<phase>,U.<phase>))
 # --threads N   RAYON_NUM_THREADS of the runs (default: rayon's, one per core; 1 with
 #               --side-by-side)
 # --side-by-side  run the variants at the same time instead of one after another (e.g.
@@ -40,7 +42,7 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 end=40; ts=30; work=/tmp/granfoam-drum-numerical; variants="slidingWall rotorStator staticRotor mrf"
-maxdt=""; threads=""; other=""; fcoeff=""; outer=""; side_by_side=0; psmoother=""; subcycles=""
+maxdt=""; threads=""; other=""; fcoeff=""; outer=""; side_by_side=0; psmoother=""; subcycles=""; ddtu=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --end) end="$2"; shift 2 ;;
@@ -51,6 +53,7 @@ while [ $# -gt 0 ]; do
     --outer) outer="$2"; shift 2 ;;
     --p-smoother) psmoother="$2"; shift 2 ;;
     --alpha-subcycles) subcycles="$2"; shift 2 ;;
+    --ddt-u) ddtu="$2"; shift 2 ;;
     --threads) threads="$2"; shift 2 ;;
     --side-by-side) side_by_side=1; shift ;;
     --compare-with) other="$2"; shift 2 ;;
@@ -80,6 +83,11 @@ prepare_variant() { # variant
     sed -i -E "s/^(\s*nAlphaSubCycles\s+)[0-9]+;/\1$subcycles;/" "$d/system/fvSolution"
     grep -Eq "^\s*nAlphaSubCycles\s+$subcycles;" "$d/system/fvSolution" \
       || { echo "drum-numerical: nAlphaSubCycles not set" >&2; exit 2; }
+  fi
+  if [ -n "$ddtu" ]; then
+    sed -i -E "/^ddtSchemes/,/\}/ s/^(\s*default\s+Euler;)/\1\n    ddt(alpha.particles,thermo:rho.particles,U.particles) $ddtu;\n    ddt(alpha.air,thermo:rho.air,U.air) $ddtu;/" "$d/system/fvSchemes"
+    grep -q "U.particles) $ddtu;" "$d/system/fvSchemes" \
+      || { echo "drum-numerical: ddt scheme not set" >&2; exit 2; }
   fi
   [ -n "$fcoeff" ] && sed -i "s/^\(\s*fluctuationCoeff\s\+\)[^;]*;/\1$fcoeff;/" "$d/constant/turbulenceProperties.particles"
   return 0

@@ -772,3 +772,157 @@ fn extrapolate_pressure_changes_only_the_starting_vector() {
         "p_rgh moved by {dp:e} of a range {range:e}"
     );
 }
+
+/// How the moving case is set up for [`backward_momentum_is_second_order_in_time`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum SpinUp {
+    /// The conformal mesh, the wall's speed ramped.
+    SlidingWall,
+    /// The rotor/stator mesh with the crown held static, the wall's speed ramped.
+    StaticRotor,
+    /// The rotor/stator mesh turning at 1.21 rad/s with the air in solid-body rotation.
+    MovingRotor,
+}
+
+/// The momentum equations' `backward` time scheme is second order in time: the V1 drum's
+/// (small meshes) air alone (α_p = 0), spun up from rest by a wall whose speed ramps
+/// smoothly, ω(t) = 1.21 (1 − cos(π t))/2 rad/s (a table of 1 ms steps; an impulsive start,
+/// with its unbounded time derivatives, holds any scheme to first order), to t = 0.5 s at
+/// fixed Δt = 0.04, 0.02, 0.01: the velocity's change between successive Δt shrinks about
+/// fourfold with backward (twofold with Euler), on the conformal mesh and on the rotor/stator
+/// mesh with its crown held static.
+///
+/// On the moving rotor/stator mesh the re-matched interface holds both schemes below first
+/// order: with the crown turning at 1.21 rad/s and the air in solid-body rotation from the
+/// start (the exact solution stays so), the change shrinks only ~1.45-fold per halving of Δt
+/// with either scheme, backward's about 30 % below Euler's (which is asserted). (A ramped
+/// crown would add the mesh flux's first-order lag: the swept volume over the step is the
+/// mid-step flux.) With the particles in (α_p = 0.44 settling from rest under gravity) both
+/// schemes stay first order over such a start (the α equation is Euler; the granular closures
+/// switch); scripts/drum-numerical.sh --ddt-u measures V1.
+#[test]
+fn backward_momentum_is_second_order_in_time() {
+    let ramp = {
+        let pts: Vec<String> = (0..=600)
+            .map(|i| {
+                let t = i as f64 / 1000.0;
+                format!(
+                    "({t} {})",
+                    1.21 * (1.0 - (std::f64::consts::PI * t).cos()) / 2.0
+                )
+            })
+            .collect();
+        format!("table ({})", pts.join(" "))
+    };
+    let velocities = |case: SpinUp, scheme: &str, dt: &str| -> Vec<f64> {
+        let variant = if case == SpinUp::SlidingWall {
+            Variant::SlidingWall
+        } else {
+            Variant::RotorStator
+        };
+        let dir = drum_v1_case(
+            variant,
+            &format!("drum-v1-ddt-{case:?}-{scheme}-{}", dt.replace('.', "_")),
+        );
+        match case {
+            SpinUp::SlidingWall => {
+                for ph in ["particles", "air"] {
+                    edit(
+                        &dir.join(format!("0/U.{ph}")),
+                        "omega           1.21;",
+                        &format!("omega           {ramp};"),
+                    );
+                }
+            }
+            SpinUp::StaticRotor => {
+                edit(
+                    &dir.join("constant/dynamicMeshDict"),
+                    "omega           1.21;",
+                    "omega           0;",
+                );
+                for ph in ["particles", "air"] {
+                    edit(
+                        &dir.join(format!("0/U.{ph}")),
+                        "type            movingWallVelocity;",
+                        &format!("type            rotatingWallVelocity;\n        origin (0 0 0);\n        axis (0 0 1);\n        omega           {ramp};"),
+                    );
+                }
+            }
+            SpinUp::MovingRotor => {
+                let mesh = read_poly_mesh(&dir).unwrap();
+                let geo = granfoam::mesh::Geometry::new(&mesh);
+                for ph in ["particles", "air"] {
+                    let mut u =
+                        read_vol_field::<Vec3>(&dir.join("0"), &format!("U.{ph}"), &mesh).unwrap();
+                    for (v, x) in u.internal.iter_mut().zip(&geo.cell_centres) {
+                        *v = Vec3::new(-1.21 * x.y, 1.21 * x.x, 0.0);
+                    }
+                    granfoam::fields::write_vol_field(
+                        &dir.join("0"),
+                        &u,
+                        granfoam::io::foam::Format::Ascii,
+                        "0",
+                    )
+                    .unwrap();
+                }
+            }
+        }
+        edit(&dir.join("0/alpha.particles"), "uniform 0.44", "uniform 0");
+        let cd = dir.join("system/controlDict");
+        set_entry(&cd, "deltaT", dt);
+        set_entry(&cd, "adjustTimeStep", "no");
+        if scheme == "backward" {
+            edit(
+                &dir.join("system/fvSchemes"),
+                "default         Euler;",
+                "default         Euler;\n    ddt(alpha.particles,thermo:rho.particles,U.particles) backward;\n    ddt(alpha.air,thermo:rho.air,U.air) backward;",
+            );
+        }
+        run_to(&dir, "0.5");
+        let mesh = read_poly_mesh(&dir).unwrap();
+        let u = read_vol_field::<Vec3>(&dir.join("0.5"), "U.air", &mesh).unwrap();
+        let _ = std::fs::remove_dir_all(&dir);
+        u.internal.iter().flat_map(|v| [v.x, v.y]).collect()
+    };
+    let norm = |a: &[f64], b: &[f64]| {
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (x - y) * (x - y))
+            .sum::<f64>()
+            .sqrt()
+    };
+    for case in [
+        SpinUp::SlidingWall,
+        SpinUp::StaticRotor,
+        SpinUp::MovingRotor,
+    ] {
+        let mut d = Vec::new();
+        for scheme in ["Euler", "backward"] {
+            let u: Vec<Vec<f64>> = ["0.04", "0.02", "0.01"]
+                .iter()
+                .map(|dt| velocities(case, scheme, dt))
+                .collect();
+            let (d1, d2) = (norm(&u[0], &u[1]), norm(&u[1], &u[2]));
+            println!(
+                "{case:?} {scheme}: |U(0.04) - U(0.02)| = {d1:e}, |U(0.02) - U(0.01)| = {d2:e}, ratio {}",
+                d1 / d2
+            );
+            d.push((d1, d2));
+        }
+        let (e, b) = (d[0], d[1]);
+        if case == SpinUp::MovingRotor {
+            assert!(
+                b.0 < e.0 && b.1 < e.1,
+                "{case:?}: backward {b:?} not below Euler {e:?}"
+            );
+        } else {
+            let (re, rb) = (e.0 / e.1, b.0 / b.1);
+            assert!(re > 1.6 && re < 2.6, "{case:?}: Euler's ratio {re}");
+            assert!(
+                rb > 3.2,
+                "{case:?}: backward's ratio {rb} (second order: 4)"
+            );
+            assert!(b.1 < 0.2 * e.1, "{case:?}: backward not well below Euler");
+        }
+    }
+}

@@ -314,6 +314,9 @@ fn move_mesh(
         })
         .collect();
     let iv_defect = [iv(mm, &defect[0]), iv(mm, &defect[1])];
+    // the last step's defect (backward momentum: the old-old level), carried once more
+    let mut defect_old = st.ddt_defect.take();
+    let iv_defect_old = defect_old.as_ref().map(|d| [iv(mm, &d[0]), iv(mm, &d[1])]);
     let iv_star = iv(mm, &st.phi_star);
     // face coefficients (per unit area) travel as fluxes on the sub-faces: times |S| there,
     // divided back by the new |S| (a base face's |S| does not change)
@@ -345,6 +348,12 @@ fn move_mesh(
     }
     let [d0, d1] = <[Vec<f64>; 2]>::try_from(defect).expect("two phases");
     st.ddt_defect = Some([d0, d1]);
+    if let (Some(d), Some(iv)) = (defect_old.as_mut(), iv_defect_old.as_ref()) {
+        for k in 0..2 {
+            s.carry_in_place(prev_subs, &iv[k], &mut d[k], false);
+        }
+    }
+    st.ddt_defect_old = defect_old;
     s.carry_in_place(prev_subs, &iv_star, &mut st.phi_star, true);
     let per_area = |x: &mut Vec<f64>, v: &[f64]| {
         s.carry_in_place(prev_subs, v, x, false);

@@ -43,7 +43,9 @@
 //!    from the last α; the step's α flux is the sub-steps' mean.
 //! 2. **Momentum** of each phase: M_k U_k with M_k = (α_k + max(α_r − α_k, 0)) ρ_k/Δt + the
 //!    bounded convection ∇·(α_k ρ_k φ_k U) − U ∇·(α_k ρ_k φ_k) − ∇·(μ_k,f ∇U) + K (drag
-//!    implicit in U_k), explicit stress parts in the source. Optional predictor (the
+//!    implicit in U_k), explicit stress parts in the source. With `backward` for a phase's
+//!    momentum term the 1/Δt becomes c/Δt and U⁰, φ⁰ their BDF2 combinations Ũ⁰, φ̃⁰
+//!    ([`DdtOld`]) everywhere below (the pressure equation's old flux, the reconstruction). Optional predictor (the
 //!    `momentumPredictor` switch) with the cell pressure gradient and explicit drag partner.
 //! 3. **Pressure** (`nCorrectors` times), face fluxes with partial elimination of drag:
 //!    with a_k = 1/A_k (face), b_k = a_k K_f, G = |S| ∇_f p_rgh and the explicit part
@@ -72,7 +74,7 @@
 
 use super::setup::{PhaseTurbulence, TwoPhaseSetup};
 use crate::case::{FvSchemes, FvSolution};
-use crate::discretisation::{ConvectionScheme, LaplacianScheme};
+use crate::discretisation::{ConvectionScheme, DdtScheme, LaplacianScheme};
 use crate::fields::{GeoField, VolField};
 use crate::io::foam::{read_file, FoamError};
 use crate::matrix::{FvMatrix, LduAddressing};
@@ -91,27 +93,65 @@ pub const ALPHA_PICARD_MAX: usize = 4;
 /// lagged particle-pressure coefficient is kept (`solve_alpha`).
 pub const ALPHA_PICARD_MIN_DIFFUSION: f64 = 0.1;
 
-/// The two-fluid step integrates in time with implicit Euler only: every ddtSchemes entry
-/// (`default` and each term) must name `Euler`, and any other scheme is refused where it is
-/// written rather than run as Euler.
-pub(super) fn check_ddt_schemes(schemes: &FvSchemes) -> Result<(), FoamError> {
+/// The momentum equation's ddtSchemes term of phase `name`, as twoPhaseEulerFoam names it.
+pub fn momentum_ddt_term(name: &str) -> String {
+    format!("ddt(alpha.{name},thermo:rho.{name},U.{name})")
+}
+
+/// The time schemes: each phase's momentum term (see [`momentum_ddt_term`]) may be `Euler`
+/// or `backward`; every other entry (`default` included: it also stands for the α, Θ, k–ε
+/// and energy terms, which integrate with implicit Euler only, the α equation so that it
+/// stays bounded) must be `Euler`. Anything else is refused where it is written.
+pub(super) fn check_ddt_schemes(
+    schemes: &FvSchemes,
+    phases: &[&str; 2],
+) -> Result<[DdtScheme; 2], FoamError> {
     let d = schemes.dict.req_dict("ddtSchemes")?;
+    let momentum = [momentum_ddt_term(phases[0]), momentum_ddt_term(phases[1])];
     for key in d.keys() {
         let first = d
             .stream(key)
             .and_then(|v| v.first())
             .and_then(|i| i.as_word())
             .unwrap_or("");
-        if first != "Euler" {
-            return Err(FoamError::content(
-                d.location(key),
-                format!(
-                    "ddtSchemes '{key}': '{first}' is not supported by the two-fluid solver, which integrates in time with implicit Euler (valid: Euler)"
-                ),
-            ));
+        let is_momentum = momentum.iter().any(|m| m == key);
+        if first == "Euler" || (is_momentum && first == "backward") {
+            continue;
         }
+        let hint = if is_momentum {
+            "valid: Euler, backward".to_string()
+        } else {
+            format!(
+                "valid: Euler; the momentum terms may be backward: {} backward; {} backward;",
+                momentum[0], momentum[1]
+            )
+        };
+        return Err(FoamError::content(
+            d.location(key),
+            format!(
+                "ddtSchemes '{key}': '{first}' is not supported by the two-fluid solver, which integrates the α, Θ, k-ε and energy equations with implicit Euler ({hint})"
+            ),
+        ));
     }
-    Ok(())
+    let mut out = [DdtScheme::Euler; 2];
+    for k in 0..2 {
+        out[k] = crate::discretisation::ddt_scheme(schemes, &momentum[k])?;
+    }
+    Ok(out)
+}
+
+/// The old time levels of the momentum equations' time derivative, as one effective level:
+/// with c (U − Ũ⁰)/Δt, Euler has c = 1, Ũ⁰ = U⁰; backward (BDF2, Δt⁰ the step before)
+/// c = 1 + Δt/(Δt + Δt⁰), c₀₀ = Δt²/(Δt⁰ (Δt + Δt⁰)), c₀ = c + c₀₀ and
+/// Ũ⁰ = (c₀ U⁰ − c₀₀ U⁰⁰)/c, and the same combination of the old face fluxes (on a rotating
+/// mesh of their defects, see [`TwoPhaseState::ddt_defect`]).
+pub(super) struct DdtOld {
+    /// c per phase.
+    pub c: [f64; 2],
+    /// Ũ⁰ per phase.
+    pub u: [Vec<Vec3>; 2],
+    /// Static mesh: φ̃⁰; rotating mesh: the combined flux defect.
+    pub phi: [Vec<f64>; 2],
 }
 
 /// Mesh, schemes and the per-step constants.
@@ -126,6 +166,9 @@ pub struct TwoPhaseCase {
     pub addr: Arc<LduAddressing>,
     /// fvSchemes.
     pub schemes: FvSchemes,
+    /// The time scheme of each phase's momentum equation (`ddt(alpha.<k>,thermo:rho.<k>,U.<k>)`:
+    /// Euler or backward; every other term Euler).
+    pub ddt_u: [DdtScheme; 2],
     /// fvSolution.
     pub solution: FvSolution,
     /// Linear solvers, reused.
@@ -172,6 +215,13 @@ pub struct TwoPhaseState {
     pub phi: [Vec<f64>; 2],
     /// Old-time fluxes.
     pub phi_old: [Vec<f64>; 2],
+    /// Old-old-time fluxes (backward momentum on a static mesh).
+    pub phi_old_old: Option<[Vec<f64>; 2]>,
+    /// The previous step's `ddt_defect` carried to the new faces (backward momentum on a
+    /// rotating mesh).
+    pub ddt_defect_old: Option<[Vec<f64>; 2]>,
+    /// The last step's Δt.
+    pub dt_last: Option<f64>,
     /// On a rotating mesh: the old-time flux defect φ⁰ − S·U⁰_f of each phase, evaluated in
     /// the old configuration and carried to the new faces; the ddt part of the face flux is
     /// then S·U⁰_f (new faces) + this defect (on a static mesh: φ⁰ itself).
@@ -249,7 +299,7 @@ impl TwoPhaseCase {
     ) -> Result<Self, FoamError> {
         let addr = Arc::new(LduAddressing::from_mesh(&mesh));
         let schemes = FvSchemes::read(&setup.case)?;
-        check_ddt_schemes(&schemes)?;
+        let ddt_u = check_ddt_schemes(&schemes, &[&setup.phases[0].name, &setup.phases[1].name])?;
         let solution = FvSolution::read(&setup.case)?;
         let dirs = solution_directions(&mesh, &geo);
         let g = setup.g;
@@ -266,6 +316,7 @@ impl TwoPhaseCase {
             geo,
             addr,
             schemes,
+            ddt_u,
             solution,
             solvers: Default::default(),
             directions: [dirs[0] == 1, dirs[1] == 1, dirs[2] == 1],
@@ -359,6 +410,9 @@ impl TwoPhaseCase {
             k_eps,
             phi_star: phi[d].clone(),
             phi_old: phi.clone(),
+            phi_old_old: None,
+            ddt_defect_old: None,
+            dt_last: None,
             ddt_defect: None,
             p_rgh_prev_step: None,
             p_rgh_guess: None,
@@ -936,7 +990,9 @@ impl TwoPhaseCase {
             }
             th.rho_c_old = th.rho_c.internal.clone();
         }
-        st.phi_old = st.phi.clone();
+        st.phi_old_old = Some(std::mem::replace(&mut st.phi_old, st.phi.clone()));
+        let ddt_old = self.ddt_old(st, dt);
+        st.dt_last = Some(dt);
         // extrapolatePressure: the first p_rgh solve starts from p + (Δt/Δt⁰)(p − p⁰)
         st.p_rgh_guess = match &st.p_rgh_prev_step {
             Some((p1, dt1)) if self.setup.pimple.extrapolate_pressure => Some(
@@ -1062,8 +1118,8 @@ impl TwoPhaseCase {
                 let res = ph.residual_alpha;
                 for cell in 0..ncells {
                     let a = alpha_k(k, cell).max(0.0);
-                    ddt_coeff[k][cell] =
-                        (a + (res - a).max(0.0)) * rho[k][cell] / dt + vm[cell] / dt;
+                    ddt_coeff[k][cell] = ddt_old.c[k]
+                        * ((a + (res - a).max(0.0)) * rho[k][cell] / dt + vm[cell] / dt);
                 }
                 let mut m: FvMatrix<Vec3> = FvMatrix::new(self.addr.clone(), mesh);
                 for cell in 0..ncells {
@@ -1123,8 +1179,9 @@ impl TwoPhaseCase {
                     let (gk, go) = if k == d { (&g_d, &g_c) } else { (&g_c, &g_d) };
                     let src: Vec<Vec3> = (0..ncells)
                         .map(|cell| {
-                            let acc_o = (st.u[o].internal[cell] - st.u[o].old_values()[cell]) / dt
-                                + conv_acc(&st.u[o].internal, go, cell);
+                            let acc_o =
+                                (st.u[o].internal[cell] - ddt_old.u[o][cell]) * ddt_old.c[o] / dt
+                                    + conv_acc(&st.u[o].internal, go, cell);
                             (acc_o - conv_acc(&st.u[k].internal, gk, cell)) * vm[cell]
                         })
                         .collect();
@@ -1190,7 +1247,7 @@ impl TwoPhaseCase {
                                     - grho[cell] * self.gh[cell])
                                     * a
                                 + st.u[o].internal[cell] * st.k_drag[cell]
-                                + st.u[k].old_values()[cell] * ddt_coeff[k][cell];
+                                + ddt_old.u[k][cell] * ddt_coeff[k][cell];
                             if k == d {
                                 f -= gps[cell];
                             }
@@ -1219,7 +1276,7 @@ impl TwoPhaseCase {
                 self.pressure_corrector(
                     st,
                     &eqns,
-                    &ddt_coeff,
+                    (&ddt_coeff, &ddt_old),
                     &props,
                     &rho_m,
                     &rho_cells,
@@ -1433,6 +1490,49 @@ impl TwoPhaseCase {
         )?;
         u.correct_bcs(&self.mesh, &self.geo);
         Ok(())
+    }
+
+    /// The momentum equations' effective old level of this step (see [`DdtOld`]): backward
+    /// from the second step on (Euler on the first, and wherever an old-old level is missing).
+    fn ddt_old(&self, st: &TwoPhaseState, dt: f64) -> DdtOld {
+        let moving = st.ddt_defect.is_some();
+        let mut out = DdtOld {
+            c: [1.0; 2],
+            u: [st.u[0].old_values().to_vec(), st.u[1].old_values().to_vec()],
+            phi: match &st.ddt_defect {
+                Some(def) => def.clone(),
+                None => st.phi_old.clone(),
+            },
+        };
+        for k in 0..2 {
+            if self.ddt_u[k] != DdtScheme::Backward {
+                continue;
+            }
+            let phi00: Option<&Vec<f64>> = if moving {
+                st.ddt_defect_old.as_ref().map(|d| &d[k])
+            } else {
+                st.phi_old_old.as_ref().map(|p| &p[k])
+            };
+            let (Some(dt0), Some(u00), Some(phi00)) =
+                (st.dt_last, st.u[k].old_old.as_deref(), phi00)
+            else {
+                continue;
+            };
+            if phi00.len() != out.phi[k].len() {
+                continue;
+            }
+            let c = 1.0 + dt / (dt + dt0);
+            let c00 = dt * dt / (dt0 * (dt + dt0));
+            let c0 = c + c00;
+            for (u, u00) in out.u[k].iter_mut().zip(u00) {
+                *u = (*u * c0 - u00 * c00) / c;
+            }
+            for (p, p00) in out.phi[k].iter_mut().zip(phi00) {
+                *p = (*p * c0 - p00 * c00) / c;
+            }
+            out.c[k] = c;
+        }
+        out
     }
 
     /// The implicit, bounded α equation (see the module documentation), in `nAlphaSubCycles`
@@ -1721,7 +1821,7 @@ impl TwoPhaseCase {
         &self,
         st: &mut TwoPhaseState,
         eqns: &[FvMatrix<Vec3>],
-        ddt_coeff: &[Vec<f64>; 2],
+        (ddt_coeff, ddt_old): (&[Vec<f64>; 2], &DdtOld),
         props: &ParticleProps,
         rho_m: &[f64],
         rho_cells: &[Vec<f64>; 2],
@@ -1806,11 +1906,13 @@ impl TwoPhaseCase {
             };
             // the old-time flux of the ddt part (see TwoPhaseState::ddt_defect)
             let phi_old_k: std::borrow::Cow<[f64]> = match &st.ddt_defect {
-                Some(def) => {
-                    let u0 = flux_cells(mesh, geo, st.u[k].old_values(), &st.u[k], &fixed[k]);
-                    std::borrow::Cow::Owned(u0.iter().zip(&def[k]).map(|(a, b)| a + b).collect())
+                Some(_) => {
+                    let u0 = flux_cells(mesh, geo, &ddt_old.u[k], &st.u[k], &fixed[k]);
+                    std::borrow::Cow::Owned(
+                        u0.iter().zip(&ddt_old.phi[k]).map(|(a, b)| a + b).collect(),
+                    )
                 }
-                None => std::borrow::Cow::Borrowed(&st.phi_old[k][..]),
+                None => std::borrow::Cow::Borrowed(&ddt_old.phi[k][..]),
             };
             for f in 0..nf {
                 if fixed[k][f] || mag_s[f] == 0.0 {
@@ -1834,7 +1936,7 @@ impl TwoPhaseCase {
             }
             // the cell velocity's HbyA with the ddt part
             let hb_full: Vec<Vec3> = (0..ncells)
-                .map(|cell| hb[cell] + st.u[k].old_values()[cell] * (ddt_coeff[k][cell] * ra[cell]))
+                .map(|cell| hb[cell] + ddt_old.u[k][cell] * (ddt_coeff[k][cell] * ra[cell]))
                 .collect();
             hbya[k] = hb_full;
         }

@@ -938,30 +938,51 @@ fn gravity_mrf_and_rotating_mesh() {
 
 #[test]
 fn ddt_schemes_other_than_euler_are_refused() {
+    use crate::discretisation::DdtScheme;
     let schemes = |text: &str| crate::case::FvSchemes {
         dict: crate::io::foam::parse_str(text, "system/fvSchemes")
             .unwrap()
             .dict,
     };
-    assert!(super::solver::check_ddt_schemes(&schemes("ddtSchemes { default Euler; }")).is_ok());
-    for (text, key, got) in [
-        ("ddtSchemes\n{\n    default backward;\n}\n", "default", "backward"),
+    let check =
+        |text: &str| super::solver::check_ddt_schemes(&schemes(text), &["particles", "air"]);
+    assert_eq!(
+        check("ddtSchemes { default Euler; }").unwrap(),
+        [DdtScheme::Euler; 2]
+    );
+    assert_eq!(
+        check("ddtSchemes { default Euler; ddt(alpha.air,thermo:rho.air,U.air) backward; }")
+            .unwrap(),
+        [DdtScheme::Euler, DdtScheme::Backward]
+    );
+    for (text, key, got, valid) in [
         (
-            "ddtSchemes\n{\n    default Euler;\n    ddt(alpha.air,rho.air,U.air) CrankNicolson 0.9;\n}\n",
-            "ddt(alpha.air,rho.air,U.air)",
+            "ddtSchemes\n{\n    default backward;\n}\n",
+            "default",
+            "backward",
+            "valid: Euler; the momentum terms may be backward: ddt(alpha.particles,thermo:rho.particles,U.particles) backward;",
+        ),
+        (
+            "ddtSchemes\n{\n    default Euler;\n    ddt(alpha.air,thermo:rho.air,U.air) CrankNicolson 0.9;\n}\n",
+            "ddt(alpha.air,thermo:rho.air,U.air)",
             "CrankNicolson",
+            "(valid: Euler, backward)",
+        ),
+        (
+            "ddtSchemes\n{\n    default Euler;\n    ddt(alpha.particles) backward;\n}\n",
+            "ddt(alpha.particles)",
+            "backward",
+            "valid: Euler;",
         ),
     ] {
         let line = text.lines().position(|l| l.contains(got)).unwrap() + 1;
-        let e = super::solver::check_ddt_schemes(&schemes(text))
-            .unwrap_err()
-            .to_string();
+        let e = check(text).unwrap_err().to_string();
         has(
             &e,
             &[
                 &format!("system/fvSchemes:{line}"),
                 &format!("ddtSchemes '{key}': '{got}' is not supported by the two-fluid solver"),
-                "(valid: Euler)",
+                valid,
             ],
         );
     }
