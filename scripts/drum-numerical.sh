@@ -22,12 +22,12 @@
 #                             [--compare-with DIR]
 #                             [--fluctuation-coeff C] [--refine N]
 #
-# --max-dt DT   controlDict's maxDeltaT (the case ships 5e-3; maxCo 0.5 still applies)
 # --outer N     fvSolution's nOuterCorrectors (the case ships 1)
 # --p-smoother S  the smoother of p_rgh's GAMG (the case ships GaussSeidel; DIC before)
 # --alpha-subcycles N  fvSolution's nAlphaSubCycles (the α equation in N sub-steps a step)
-# --ddt-u SCHEME  the momentum equations' time scheme (Euler as shipped, or backward: the
-#               ddtSchemes entries ddt(alpha.<phase>,thermo:rho.<phase>,U.<phase>))
+# --ddt-u SCHEME  the momentum equations' time scheme, the ddtSchemes entries
+#               ddt(alpha.<phase>,thermo:rho.<phase>,U.<phase>) (backward as shipped, or Euler)
+# --max-dt DT   controlDict's maxDeltaT (the case ships 7.5e-3; maxCo 0.5 still applies)
 # --threads N   RAYON_NUM_THREADS of the runs (default: rayon's, one per core; 1 with
 #               --side-by-side)
 # --side-by-side  run the variants at the same time instead of one after another (e.g.
@@ -85,8 +85,8 @@ prepare_variant() { # variant
       || { echo "drum-numerical: nAlphaSubCycles not set" >&2; exit 2; }
   fi
   if [ -n "$ddtu" ]; then
-    sed -i -E "/^ddtSchemes/,/\}/ s/^(\s*default\s+Euler;)/\1\n    ddt(alpha.particles,thermo:rho.particles,U.particles) $ddtu;\n    ddt(alpha.air,thermo:rho.air,U.air) $ddtu;/" "$d/system/fvSchemes"
-    grep -q "U.particles) $ddtu;" "$d/system/fvSchemes" \
+    sed -i -E "s/^(\s*ddt\(alpha\.[a-z]+,thermo:rho\.[a-z]+,U\.[a-z]+\)\s+)[A-Za-z]+;/\1$ddtu;/" "$d/system/fvSchemes"
+    [ "$(grep -cE "^\s*ddt\(alpha\.[a-z]+,thermo:rho\.[a-z]+,U\.[a-z]+\)\s+$ddtu;" "$d/system/fvSchemes")" = 2 ] \
       || { echo "drum-numerical: ddt scheme not set" >&2; exit 2; }
   fi
   [ -n "$fcoeff" ] && sed -i "s/^\(\s*fluctuationCoeff\s\+\)[^;]*;/\1$fcoeff;/" "$d/constant/turbulenceProperties.particles"
@@ -123,6 +123,12 @@ for v in $variants; do
   grep 'alpha.particles min' "$d/log.granfoam" | tail -1
   "$gf" sample --case "$d" --time "$ts" -f alpha.particles -f U.particles \
     --start "0 0 0.005" --end "0.1199 0 0.005" --points 121 -o "$d/profile.csv"
+  # one second earlier: how fast the profile still changes at the sampling time
+  tp=$(echo "$ts - 1" | bc)
+  if [ -d "$d/$tp" ]; then
+    "$gf" sample --case "$d" --time "$tp" -f alpha.particles -f U.particles \
+      --start "0 0 0.005" --end "0.1199 0 0.005" --points 121 -o "$d/profile-before.csv" > /dev/null
+  fi
 done
 if [ -f "$work/rotorStator/wall.txt" ] && [ -f "$work/slidingWall/wall.txt" ]; then
   rs=$(cat "$work/rotorStator/wall.txt"); sw=$(cat "$work/slidingWall/wall.txt")
@@ -154,6 +160,12 @@ for a, b, what in (("rotorStator", "staticRotor", "the two methods on the same m
         la, lu = 100 * l2(p[a][0], p[b][0]), 100 * l2(p[a][1], p[b][1])
         ok = "met" if max(la, lu) <= 2.0 else "NOT met"
         print(f"{what} ({a} vs {b}): alpha_p {la:.2f} %, u_theta {lu:.2f} % (target <= 2 %: {ok})")
+for v in vs:
+    if os.path.exists(f"{work}/{v}/profile-before.csv"):
+        with open(f"{work}/{v}/profile-before.csv") as f:
+            r = list(csv.DictReader(f))
+        qa, qu = [float(x["alpha.particles"]) for x in r], [float(x["U.particles_1"]) for x in r]
+        print(f"{v}: the profile's change over the second before the sampling time: alpha_p {100 * l2(qa, p[v][0]):.2f} %, u_theta {100 * l2(qu, p[v][1]):.2f} % (the settling front still moves; differences between runs are partly a phase of it)")
 for v in vs:
     if other and os.path.exists(f"{other}/{v}/profile.csv"):
         q = load(v, other)

@@ -871,13 +871,14 @@ fn backward_momentum_is_second_order_in_time() {
         let cd = dir.join("system/controlDict");
         set_entry(&cd, "deltaT", dt);
         set_entry(&cd, "adjustTimeStep", "no");
-        if scheme == "backward" {
-            edit(
-                &dir.join("system/fvSchemes"),
-                "default         Euler;",
-                "default         Euler;\n    ddt(alpha.particles,thermo:rho.particles,U.particles) backward;\n    ddt(alpha.air,thermo:rho.air,U.air) backward;",
-            );
-        }
+        // the case ships backward for both momentum terms
+        let fs = dir.join("system/fvSchemes");
+        edit(
+            &fs,
+            "U.particles) backward;",
+            &format!("U.particles) {scheme};"),
+        );
+        edit(&fs, "U.air) backward;", &format!("U.air) {scheme};"));
         run_to(&dir, "0.5");
         let mesh = read_poly_mesh(&dir).unwrap();
         let u = read_vol_field::<Vec3>(&dir.join("0.5"), "U.air", &mesh).unwrap();
