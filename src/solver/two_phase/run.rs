@@ -77,6 +77,17 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
         }
     }
     let mut st = tc.read_state(&case.join(&start.name))?;
+    let scheme_name = |s: crate::discretisation::DdtScheme| match s {
+        crate::discretisation::DdtScheme::Backward => "backward",
+        _ => "Euler",
+    };
+    log.line(&format!(
+        "time schemes: momentum {} ({}), {} ({}); alpha, Theta, k-epsilon, energy Euler",
+        scheme_name(tc.ddt_u[0]),
+        tc.setup.phases[0].name,
+        scheme_name(tc.ddt_u[1]),
+        tc.setup.phases[1].name
+    ));
     tc.update_mrf_frame_flux(start.value);
     for z in &tc.mrf {
         log.line(&format!(
