@@ -45,7 +45,9 @@
 //!    bounded convection ∇·(α_k ρ_k φ_k U) − U ∇·(α_k ρ_k φ_k) − ∇·(μ_k,f ∇U) + K (drag
 //!    implicit in U_k), explicit stress parts in the source. With `backward` for a phase's
 //!    momentum term the 1/Δt becomes c/Δt and U⁰, φ⁰ their BDF2 combinations Ũ⁰, φ̃⁰
-//!    ([`DdtOld`]) everywhere below (the pressure equation's old flux, the reconstruction). Optional predictor (the
+//!    ([`DdtOld`]) everywhere below (the pressure equation's old flux, the reconstruction).
+//!    The first step of a run, a restart's included (the old-old level is not written), is
+//!    Euler. Optional predictor (the
 //!    `momentumPredictor` switch) with the cell pressure gradient and explicit drag partner.
 //! 3. **Pressure** (`nCorrectors` times), face fluxes with partial elimination of drag:
 //!    with a_k = 1/A_k (face), b_k = a_k K_f, G = |S| ∇_f p_rgh and the explicit part
