@@ -6,7 +6,9 @@ the seed's section 4), from `granfoam sample` lines (cell values) at one time:
   where alpha_p first reaches --alpha-surface (default 0.3, half the bulk 0.6) coming down
   from the top, linearly interpolated between samples; a least-squares line y = a + b x
   through them; the tilt (dynamic angle of repose) is atan(b) in degrees (the experiment:
-  27 deg, the seed: 15 deg);
+  27 deg, the seed: 15 deg); also, as a second figure, the tilt of the same fit through the
+  central points alone (|x| <= 0.05 m): the rolling surface is not straight (flatter at its
+  foot), so the central slope is the steeper one (MD2 at 20 s: 22.5 deg against 20.5);
 * axis 1: from the drum centre perpendicular to the fitted surface, down to the wall; the
   velocity component parallel to the surface along it, and the depth below the surface where
   it changes sign (the active/passive boundary);
@@ -31,6 +33,8 @@ R = 0.12
 Z = 0.005
 OMEGA = 1.21
 U_MAX = OMEGA * 0.115**2 / 0.033
+# half-width of the central part of the free surface for the second tilt figure [m]
+CENTRAL_HALF_WIDTH = 0.05
 
 
 def sample(gf, case, time, fields, start, end, n):
@@ -88,6 +92,13 @@ def main():
     c = my - b * mx
     rms = math.sqrt(sum((p[1] - c - b * p[0]) ** 2 for p in pts) / n)
     tilt = math.degrees(math.atan(b))
+    central = [p for p in pts if abs(p[0]) <= CENTRAL_HALF_WIDTH + 1e-9]
+    tilt_central = float("nan")
+    if len(central) >= 3:
+        cx = sum(p[0] for p in central) / len(central)
+        cy = sum(p[1] for p in central) / len(central)
+        cb = sum((p[0] - cx) * (p[1] - cy) for p in central) / sum((p[0] - cx) ** 2 for p in central)
+        tilt_central = math.degrees(math.atan(cb))
     # unit vectors: t along the surface, nd into the bed (downwards)
     s = math.hypot(1.0, b)
     t = (1.0 / s, b / s)
@@ -120,11 +131,12 @@ def main():
 
     print(f"MD2 {a.case} t = {a.time or 'latest'}")
     print(f"free surface: {n} points, y = {c:.5f} + {b:.5f} x (rms {1e3 * rms:.2f} mm): tilt {tilt:.2f} deg (experiment 27, seed 15)")
+    print(f"free surface, central points (|x| <= {CENTRAL_HALF_WIDTH} m) alone: tilt {tilt_central:.2f} deg")
     print(f"axis 1: active/passive boundary {('%.4f m' % depth) if depth is not None else 'not found'} below the surface")
     print(f"free-surface velocity (5 mm below): max {umax:.4f} m/s = {umax / U_MAX:.3f} U_max (U_max = {U_MAX:.4f} m/s)")
     with open(os.path.join(out, "figures.csv"), "w") as f:
-        f.write("tilt_deg,surface_a_m,surface_b,surface_rms_m,active_depth_m,surface_speed_max_m_s,surface_speed_over_umax\n")
-        f.write(f"{tilt},{c},{b},{rms},{depth if depth is not None else ''},{umax},{umax / U_MAX}\n")
+        f.write("tilt_deg,surface_a_m,surface_b,surface_rms_m,active_depth_m,surface_speed_max_m_s,surface_speed_over_umax,tilt_central_deg\n")
+        f.write(f"{tilt},{c},{b},{rms},{depth if depth is not None else ''},{umax},{umax / U_MAX},{tilt_central}\n")
     with open(os.path.join(out, "axis1.csv"), "w") as f:
         f.write("depth_m,u_parallel_m_s,alpha_p\n")
         for p in prof:

@@ -152,18 +152,21 @@ def md2_section(work, variants, out, md, gf):
     md.append("\n")
     if not figs:
         return False
-    md.append("| method | time [s] | tilt [deg] | experiment | seed | active-layer depth [mm] | "
-              "max free-surface speed [m/s] | / U_max |\n|---|---|---|---|---|---|---|---|\n")
+    md.append("| method | time [s] | tilt [deg] | central tilt [deg] | experiment | seed | active-layer depth [mm] | "
+              "max free-surface speed [m/s] | / U_max |\n|---|---|---|---|---|---|---|---|---|\n")
     times = {}
     for v, (f, _, _) in figs.items():
         case = os.path.join(work, v)
         times[v] = latest_time(case) if os.path.isdir(case) else None
         depth = f["active_depth_m"]
         depth = f"{1e3 * float(depth):.1f}" if depth not in ("", "None") else "not found"
-        md.append(f"| {v} | {times[v]} | {float(f['tilt_deg']):.2f} | {TILT_EXP:g} | {TILT_SEED:g} | {depth} | "
+        central = f.get("tilt_central_deg") or "nan"
+        md.append(f"| {v} | {times[v]} | {float(f['tilt_deg']):.2f} | {float(central):.2f} | {TILT_EXP:g} | {TILT_SEED:g} | {depth} | "
                   f"{float(f['surface_speed_max_m_s']):.3f} | {float(f['surface_speed_over_umax']):.3f} |\n")
     md.append(f"\nU_max = omega L^2 / delta_0 = {U_MAX:.3f} m/s (L = {L_HALF} m, delta_0 = {DELTA0} m). "
-              "Targets (issue 6): tilt within 3 deg of 27 deg, free-surface maximum within 15 % of U_max.\n\n")
+              "Targets (issue 6): tilt within 3 deg of 27 deg, free-surface maximum within 15 % of U_max. "
+              "The tilt is the slope of a line fitted to the free surface over |x| <= 0.09 m; the central tilt "
+              "that of the central points alone (|x| <= 0.05 m; the surface is flatter at its foot).\n\n")
     # axis 1 and free surface
     fig, ax = plt.subplots(1, 2, figsize=(10, 4))
     for v, (f, axis, fs) in figs.items():

@@ -34,6 +34,7 @@ def test_md2_at_rest(tmp_path):
     with open(case / "md2-report" / "figures.csv") as f:
         row = next(csv.DictReader(f))
     assert abs(float(row["tilt_deg"])) < 1.0, row
+    assert abs(float(row["tilt_central_deg"])) < 1.0, row
     # the chord of the 35 % fill is at y = -0.028546 m (cells, so within a cell size)
     assert abs(float(row["surface_a_m"]) + 0.028546) < 3e-3, row
     assert row["active_depth_m"] == "", row

@@ -63,6 +63,8 @@ def test_md2_at_rest(tmp_path):
     row = [line for line in md.splitlines() if line.startswith("| slidingWall |")]
     assert len(row) == 1, md
     cells = [c.strip() for c in row[0].strip("|").split("|")]
-    assert cells[1] == "0" and abs(float(cells[2])) < 1.0 and cells[3] == "27" and cells[4] == "15", cells
+    # method, time, tilt, central tilt, experiment, seed, ...
+    assert cells[1] == "0" and abs(float(cells[2])) < 1.0 and abs(float(cells[3])) < 1.0, cells
+    assert cells[4] == "27" and cells[5] == "15", cells
     for png in ("md2-velocity.png", "md2-alpha-slidingWall.png"):
         assert (out / png).stat().st_size > 1000, png
