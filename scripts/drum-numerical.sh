@@ -65,25 +65,21 @@ done
 gf="${GRANFOAM:-$root/target/release/granfoam}"  # GRANFOAM=path runs another build
 [ -x "$gf" ] || (cd "$root" && cargo build --release)
 mkdir -p "$work"
+set_count() { # FILE KEY N: replace the integer of a 'KEY N;' entry, check it took
+  sed -i -E "s/^(\s*$2\s+)[0-9]+;/\1$3;/" "$1"
+  grep -Eq "^\s*$2\s+$3;" "$1" || { echo "drum-numerical: $2 not set in $1" >&2; exit 2; }
+}
 prepare_variant() { # variant
   local v="$1" d="$work/$1"
   "$root/foam-cases/drum-numerical/prepare.sh" "$d" "$v" "$end" > /dev/null
   [ -n "$maxdt" ] && sed -i "s/^maxDeltaT .*/maxDeltaT       $maxdt;/" "$d/system/controlDict"
-  if [ -n "$outer" ]; then
-    sed -i -E "s/^(\s*nOuterCorrectors\s+)[0-9]+;/\1$outer;/" "$d/system/fvSolution"
-    grep -Eq "^\s*nOuterCorrectors\s+$outer;" "$d/system/fvSolution" \
-      || { echo "drum-numerical: nOuterCorrectors not set" >&2; exit 2; }
-  fi
+  [ -z "$outer" ] || set_count "$d/system/fvSolution" nOuterCorrectors "$outer"
   if [ -n "$psmoother" ]; then
     sed -i -E "/^\s*p_rgh\s*$/,/\}/ s/^(\s*smoother\s+)[A-Za-z]+;/\1$psmoother;/" "$d/system/fvSolution"
     grep -A6 -E "^\s*p_rgh\s*$" "$d/system/fvSolution" | grep -Eq "^\s*smoother\s+$psmoother;" \
       || { echo "drum-numerical: p_rgh smoother not set" >&2; exit 2; }
   fi
-  if [ -n "$subcycles" ]; then
-    sed -i -E "s/^(\s*nAlphaSubCycles\s+)[0-9]+;/\1$subcycles;/" "$d/system/fvSolution"
-    grep -Eq "^\s*nAlphaSubCycles\s+$subcycles;" "$d/system/fvSolution" \
-      || { echo "drum-numerical: nAlphaSubCycles not set" >&2; exit 2; }
-  fi
+  [ -z "$subcycles" ] || set_count "$d/system/fvSolution" nAlphaSubCycles "$subcycles"
   if [ -n "$ddtu" ]; then
     sed -i -E "s/^(\s*ddt\(alpha\.[a-z]+,thermo:rho\.[a-z]+,U\.[a-z]+\)\s+)[A-Za-z]+;/\1$ddtu;/" "$d/system/fvSchemes"
     [ "$(grep -cE "^\s*ddt\(alpha\.[a-z]+,thermo:rho\.[a-z]+,U\.[a-z]+\)\s+$ddtu;" "$d/system/fvSchemes")" = 2 ] \
@@ -144,8 +140,8 @@ py="$root/converters/.venv/bin/python"; [ -x "$py" ] || py=python3
 "$py" - "$work" "$other" $variants <<'PY'
 import csv, math, os, sys
 work, other, vs = sys.argv[1], sys.argv[2], sys.argv[3:]
-def load(v, work=work):
-    with open(f"{work}/{v}/profile.csv") as f:
+def load(v, work=work, name="profile.csv"):
+    with open(f"{work}/{v}/{name}") as f:
         r = list(csv.DictReader(f))
     return [float(x["alpha.particles"]) for x in r], [float(x["U.particles_1"]) for x in r]
 p = {v: load(v) for v in vs}
@@ -162,9 +158,7 @@ for a, b, what in (("rotorStator", "staticRotor", "the two methods on the same m
         print(f"{what} ({a} vs {b}): alpha_p {la:.2f} %, u_theta {lu:.2f} % (target <= 2 %: {ok})")
 for v in vs:
     if os.path.exists(f"{work}/{v}/profile-before.csv"):
-        with open(f"{work}/{v}/profile-before.csv") as f:
-            r = list(csv.DictReader(f))
-        qa, qu = [float(x["alpha.particles"]) for x in r], [float(x["U.particles_1"]) for x in r]
+        qa, qu = load(v, name="profile-before.csv")
         print(f"{v}: the profile's change over the second before the sampling time: alpha_p {100 * l2(qa, p[v][0]):.2f} %, u_theta {100 * l2(qu, p[v][1]):.2f} % (the settling front still moves; differences between runs are partly a phase of it)")
 for v in vs:
     if other and os.path.exists(f"{other}/{v}/profile.csv"):

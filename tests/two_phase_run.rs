@@ -48,6 +48,12 @@ fn run_to(dir: &Path, end: &str) {
     assert!((t - want).abs() < 1e-9, "stopped at t = {t}, not {end}");
 }
 
+/// (min, max) of `x`.
+fn min_max(x: &[f64]) -> (f64, f64) {
+    x.iter()
+        .fold((f64::MAX, f64::MIN), |(l, h), &a| (l.min(a), h.max(a)))
+}
+
 fn total(alpha: &[f64], vol: &[f64]) -> f64 {
     alpha.iter().zip(vol).map(|(a, v)| a * v).sum()
 }
@@ -246,10 +252,7 @@ fn drum_v1_short(variant: Variant) {
     let geo = granfoam::mesh::Geometry::new(&mesh);
     let a0 = read_vol_field::<f64>(&dir.join("0"), "alpha.particles", &mesh).unwrap();
     let a1 = read_vol_field::<f64>(&dir.join("0.1"), "alpha.particles", &mesh).unwrap();
-    let (lo, hi) = a1
-        .internal
-        .iter()
-        .fold((f64::MAX, f64::MIN), |(l, h), &a| (l.min(a), h.max(a)));
+    let (lo, hi) = min_max(&a1.internal);
     println!("alpha_p in [{lo}, {hi}]");
     assert!(
         lo >= 0.0 && hi <= 0.64,
@@ -322,10 +325,7 @@ fn fluidised_bed_laminar_short() {
     let geo = granfoam::mesh::Geometry::new(&mesh);
     let a0 = read_vol_field::<f64>(&dir.join("0"), "alpha.particles", &mesh).unwrap();
     let a1 = read_vol_field::<f64>(&dir.join("0.004"), "alpha.particles", &mesh).unwrap();
-    let (lo, hi) = a1
-        .internal
-        .iter()
-        .fold((f64::MAX, f64::MIN), |(l, h), &a| (l.min(a), h.max(a)));
+    let (lo, hi) = min_max(&a1.internal);
     println!("alpha_p in [{lo}, {hi}]");
     assert!(
         lo >= 0.0 && hi < 0.62,
@@ -354,10 +354,7 @@ fn fluidised_bed_laminar_short() {
     // this short run, scripts/fluidised-bed.sh runs the whole tutorial)
     let tg = read_vol_field::<f64>(&dir.join("0.004"), "T.air", &mesh).unwrap();
     let tp = read_vol_field::<f64>(&dir.join("0.004"), "T.particles", &mesh).unwrap();
-    let (glo, ghi) = tg
-        .internal
-        .iter()
-        .fold((f64::MAX, f64::MIN), |(l, h), &a| (l.min(a), h.max(a)));
+    let (glo, ghi) = min_max(&tg.internal);
     // (the bed's cells: in the empty freeboard the particle temperature follows the gas's,
     // and the outlet lets cold gas back in during the start-up transient, as in OpenFOAM)
     let (plo, phi_) = tp
@@ -693,10 +690,7 @@ fn alpha_sub_cycles_split_the_alpha_step() {
         let geo = granfoam::mesh::Geometry::new(&mesh);
         let a0 = read_vol_field::<f64>(&dir.join("0"), "alpha.particles", &mesh).unwrap();
         let a1 = read_vol_field::<f64>(&dir.join("0.05"), "alpha.particles", &mesh).unwrap();
-        let (lo, hi) = a1
-            .internal
-            .iter()
-            .fold((f64::MAX, f64::MIN), |(l, h), &a| (l.min(a), h.max(a)));
+        let (lo, hi) = min_max(&a1.internal);
         println!("nAlphaSubCycles {n}: alpha_p in [{lo}, {hi}]");
         assert!(
             lo >= 0.0 && hi <= 0.64,
@@ -757,8 +751,10 @@ fn extrapolate_pressure_changes_only_the_starting_vector() {
     };
     let da = max_diff(&runs[0].0, &runs[1].0);
     let dp = max_diff(&runs[0].1, &runs[1].1);
-    let range = runs[0].1.iter().fold(f64::MIN, |m, &x| m.max(x))
-        - runs[0].1.iter().fold(f64::MAX, |m, &x| m.min(x));
+    let range = {
+        let (lo, hi) = min_max(&runs[0].1);
+        hi - lo
+    };
     println!(
         "extrapolatePressure yes vs no: max |d alpha| {da:e}, max |d p_rgh| {dp:e} of {range:e}"
     );

@@ -210,3 +210,46 @@ mod tests {
         assert!(err < 1e-7, "max error {err:e}");
     }
 }
+
+/// PIMPLE's `extrapolatePressure` (granfoam's own switch): the pressure at the end of the step
+/// before the last one, with the last step's Δt, so that a step's first pressure solve can
+/// start from p + (Δt/Δt⁰)(p − p⁰). Only the solver's starting vector changes.
+#[derive(Debug, Clone, Default)]
+pub struct PressureHistory(Option<(Vec<f64>, f64)>);
+
+impl PressureHistory {
+    /// At the start of a step of `dt`, `p` the pressure at the end of the last one: with `on`,
+    /// the extrapolated starting vector (none on the first step), and `p` kept for the next
+    /// step; without, nothing is kept.
+    pub fn start_step(&mut self, p: &[f64], dt: f64, on: bool) -> Option<Vec<f64>> {
+        if !on {
+            self.0 = None;
+            return None;
+        }
+        let guess = self.0.as_ref().map(|(p0, dt0)| {
+            let r = dt / dt0;
+            p.iter().zip(p0).map(|(a, b)| a + r * (a - b)).collect()
+        });
+        self.0 = Some((p.to_vec(), dt));
+        guess
+    }
+}
+
+#[cfg(test)]
+mod pressure_history_tests {
+    use super::PressureHistory;
+
+    #[test]
+    fn extrapolates_linearly_in_time_and_only_when_on() {
+        let mut h = PressureHistory::default();
+        assert_eq!(h.start_step(&[1.0, 2.0], 0.1, true), None);
+        // p went 1 → 2 over Δt⁰ = 0.1; over Δt = 0.2 it is expected at 4
+        let g = h.start_step(&[2.0, 2.0], 0.2, true).unwrap();
+        assert!(
+            (g[0] - 4.0).abs() < 1e-12 && (g[1] - 2.0).abs() < 1e-12,
+            "{g:?}"
+        );
+        assert_eq!(h.start_step(&[3.0, 3.0], 0.2, false), None);
+        assert_eq!(h.start_step(&[3.0, 3.0], 0.2, true), None);
+    }
+}

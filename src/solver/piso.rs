@@ -52,9 +52,8 @@ pub struct PisoState {
     /// held over the step's correctors: (time, (face, flux) list). See
     /// [`pressure_corrector`].
     pub interface_correction: Option<(f64, Vec<(u32, f64)>)>,
-    /// The pressure at the end of the step before the last one and the last step's Δt
-    /// (`extrapolatePressure`).
-    pub p_prev_step: Option<(Vec<f64>, f64)>,
+    /// `extrapolatePressure`'s pressure history.
+    pub p_history: super::linsolve::PressureHistory,
 }
 
 /// The constant inputs.
@@ -265,7 +264,7 @@ impl PisoState {
             ddt_defect: None,
             phi_before_correct: None,
             interface_correction: None,
-            p_prev_step: None,
+            p_history: Default::default(),
         })
     }
 }
@@ -361,19 +360,10 @@ pub fn step(
     let nu_f = vec![s.nu; mesh.n_faces()];
     let p_fixed = st.p.bcs.iter().any(|b| b.fixes_value());
 
-    let p_guess: Option<Vec<f64>> = match &st.p_prev_step {
-        Some((p1, dt1)) if s.extrapolate_pressure => Some(
-            st.p.internal
-                .iter()
-                .zip(p1)
-                .map(|(a, b)| a + (dt / dt1) * (a - b))
-                .collect(),
-        ),
-        _ => None,
-    };
-    st.p_prev_step = Some((st.p.internal.clone(), dt));
     // extrapolatePressure: the starting vector of the step's first p solve only
-    let mut p_guess = p_guess;
+    let mut p_guess = st
+        .p_history
+        .start_step(&st.p.internal, dt, s.extrapolate_pressure);
     for outer in 0..s.n_outer {
         let final_outer = outer + 1 == s.n_outer;
         if s.n_outer > 1 {

@@ -204,9 +204,8 @@ pub struct TwoPhaseState {
     pub u: [GeoField<Vec3>; 2],
     /// p − ρ_m g·x.
     pub p_rgh: GeoField<f64>,
-    /// p_rgh at the end of the step before the last one and the last step's Δt
-    /// (PIMPLE's `extrapolatePressure`).
-    pub p_rgh_prev_step: Option<(Vec<f64>, f64)>,
+    /// `extrapolatePressure`'s p_rgh history.
+    pub p_rgh_history: crate::solver::linsolve::PressureHistory,
     /// The starting vector of the step's first p_rgh solve (`extrapolatePressure`).
     pub p_rgh_guess: Option<Vec<f64>>,
     /// The static pressure p (written; `calculated`).
@@ -416,7 +415,7 @@ impl TwoPhaseCase {
             ddt_defect_old: None,
             dt_last: None,
             ddt_defect: None,
-            p_rgh_prev_step: None,
+            p_rgh_history: Default::default(),
             p_rgh_guess: None,
             phi,
             alpha,
@@ -996,18 +995,11 @@ impl TwoPhaseCase {
         let ddt_old = self.ddt_old(st, dt);
         st.dt_last = Some(dt);
         // extrapolatePressure: the first p_rgh solve starts from p + (Δt/Δt⁰)(p − p⁰)
-        st.p_rgh_guess = match &st.p_rgh_prev_step {
-            Some((p1, dt1)) if self.setup.pimple.extrapolate_pressure => Some(
-                st.p_rgh
-                    .internal
-                    .iter()
-                    .zip(p1)
-                    .map(|(a, b)| a + (dt / dt1) * (a - b))
-                    .collect(),
-            ),
-            _ => None,
-        };
-        st.p_rgh_prev_step = Some((st.p_rgh.internal.clone(), dt));
+        st.p_rgh_guess = st.p_rgh_history.start_step(
+            &st.p_rgh.internal,
+            dt,
+            self.setup.pimple.extrapolate_pressure,
+        );
         // A rotor turned by R over the step: its cells' velocities (old level kept as it was
         // for the ALE time derivative) start the first outer iteration turned with the cells,
         // u ← R u⁰. Material at rest in the rotor's frame then starts at its new velocity. From
