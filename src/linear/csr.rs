@@ -229,6 +229,13 @@ impl Csr {
         self.pat.n
     }
 
+    /// Move to another pattern with the same rows (values to be filled again).
+    pub fn set_pattern(&mut self, pat: Arc<CsrPattern>) {
+        assert_eq!(pat.n, self.pat.n, "set_pattern: another number of rows");
+        self.vals.resize(pat.nnz(), 0.0);
+        self.pat = pat;
+    }
+
     /// Copy the values of an LDU matrix given by its coefficient arrays.
     pub fn fill(
         &mut self,

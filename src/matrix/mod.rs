@@ -44,6 +44,10 @@ pub struct LduAddressing {
     /// The compressed-row pattern of the solvers, built on first use and shared by every
     /// solver of matrices on this addressing (a moving mesh makes a new addressing each step).
     pub(crate) csr: std::sync::OnceLock<Arc<crate::linear::csr::CsrPattern>>,
+    /// Set by [`LduAddressing::with_appended_faces`]: the number of faces copied from the
+    /// addressing the new faces were appended to (a re-stitched mesh's base faces, the same
+    /// at every re-matching), so that GAMG rebuilds only what the appended faces change.
+    pub(crate) appended_at: Option<usize>,
 }
 
 const OWNER_BIT: u32 = 1 << 31;
@@ -76,6 +80,7 @@ impl LduAddressing {
             cell_faces,
             regions: None,
             csr: std::sync::OnceLock::new(),
+            appended_at: None,
         }
     }
 
@@ -161,6 +166,7 @@ impl LduAddressing {
             cell_faces,
             regions: None,
             csr,
+            appended_at: Some(nb),
         }
     }
 

@@ -350,6 +350,186 @@ pub(crate) fn reface(agg: &Agglomeration, lower: &[u32], upper: &[u32]) -> Agglo
     Agglomeration { levels }
 }
 
+/// One level's part that a re-matched interface leaves unchanged: the coarse faces and tables
+/// built from the level's static fine faces (the finest level's base faces, then the static
+/// coarse faces of the level above), the static coarse faces of each owner, and their
+/// compressed-row pattern. [`extend_level`] adds a matching's faces to it.
+#[derive(Debug, Clone)]
+pub(crate) struct StaticLevel {
+    /// The level on the static fine faces only.
+    pub step: AggLevel,
+    /// `n_coarse + 1` offsets: the static coarse faces owned by each coarse cell (contiguous,
+    /// coarse faces being ordered by owner).
+    pub own_off: Vec<u32>,
+    /// The pattern of the static coarse faces.
+    pub pat: std::sync::Arc<crate::linear::csr::CsrPattern>,
+}
+
+/// The static part of a level whose fine → coarse map is `restrict`, from the static fine
+/// faces (`lower`, `upper`).
+pub(crate) fn static_level(
+    lower: &[u32],
+    upper: &[u32],
+    restrict: Vec<u32>,
+    n_coarse: usize,
+) -> StaticLevel {
+    let step = coarse_level(lower, upper, restrict, n_coarse);
+    let mut own_off = vec![0u32; n_coarse + 1];
+    for &o in &step.lower {
+        own_off[o as usize + 1] += 1;
+    }
+    for i in 0..n_coarse {
+        own_off[i + 1] += own_off[i];
+    }
+    let pat = std::sync::Arc::new(crate::linear::csr::CsrPattern::new(
+        n_coarse,
+        &step.lower,
+        &step.upper,
+    ));
+    StaticLevel { step, own_off, pat }
+}
+
+/// A table (`off`, `items`, rows of ascending items) with the `extra` (row, item) entries
+/// merged in, `n_rows` rows in all (rows past the table's are new). `extra` is sorted by row
+/// and each of its items is larger than any of the table's in the same row (ignoring
+/// [`FLIP`]), so that rows stay ascending; rows without extras are copied in blocks.
+fn merge_table(
+    off: &[u32],
+    items: &[u32],
+    extra: &[(u32, u32)],
+    n_rows: usize,
+) -> (Vec<u32>, Vec<u32>) {
+    let nb = off.len() - 1;
+    let mut o = Vec::with_capacity(n_rows + 1);
+    let mut it = Vec::with_capacity(items.len() + extra.len());
+    o.push(0u32);
+    let (mut row, mut e) = (0usize, 0usize);
+    while row < n_rows {
+        let next = extra.get(e).map_or(n_rows, |x| x.0 as usize);
+        // rows row..next without extras: the table's in one block, then empty new rows
+        let upto = next.min(nb);
+        if upto > row {
+            let (a, b) = (off[row] as usize, off[upto] as usize);
+            let shift = it.len() as i64 - a as i64;
+            it.extend_from_slice(&items[a..b]);
+            o.extend(
+                off[row + 1..=upto]
+                    .iter()
+                    .map(|&v| (v as i64 + shift) as u32),
+            );
+            row = upto;
+        }
+        while row < next {
+            o.push(it.len() as u32);
+            row += 1;
+        }
+        if row < n_rows {
+            // row `next`: its items, then its extras
+            if row < nb {
+                it.extend_from_slice(&items[off[row] as usize..off[row + 1] as usize]);
+            }
+            while e < extra.len() && extra[e].0 as usize == row {
+                it.push(extra[e].1);
+                e += 1;
+            }
+            o.push(it.len() as u32);
+            row += 1;
+        }
+    }
+    (o, it)
+}
+
+/// The level `st` with the fine faces (`lower[k]`, `upper[k]`) added, numbered after its
+/// static fine faces: a fine face inside a cluster adds to that cluster's internal faces, one
+/// between clusters joins their static coarse face if they have one, else a new coarse face,
+/// numbered after the static ones in (owner, neighbour) order. Returns the level (as
+/// [`coarse_level`] of the joined fine faces would give it but for the numbering of the coarse
+/// faces: the same cells, coarse face pairs and per-face fine faces, ascending). Its coarse
+/// faces past the static level's are the next level's new fine faces.
+pub(crate) fn extend_level(st: &StaticLevel, lower: &[u32], upper: &[u32]) -> AggLevel {
+    let s = &st.step;
+    let (nbf, nbc, nc) = (s.face_restrict.len(), s.lower.len(), s.n_coarse);
+    let nd = lower.len();
+    let mut face_restrict = Vec::with_capacity(nbf + nd);
+    face_restrict.extend_from_slice(&s.face_restrict);
+    let mut face_flip = Vec::with_capacity(nbf + nd);
+    face_flip.extend_from_slice(&s.face_flip);
+    let mut internal_extra: Vec<(u32, u32)> = Vec::new();
+    let mut joined: Vec<(u32, u32)> = Vec::with_capacity(nd);
+    let mut missed: Vec<(u32, u32, u32)> = Vec::new();
+    for k in 0..nd {
+        let f = (nbf + k) as u32;
+        let (ru, rl) = (s.restrict[upper[k] as usize], s.restrict[lower[k] as usize]);
+        if ru == rl {
+            face_restrict.push(-(ru as i64 + 1));
+            face_flip.push(false);
+            internal_extra.push((ru, f));
+            continue;
+        }
+        let (own, nei) = (ru.min(rl), ru.max(rl));
+        // flipped when the coarse owner holds the fine face's neighbour
+        let flip = own == ru;
+        face_flip.push(flip);
+        let fl = if flip { f | FLIP } else { f };
+        let (a, b) = (
+            st.own_off[own as usize] as usize,
+            st.own_off[own as usize + 1] as usize,
+        );
+        match s.upper[a..b].iter().position(|&u| u == nei) {
+            Some(p) => {
+                face_restrict.push((a + p) as i64);
+                joined.push(((a + p) as u32, fl));
+            }
+            None => {
+                face_restrict.push(-1); // set below
+                missed.push((own, nei, k as u32));
+            }
+        }
+    }
+    missed.sort_unstable();
+    let mut clower = Vec::with_capacity(nbc + missed.len());
+    clower.extend_from_slice(&s.lower);
+    let mut cupper = Vec::with_capacity(nbc + missed.len());
+    cupper.extend_from_slice(&s.upper);
+    for (i, &(own, nei, k)) in missed.iter().enumerate() {
+        if i == 0 || (missed[i - 1].0, missed[i - 1].1) != (own, nei) {
+            clower.push(own);
+            cupper.push(nei);
+        }
+        let id = clower.len() - 1;
+        let f = nbf + k as usize;
+        face_restrict[f] = id as i64;
+        joined.push((
+            id as u32,
+            if face_flip[f] {
+                f as u32 | FLIP
+            } else {
+                f as u32
+            },
+        ));
+    }
+    // per row ascending fine faces (new faces come after every static one)
+    internal_extra.sort_unstable();
+    joined.sort_unstable_by_key(|&(r, f)| (r, f & !FLIP));
+    let (internal_off, internal) = merge_table(&s.internal_off, &s.internal, &internal_extra, nc);
+    let (cface_off, cface_fine) = merge_table(&s.cface_off, &s.cface_fine, &joined, clower.len());
+    AggLevel {
+        n_fine: s.n_fine,
+        n_coarse: nc,
+        restrict: s.restrict.clone(),
+        face_restrict,
+        face_flip,
+        lower: clower,
+        upper: cupper,
+        members_off: s.members_off.clone(),
+        members: s.members.clone(),
+        internal_off,
+        internal,
+        cface_off,
+        cface_fine,
+    }
+}
+
 /// Build the hierarchy from the finest addressing and face weights.
 pub(crate) fn agglomerate(
     n: usize,
@@ -452,5 +632,95 @@ mod tests {
                 up = l.upper.clone();
             }
         }
+    }
+
+    /// The level as seen through its coarse faces: per coarse cell pair, the fine faces (with
+    /// their flips), per coarse cell the members and internal faces.
+    type Canonical = (Vec<(u32, u32, Vec<u32>)>, Vec<Vec<u32>>, Vec<Vec<u32>>);
+
+    fn canonical(l: &AggLevel) -> Canonical {
+        let mut faces: Vec<(u32, u32, Vec<u32>)> = (0..l.lower.len())
+            .map(|cf| {
+                let fs = &l.cface_fine[l.cface_off[cf] as usize..l.cface_off[cf + 1] as usize];
+                (l.lower[cf], l.upper[cf], fs.to_vec())
+            })
+            .collect();
+        faces.sort();
+        let rows = |off: &[u32], it: &[u32]| -> Vec<Vec<u32>> {
+            off.windows(2)
+                .map(|w| it[w[0] as usize..w[1] as usize].to_vec())
+                .collect()
+        };
+        (
+            faces,
+            rows(&l.members_off, &l.members),
+            rows(&l.internal_off, &l.internal),
+        )
+    }
+
+    #[test]
+    fn extended_level_is_the_joined_faces_level() {
+        let (m, _) = poisson_box(6, 5, 4);
+        let n = m.n();
+        let w: Vec<f64> = m.upper.iter().map(|v| v.abs()).collect();
+        let agg = agglomerate(n, &m.addr.lower, &m.addr.upper, &w, 4, 1, None);
+        // "new" faces: pairs of cells not already neighbours (some inside a cluster, some
+        // between clusters with a static coarse face, some making new coarse faces), and
+        // the last base faces treated as new
+        let nb = m.addr.n_faces() - 7;
+        let (mut lo, mut up) = (m.addr.lower[nb..].to_vec(), m.addr.upper[nb..].to_vec());
+        for k in 0..40u32 {
+            let (a, b) = ((k * 37) % n as u32, (k * 53 + 11) % n as u32);
+            if a != b {
+                lo.push(a.min(b));
+                up.push(a.max(b));
+            }
+        }
+        let (sl, su) = (&m.addr.lower[..nb], &m.addr.upper[..nb]);
+        let mut all_l = sl.to_vec();
+        all_l.extend_from_slice(&lo);
+        let mut all_u = su.to_vec();
+        all_u.extend_from_slice(&up);
+        let (mut sl, mut su) = (sl.to_vec(), su.to_vec());
+        let (mut jl, mut ju) = (all_l.clone(), all_u.clone());
+        let (mut dl, mut du) = (lo, up);
+        let mut any_inside = false;
+        let mut any_joined = false;
+        let mut any_new = false;
+        for l in &agg.levels {
+            let st = static_level(&sl, &su, l.restrict.clone(), l.n_coarse);
+            let ext = extend_level(&st, &dl, &du);
+            let full = coarse_level(&jl, &ju, l.restrict.clone(), l.n_coarse);
+            assert_eq!(canonical(&ext), canonical(&full));
+            let nbc = st.step.lower.len();
+            any_new |= ext.lower.len() > nbc;
+            // face maps: same coarse pair, same flip
+            for f in 0..jl.len() {
+                let (a, b) = (ext.face_restrict[f], full.face_restrict[f]);
+                assert_eq!(a < 0, b < 0);
+                if a < 0 {
+                    assert_eq!(a, b);
+                    any_inside |= f >= sl.len();
+                } else {
+                    let (a, b) = (a as usize, b as usize);
+                    assert_eq!((ext.lower[a], ext.upper[a]), (full.lower[b], full.upper[b]));
+                    assert_eq!(ext.face_flip[f], full.face_flip[f]);
+                    any_joined |= f >= sl.len() && a < nbc;
+                }
+            }
+            // and the pattern of the extended faces is the joined faces' one
+            let pat = st
+                .pat
+                .with_appended_faces(nbc, &ext.lower[nbc..], &ext.upper[nbc..]);
+            let fresh = crate::linear::csr::CsrPattern::new(l.n_coarse, &ext.lower, &ext.upper);
+            assert_eq!(
+                (pat.offsets, pat.cols, pat.src),
+                (fresh.offsets, fresh.cols, fresh.src)
+            );
+            (sl, su) = (st.step.lower.clone(), st.step.upper.clone());
+            (dl, du) = (ext.lower[nbc..].to_vec(), ext.upper[nbc..].to_vec());
+            (jl, ju) = (ext.lower.clone(), ext.upper.clone());
+        }
+        assert!(any_inside && any_joined && any_new);
     }
 }

@@ -23,7 +23,9 @@
 //! interfaces act on the finest level only (residuals and smoothing); the coarse levels see
 //! the internal coefficients. All work vectors are allocated once.
 
-use super::agglomeration::{agglomerate, AggLevel, Agglomeration, FLIP};
+use super::agglomeration::{
+    agglomerate, extend_level, static_level, AggLevel, Agglomeration, StaticLevel, FLIP,
+};
 use super::coarsest::Coarsest;
 use crate::linear::blocks;
 use crate::linear::csr::{Csr, CsrPattern, Loaded, Op};
@@ -144,6 +146,23 @@ struct Work {
     src: Vec<Vec<f64>>,
 }
 
+/// The static parts of the kept agglomeration's levels and the finest addressing's static faces
+/// they were built from (see [`StaticLevel`]).
+#[derive(Debug)]
+struct Statics {
+    lower: Vec<u32>,
+    upper: Vec<u32>,
+    levels: Vec<StaticLevel>,
+}
+
+/// Each level's compressed-row pattern, built from its faces.
+fn patterns(agg: &Agglomeration) -> Vec<Arc<CsrPattern>> {
+    agg.levels
+        .iter()
+        .map(|l| Arc::new(CsrPattern::new(l.n_coarse, &l.lower, &l.upper)))
+        .collect()
+}
+
 /// Geometric-agglomeration algebraic multigrid (OpenFOAM `solver GAMG;`).
 #[derive(Debug)]
 pub struct Gamg {
@@ -153,6 +172,7 @@ pub struct Gamg {
     agg: Option<Arc<Agglomeration>>,
     /// The cell regions the agglomeration was built with.
     agg_regions: Option<Arc<Vec<u32>>>,
+    statics: Option<Statics>,
     levels: Vec<Level>,
     smoothers: Vec<Smoother>,
     coarsest: Coarsest,
@@ -171,6 +191,7 @@ impl Gamg {
             loaded: Loaded::default(),
             agg: None,
             agg_regions: None,
+            statics: None,
             levels: Vec::new(),
             smoothers: Vec::new(),
             coarsest,
@@ -202,65 +223,141 @@ impl Gamg {
 
     fn build_hierarchy(&mut self, m: &LduMatrix, keep_cells: bool) {
         let nf = m.addr.n_faces();
-        let agg = match &self.agg {
-            // (kept only if built with the same regions: agglomerates that span a re-matched
-            // interface would join cells that are no longer neighbours)
-            Some(a)
-                if keep_cells
+        // (kept only if built with the same regions: agglomerates that span a re-matched
+        // interface would join cells that are no longer neighbours)
+        let kept = match &self.agg {
+            Some(a) => {
+                keep_cells
                     && a.levels.first().is_some_and(|l| l.n_fine == m.n())
-                    && self.agg_regions == m.addr.regions =>
-            {
-                super::agglomeration::reface(a, &m.addr.lower, &m.addr.upper)
+                    && self.agg_regions == m.addr.regions
             }
-            _ => {
-                let weights: Vec<f64> = match (&self.params.face_weights, self.params.agglomerator)
-                {
-                    (Some(w), Agglomerator::FaceAreaPair) if w.len() == nf => w.to_vec(),
-                    _ => m.upper.iter().map(|v| v.abs()).collect(),
-                };
-                agglomerate(
-                    m.n(),
-                    &m.addr.lower,
-                    &m.addr.upper,
-                    &weights,
-                    self.params.n_cells_in_coarsest_level,
-                    self.params.merge_levels,
-                    m.addr.regions.as_deref().map(|r| r.as_slice()),
-                )
-            }
+            None => false,
         };
-        self.levels = agg
-            .levels
-            .iter()
-            .map(|l| {
-                let pat = Arc::new(CsrPattern::new(l.n_coarse, &l.lower, &l.upper));
-                Level {
+        let (agg, pats) = if kept {
+            let a = self.agg.clone().unwrap();
+            match m.addr.appended_at {
+                Some(nb) => self.extended(&a, m, nb),
+                None => {
+                    let agg = super::agglomeration::reface(&a, &m.addr.lower, &m.addr.upper);
+                    let pats = patterns(&agg);
+                    (agg, pats)
+                }
+            }
+        } else {
+            self.statics = None;
+            let weights: Vec<f64> = match (&self.params.face_weights, self.params.agglomerator) {
+                (Some(w), Agglomerator::FaceAreaPair) if w.len() == nf => w.to_vec(),
+                _ => m.upper.iter().map(|v| v.abs()).collect(),
+            };
+            let agg = agglomerate(
+                m.n(),
+                &m.addr.lower,
+                &m.addr.upper,
+                &weights,
+                self.params.n_cells_in_coarsest_level,
+                self.params.merge_levels,
+                m.addr.regions.as_deref().map(|r| r.as_slice()),
+            );
+            let pats = patterns(&agg);
+            (agg, pats)
+        };
+        let same_cells = kept && self.levels.len() == agg.levels.len();
+        if same_cells {
+            // the same cells: keep the value and work arrays, resize the face ones
+            for ((lev, l), pat) in self.levels.iter_mut().zip(&agg.levels).zip(pats) {
+                lev.lower.resize(l.lower.len(), 0.0);
+                lev.upper.resize(l.lower.len(), 0.0);
+                lev.csr.set_pattern(pat);
+            }
+        } else {
+            self.levels = agg
+                .levels
+                .iter()
+                .zip(pats)
+                .map(|(l, pat)| Level {
                     diag: vec![0.0; l.n_coarse],
                     lower: vec![0.0; l.lower.len()],
                     upper: vec![0.0; l.lower.len()],
                     csr: Csr::zeros(pat),
-                }
-            })
-            .collect();
-        self.smoothers = (0..=self.levels.len())
-            .map(|_| Smoother::new(self.params.smoother, self.block))
-            .collect();
-        let n0 = m.n();
-        let ws = &mut self.ws;
-        for v in [
-            &mut ws.apsi,
-            &mut ws.finest_corr,
-            &mut ws.finest_res,
-            &mut ws.scratch1,
-            &mut ws.scratch2,
-        ] {
-            v.clear();
-            v.resize(n0, 0.0);
+                })
+                .collect();
+            self.smoothers = (0..=self.levels.len())
+                .map(|_| Smoother::new(self.params.smoother, self.block))
+                .collect();
+            let n0 = m.n();
+            let ws = &mut self.ws;
+            for v in [
+                &mut ws.apsi,
+                &mut ws.finest_corr,
+                &mut ws.finest_res,
+                &mut ws.scratch1,
+                &mut ws.scratch2,
+            ] {
+                v.clear();
+                v.resize(n0, 0.0);
+            }
+            ws.corr = agg.levels.iter().map(|l| vec![0.0; l.n_coarse]).collect();
+            ws.src = ws.corr.clone();
         }
-        ws.corr = agg.levels.iter().map(|l| vec![0.0; l.n_coarse]).collect();
-        ws.src = ws.corr.clone();
         self.agg = Some(Arc::new(agg));
         self.agg_regions = m.addr.regions.clone();
+    }
+
+    /// The kept agglomeration `a` on `m`'s addressing, whose first `nb` faces are static (a
+    /// re-stitched mesh's base faces): each level's static part is built once (again when
+    /// the static faces differ from those it was built from), then only the new faces are
+    /// added to it, level by level, with its compressed-row pattern.
+    fn extended(
+        &mut self,
+        a: &Agglomeration,
+        m: &LduMatrix,
+        nb: usize,
+    ) -> (Agglomeration, Vec<Arc<CsrPattern>>) {
+        let (sl, su) = (&m.addr.lower[..nb], &m.addr.upper[..nb]);
+        let valid = self
+            .statics
+            .as_ref()
+            .is_some_and(|s| s.levels.len() == a.levels.len() && s.lower == sl && s.upper == su);
+        if !valid {
+            let mut levels: Vec<StaticLevel> = Vec::with_capacity(a.levels.len());
+            for l in &a.levels {
+                let st = match levels.last() {
+                    None => static_level(sl, su, l.restrict.clone(), l.n_coarse),
+                    Some(p) => {
+                        static_level(&p.step.lower, &p.step.upper, l.restrict.clone(), l.n_coarse)
+                    }
+                };
+                levels.push(st);
+            }
+            self.statics = Some(Statics {
+                lower: sl.to_vec(),
+                upper: su.to_vec(),
+                levels,
+            });
+        }
+        let statics = self.statics.as_ref().unwrap();
+        let mut levels = Vec::with_capacity(a.levels.len());
+        let mut pats = Vec::with_capacity(a.levels.len());
+        for st in &statics.levels {
+            let (dl, du): (&[u32], &[u32]) = match levels.last() {
+                None => (&m.addr.lower[nb..], &m.addr.upper[nb..]),
+                Some(p) => {
+                    let p: &AggLevel = p;
+                    let k = pats.len() - 1;
+                    let nbc = statics.levels[k].step.lower.len();
+                    (&p.lower[nbc..], &p.upper[nbc..])
+                }
+            };
+            let l = extend_level(st, dl, du);
+            let nbc = st.step.lower.len();
+            pats.push(Arc::new(st.pat.with_appended_faces(
+                nbc,
+                &l.lower[nbc..],
+                &l.upper[nbc..],
+            )));
+            levels.push(l);
+        }
+        (Agglomeration { levels }, pats)
     }
 
     /// Galerkin coarse matrices for the loaded fine matrix.
@@ -700,6 +797,13 @@ mod tests {
     /// them with box 1's cells shifted by `shift` rows: a rotor/stator interface re-matched
     /// at another angle.
     fn shifted_pair(n: usize, shift: usize) -> LduMatrix {
+        shifted_pair_as(n, shift, false)
+    }
+
+    /// [`shifted_pair`], with the coupling faces appended to the boxes' own faces (as a
+    /// re-stitched mesh's sub-faces are, [`crate::matrix::LduAddressing::with_appended_faces`])
+    /// when `appended`, else all faces sorted.
+    fn shifted_pair_as(n: usize, shift: usize, appended: bool) -> LduMatrix {
         let nz = 2;
         let per = n * n * nz;
         let id = |b: usize, i: usize, j: usize, k: usize| b * per + i + n * (j + n * k);
@@ -722,17 +826,26 @@ mod tests {
                 }
             }
         }
+        pairs.sort();
+        let nb = pairs.len();
         for k in 0..nz {
             for j in 0..n {
                 pairs.push((id(0, n - 1, j, k), id(1, 0, (j + shift) % n, k)));
             }
         }
-        pairs.sort();
+        if !appended {
+            pairs.sort();
+        }
         let (lower, upper): (Vec<u32>, Vec<u32>) =
             pairs.iter().map(|&(a, b)| (a as u32, b as u32)).unzip();
         let regions: Vec<u32> = (0..2 * per).map(|c| (c >= per) as u32).collect();
-        let addr = crate::matrix::LduAddressing::new(2 * per, lower, upper)
-            .with_regions(Arc::new(regions));
+        let addr = if appended {
+            crate::matrix::LduAddressing::new(2 * per, lower[..nb].to_vec(), upper[..nb].to_vec())
+                .with_appended_faces(&lower[nb..], &upper[nb..])
+        } else {
+            crate::matrix::LduAddressing::new(2 * per, lower, upper)
+        }
+        .with_regions(Arc::new(regions));
         let mut m = LduMatrix::new(Arc::new(addr));
         for f in 0..pairs.len() {
             m.upper[f] = 1.0;
@@ -791,6 +904,37 @@ mod tests {
             it_kept <= it_fresh + 2,
             "kept {it_kept} V-cycles, fresh {it_fresh}"
         );
+    }
+
+    /// On a re-stitched addressing (the coupling faces appended to static ones) the kept
+    /// hierarchy is extended from its static part, not rebuilt: the same solution, in the
+    /// same V-cycles, as rebuilding it on the same faces sorted, re-match after re-match.
+    #[test]
+    fn extended_hierarchy_solves_as_the_rebuilt_one() {
+        let n = 20;
+        let mut ext = Gamg::new("p", params(1e-10));
+        let mut reb = Gamg::new("p", params(1e-10));
+        for (i, shift) in [0, 3, 4, 11, 0].into_iter().enumerate() {
+            let (ma, ms) = (
+                shifted_pair_as(n, shift, true),
+                shifted_pair_as(n, shift, false),
+            );
+            assert_eq!(ma.addr.appended_at, Some(ma.addr.n_faces() - 2 * n));
+            let xr = reference_field(ma.n());
+            let (ba, bs) = (rhs_of(&ma, &xr), rhs_of(&ms, &xr));
+            let (mut xa, mut xs) = (vec![0.0; ma.n()], vec![0.0; ms.n()]);
+            let (pa, ps) = (ext.solve(&ma, &mut xa, &ba), reb.solve(&ms, &mut xs, &bs));
+            assert!(pa.converged && ps.converged, "{pa} {ps}");
+            assert_eq!(pa.n_iterations, ps.n_iterations, "shift {shift}");
+            assert!(
+                rel_err(&xa, &xs) < 1e-11,
+                "shift {shift}: {}",
+                rel_err(&xa, &xs)
+            );
+            // built at the first re-match (the first solve agglomerates)
+            assert_eq!(ext.statics.is_some(), i > 0);
+        }
+        assert!(ext.statics.is_some() && reb.statics.is_none());
     }
 
     #[test]
