@@ -290,7 +290,26 @@ fn run(cli: Cli) -> Result<i32, AppError> {
     }
 }
 
+/// glibc's malloc gives the free memory at the top of its heap back to the system once it
+/// exceeds 128 KiB (`M_TRIM_THRESHOLD`), and a solver that allocates and frees its per-step
+/// arrays then takes page faults to get the memory back, step after step; whether it does
+/// depended on the order of the allocations (glibc's dynamic thresholds), not on the work:
+/// the same V1 static-rotor run took 9.2 s or 10.7 s for 8 s of physical time with two
+/// builds that differed only in GAMG code the run never calls (identical iteration counts;
+/// 3 % of its samples in page faults). Fixed thresholds make the timings depend on the
+/// work: the top of the heap is kept up to 1 GiB, arrays from 32 MiB (glibc's largest
+/// threshold) are mapped as their own.
+fn fix_allocator() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    // SAFETY: mallopt only sets malloc parameters; called before any other thread exists
+    unsafe {
+        libc::mallopt(libc::M_TRIM_THRESHOLD, 1 << 30);
+        libc::mallopt(libc::M_MMAP_THRESHOLD, 32 << 20);
+    }
+}
+
 fn main() {
+    fix_allocator();
     let cli = Cli::parse_from(foam_args());
     // the whole command runs on one of rayon's worker threads: a parallel loop then starts
     // on the current thread and the other workers steal from it, instead of the main thread
