@@ -481,10 +481,18 @@ impl Loaded {
     pub fn load(&mut self, m: &LduMatrix, parts: &mut Partials) -> bool {
         let (same, ptr) = match &self.addr {
             Some(a) if Arc::ptr_eq(a, &m.addr) => (true, true),
-            Some(a) => (
-                a.n_cells == m.addr.n_cells && a.lower == m.addr.lower && a.upper == m.addr.upper,
-                false,
-            ),
+            // (two re-stitchings of one base: only the appended faces can differ)
+            Some(a) => {
+                let from = match (a.appended_at, m.addr.appended_at) {
+                    (Some(x), Some(y)) if x == y => x.0,
+                    _ => 0,
+                };
+                let same = a.n_cells == m.addr.n_cells
+                    && a.lower.len() == m.addr.lower.len()
+                    && a.lower[from..] == m.addr.lower[from..]
+                    && a.upper[from..] == m.addr.upper[from..];
+                (same, false)
+            }
             None => (false, false),
         };
         if !same || self.csr.is_none() {

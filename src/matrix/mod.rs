@@ -46,8 +46,17 @@ pub struct LduAddressing {
     pub(crate) csr: std::sync::OnceLock<Arc<crate::linear::csr::CsrPattern>>,
     /// Set by [`LduAddressing::with_appended_faces`]: the number of faces copied from the
     /// addressing the new faces were appended to (a re-stitched mesh's base faces, the same
-    /// at every re-matching), so that GAMG rebuilds only what the appended faces change.
-    pub(crate) appended_at: Option<usize>,
+    /// at every re-matching) and that addressing's [`LduAddressing::id`], so that GAMG
+    /// rebuilds only what the appended faces change.
+    pub(crate) appended_at: Option<(usize, u64)>,
+    /// Identity of this addressing within the process (a counter, for caches).
+    pub(crate) id: u64,
+}
+
+/// The next [`LduAddressing::id`].
+fn next_id() -> u64 {
+    static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
 }
 
 const OWNER_BIT: u32 = 1 << 31;
@@ -81,6 +90,7 @@ impl LduAddressing {
             regions: None,
             csr: std::sync::OnceLock::new(),
             appended_at: None,
+            id: next_id(),
         }
     }
 
@@ -166,7 +176,8 @@ impl LduAddressing {
             cell_faces,
             regions: None,
             csr,
-            appended_at: Some(nb),
+            appended_at: Some((nb, self.id)),
+            id: next_id(),
         }
     }
 

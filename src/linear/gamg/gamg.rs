@@ -146,12 +146,11 @@ struct Work {
     src: Vec<Vec<f64>>,
 }
 
-/// The static parts of the kept agglomeration's levels and the finest addressing's static faces
-/// they were built from (see [`StaticLevel`]).
+/// The static parts of the kept agglomeration's levels (see [`StaticLevel`]) and the
+/// addressing whose faces they were built from (its number of faces and identity).
 #[derive(Debug)]
 struct Statics {
-    lower: Vec<u32>,
-    upper: Vec<u32>,
+    base: (usize, u64),
     levels: Vec<StaticLevel>,
 }
 
@@ -236,7 +235,7 @@ impl Gamg {
         let (agg, pats) = if kept {
             let a = self.agg.clone().unwrap();
             match m.addr.appended_at {
-                Some(nb) => self.extended(&a, m, nb),
+                Some(base) => self.extended(&a, m, base),
                 None => {
                     let agg = super::agglomeration::reface(&a, &m.addr.lower, &m.addr.upper);
                     let pats = patterns(&agg);
@@ -303,21 +302,22 @@ impl Gamg {
         self.agg_regions = m.addr.regions.clone();
     }
 
-    /// The kept agglomeration `a` on `m`'s addressing, whose first `nb` faces are static (a
-    /// re-stitched mesh's base faces): each level's static part is built once (again when
-    /// the static faces differ from those it was built from), then only the new faces are
-    /// added to it, level by level, with its compressed-row pattern.
+    /// The kept agglomeration `a` on `m`'s addressing, whose first `base.0` faces are those
+    /// of the addressing `base.1` (a re-stitched mesh's base faces): each level's static part
+    /// is built once (again for another base), then only the new faces are added to it,
+    /// level by level, with its compressed-row pattern.
     fn extended(
         &mut self,
         a: &Agglomeration,
         m: &LduMatrix,
-        nb: usize,
+        base: (usize, u64),
     ) -> (Agglomeration, Vec<Arc<CsrPattern>>) {
+        let nb = base.0;
         let (sl, su) = (&m.addr.lower[..nb], &m.addr.upper[..nb]);
         let valid = self
             .statics
             .as_ref()
-            .is_some_and(|s| s.levels.len() == a.levels.len() && s.lower == sl && s.upper == su);
+            .is_some_and(|s| s.levels.len() == a.levels.len() && s.base == base);
         if !valid {
             let mut levels: Vec<StaticLevel> = Vec::with_capacity(a.levels.len());
             for l in &a.levels {
@@ -329,11 +329,7 @@ impl Gamg {
                 };
                 levels.push(st);
             }
-            self.statics = Some(Statics {
-                lower: sl.to_vec(),
-                upper: su.to_vec(),
-                levels,
-            });
+            self.statics = Some(Statics { base, levels });
         }
         let statics = self.statics.as_ref().unwrap();
         let mut levels = Vec::with_capacity(a.levels.len());
@@ -797,13 +793,17 @@ mod tests {
     /// them with box 1's cells shifted by `shift` rows: a rotor/stator interface re-matched
     /// at another angle.
     fn shifted_pair(n: usize, shift: usize) -> LduMatrix {
-        shifted_pair_as(n, shift, false)
+        shifted_pair_as(n, shift, None)
     }
 
-    /// [`shifted_pair`], with the coupling faces appended to the boxes' own faces (as a
-    /// re-stitched mesh's sub-faces are, [`crate::matrix::LduAddressing::with_appended_faces`])
-    /// when `appended`, else all faces sorted.
-    fn shifted_pair_as(n: usize, shift: usize, appended: bool) -> LduMatrix {
+    /// [`shifted_pair`], with the coupling faces appended to `base`, the boxes' own faces (as
+    /// a re-stitched mesh's sub-faces are, [`crate::matrix::LduAddressing::with_appended_faces`])
+    /// when given, else all faces sorted.
+    fn shifted_pair_as(
+        n: usize,
+        shift: usize,
+        base: Option<&crate::matrix::LduAddressing>,
+    ) -> LduMatrix {
         let nz = 2;
         let per = n * n * nz;
         let id = |b: usize, i: usize, j: usize, k: usize| b * per + i + n * (j + n * k);
@@ -833,15 +833,15 @@ mod tests {
                 pairs.push((id(0, n - 1, j, k), id(1, 0, (j + shift) % n, k)));
             }
         }
-        if !appended {
+        if base.is_none() {
             pairs.sort();
         }
         let (lower, upper): (Vec<u32>, Vec<u32>) =
             pairs.iter().map(|&(a, b)| (a as u32, b as u32)).unzip();
         let regions: Vec<u32> = (0..2 * per).map(|c| (c >= per) as u32).collect();
-        let addr = if appended {
-            crate::matrix::LduAddressing::new(2 * per, lower[..nb].to_vec(), upper[..nb].to_vec())
-                .with_appended_faces(&lower[nb..], &upper[nb..])
+        let addr = if let Some(b) = base {
+            assert!(b.lower == lower[..nb] && b.upper == upper[..nb]);
+            b.with_appended_faces(&lower[nb..], &upper[nb..])
         } else {
             crate::matrix::LduAddressing::new(2 * per, lower, upper)
         }
@@ -914,12 +914,21 @@ mod tests {
         let n = 20;
         let mut ext = Gamg::new("p", params(1e-10));
         let mut reb = Gamg::new("p", params(1e-10));
+        // the boxes' own faces (those of the sorted pairs that do not couple the boxes)
+        let m0 = shifted_pair(n, 0);
+        let per = n * n * 2;
+        let own: Vec<(u32, u32)> = (0..m0.addr.n_faces())
+            .map(|f| (m0.addr.lower[f], m0.addr.upper[f]))
+            .filter(|&(a, b)| ((a as usize) < per) == ((b as usize) < per))
+            .collect();
+        let (bl, bu): (Vec<u32>, Vec<u32>) = own.into_iter().unzip();
+        let base = crate::matrix::LduAddressing::new(2 * per, bl, bu);
         for (i, shift) in [0, 3, 4, 11, 0].into_iter().enumerate() {
             let (ma, ms) = (
-                shifted_pair_as(n, shift, true),
-                shifted_pair_as(n, shift, false),
+                shifted_pair_as(n, shift, Some(&base)),
+                shifted_pair(n, shift),
             );
-            assert_eq!(ma.addr.appended_at, Some(ma.addr.n_faces() - 2 * n));
+            assert_eq!(ma.addr.appended_at.unwrap().0, ma.addr.n_faces() - 2 * n);
             let xr = reference_field(ma.n());
             let (ba, bs) = (rhs_of(&ma, &xr), rhs_of(&ms, &xr));
             let (mut xa, mut xs) = (vec![0.0; ma.n()], vec![0.0; ms.n()]);
@@ -931,8 +940,14 @@ mod tests {
                 "shift {shift}: {}",
                 rel_err(&xa, &xs)
             );
-            // built at the first re-match (the first solve agglomerates)
+            // built at the first re-match (the first solve agglomerates), then kept
             assert_eq!(ext.statics.is_some(), i > 0);
+            if i > 0 {
+                assert_eq!(
+                    ext.statics.as_ref().unwrap().base,
+                    (base.n_faces(), base.id)
+                );
+            }
         }
         assert!(ext.statics.is_some() && reb.statics.is_none());
     }
