@@ -207,7 +207,7 @@ impl KineticTheory {
 
     /// [`Self::p_prime`] at a [`Contact`].
     pub fn p_prime_at(&self, c: &Contact, theta: f64, rho: f64) -> f64 {
-        let g0p = self.radial.g0_prime(c.a);
+        let g0p = self.radial.g0_prime_with(c.a, c.g0);
         self.granular_pressure
             .pressure_prime(c.a, theta, c.g0, g0p, rho, self.e)
             + self.frictional_stress.pressure_prime(c.alpha)

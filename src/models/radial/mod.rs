@@ -24,12 +24,17 @@ pub trait RadialModel: Debug + Send + Sync {
     fn g0(&self, alpha: f64) -> f64;
     /// dg0/dα.
     fn g0_prime(&self, alpha: f64) -> f64;
+    /// dg0/dα where g0(α) = `g0` is known (a model may derive it from g0 more cheaply).
+    fn g0_prime_with(&self, alpha: f64, g0: f64) -> f64 {
+        let _ = g0;
+        self.g0_prime(alpha)
+    }
     /// g0 and dg0/dα over a field.
     fn g0_field(&self, alpha: &[f64], g0: &mut [f64], g0_prime: &mut [f64]) {
         assert!(alpha.len() == g0.len() && alpha.len() == g0_prime.len());
         for i in 0..alpha.len() {
             g0[i] = self.g0(alpha[i]);
-            g0_prime[i] = self.g0_prime(alpha[i]);
+            g0_prime[i] = self.g0_prime_with(alpha[i], g0[i]);
         }
     }
 }

@@ -50,6 +50,18 @@ impl RadialModel for SinclairJackson {
         let x = (alpha.max(ALPHA_FLOOR) / self.alpha_max).cbrt();
         1.0 / (3.0 * self.alpha_max * (x * (1.0 - x)).powi(2))
     }
+    /// From g0 = 1/(1 − x): x = 1 − 1/g0 (no second cube root) where α is neither clipped
+    /// nor below the floor.
+    fn g0_prime_with(&self, alpha: f64, g0: f64) -> f64 {
+        if alpha > self.alpha_min_friction {
+            return 0.0;
+        }
+        if alpha < ALPHA_FLOOR {
+            return self.g0_prime(alpha);
+        }
+        let x = 1.0 - 1.0 / g0;
+        1.0 / (3.0 * self.alpha_max * (x * (1.0 - x)).powi(2))
+    }
 }
 
 #[cfg(test)]
@@ -79,6 +91,15 @@ mod tests {
         let m = SinclairJackson::new(0.5, 0.62);
         for a in [0.01, 0.1, 0.3, 0.45, 0.55] {
             fd_check(|x| m.g0(x), m.g0_prime(a), a, 1e-6);
+        }
+    }
+
+    #[test]
+    fn derivative_from_g0_is_the_derivative() {
+        let m = SinclairJackson::new(0.5, 0.62);
+        for a in [0.0, 5e-7, 1e-6, 1e-5, 0.01, 0.1, 0.3, 0.45, 0.5, 0.55, 0.7] {
+            let (d, dw) = (m.g0_prime(a), m.g0_prime_with(a, m.g0(a)));
+            assert!((d - dw).abs() <= 1e-11 * d.abs(), "{a}: {d} {dw}");
         }
     }
 }
