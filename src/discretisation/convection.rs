@@ -15,6 +15,10 @@
 //!   |d·∇ψ_C| ≥ 1000 |ψ_N − ψ_P| gives r = 2000 sign·sign − 1):
 //!   limitedLinear β = max(min(2r/k, 1), 0); vanLeer β = (r + |r|)/(1 + |r|).
 //!   Vector fields are limited with one β from |ψ|² (OpenFOAM's `magSqr` limitFunc);
+//! * `limitedLinearV k` (vectors): the limitedLinear β with OpenFOAM's vector ratio
+//!   (`NVDVTVDV::r`) along the direction of the face's difference Δψ = ψ_N − ψ_P,
+//!   r = 2 (Δψ·(d·∇ψ_C))/(Δψ·Δψ) − 1 (|Δψ·(d·∇ψ_C)| ≥ 1000 Δψ·Δψ: r = 2000 sign·sign − 1),
+//!   one β for all components; on a scalar field it is `limitedLinear`;
 //! * `bounded`: the operator minus ψ_P Σ_f F_f (OpenFOAM's `fvm::Sp(fvc::div(phi))`), i.e.
 //!   ∇·(Fψ) − (∇·F) ψ, for steady transport with a not-yet-conservative flux.
 
@@ -36,6 +40,13 @@ pub enum ConvectionScheme {
         /// The coefficient (0: most linear, 1: most bounded).
         k: f64,
         /// Gradient used in the ratio r.
+        grad: GradScheme,
+    },
+    /// TVD limitedLinearV (vector fields: one limiter from the ratio along Δψ).
+    LimitedLinearV {
+        /// The coefficient (0: most linear, 1: most bounded).
+        k: f64,
+        /// Gradient (of each component) used in the ratio r.
         grad: GradScheme,
     },
     /// TVD van Leer; the limiter's gradient.
@@ -60,6 +71,20 @@ pub struct DivScheme {
 pub fn nvd_r(phi: f64, psi_p: f64, psi_n: f64, gc_p: f64, gc_n: f64) -> f64 {
     let gradf = psi_n - psi_p;
     let gradcf = if phi > 0.0 { gc_p } else { gc_n };
+    if gradcf.abs() >= 1000.0 * gradf.abs() {
+        2.0 * 1000.0 * sign(gradcf) * sign(gradf) - 1.0
+    } else {
+        2.0 * (gradcf / gradf) - 1.0
+    }
+}
+
+/// The vector ratio r of a face (OpenFOAM's `NVDVTVDV::r`): `dpsi` = ψ_N − ψ_P, `gc_p`/`gc_n`
+/// = d·∇ψ of owner/neighbour (vectors), as [`nvd_r`] along Δψ.
+#[inline]
+pub fn nvd_r_vector(phi: f64, dpsi: &[f64; 3], gc_p: &[f64; 3], gc_n: &[f64; 3]) -> f64 {
+    let gradf: f64 = dpsi.iter().map(|x| x * x).sum();
+    let gc = if phi > 0.0 { gc_p } else { gc_n };
+    let gradcf: f64 = dpsi.iter().zip(gc).map(|(a, b)| a * b).sum();
     if gradcf.abs() >= 1000.0 * gradf.abs() {
         2.0 * 1000.0 * sign(gradcf) * sign(gradf) - 1.0
     } else {
@@ -108,7 +133,8 @@ impl ConvectionScheme {
         match *self {
             ConvectionScheme::Linear | ConvectionScheme::SkewCorrectedLinear(_) => 1.0,
             ConvectionScheme::Upwind | ConvectionScheme::LinearUpwind(_) => 0.0,
-            ConvectionScheme::LimitedLinear { k, .. } => {
+            ConvectionScheme::LimitedLinear { k, .. }
+            | ConvectionScheme::LimitedLinearV { k, .. } => {
                 let two_by_k = 2.0 / k.max(f64::EPSILON);
                 (two_by_k * r).clamp(0.0, 1.0)
             }
@@ -120,7 +146,9 @@ impl ConvectionScheme {
     pub fn is_limited(&self) -> bool {
         matches!(
             self,
-            ConvectionScheme::LimitedLinear { .. } | ConvectionScheme::VanLeer { .. }
+            ConvectionScheme::LimitedLinear { .. }
+                | ConvectionScheme::LimitedLinearV { .. }
+                | ConvectionScheme::VanLeer { .. }
         )
     }
 
@@ -135,9 +163,9 @@ impl ConvectionScheme {
     /// The gradient of the limiter (TVD schemes), if any.
     pub fn limiter_grad(&self) -> Option<GradScheme> {
         match *self {
-            ConvectionScheme::LimitedLinear { grad, .. } | ConvectionScheme::VanLeer { grad } => {
-                Some(grad)
-            }
+            ConvectionScheme::LimitedLinear { grad, .. }
+            | ConvectionScheme::LimitedLinearV { grad, .. }
+            | ConvectionScheme::VanLeer { grad } => Some(grad),
             _ => None,
         }
     }
@@ -146,4 +174,5 @@ impl ConvectionScheme {
 /// Valid interpolation names after `Gauss`, for error messages.
 pub const VALID_CONVECTION: &str =
     "Gauss linear, Gauss skewCorrected linear [<gradScheme>], Gauss upwind, \
-     Gauss linearUpwind <gradScheme>, Gauss limitedLinear <k>, Gauss vanLeer, bounded Gauss <…>";
+     Gauss linearUpwind <gradScheme>, Gauss limitedLinear <k>, Gauss limitedLinearV <k>, \
+     Gauss vanLeer, bounded Gauss <…>";

@@ -219,6 +219,23 @@ pub fn div_scheme(s: &FvSchemes, term: &str) -> Result<DivScheme, FoamError> {
                 grad: limiter_grad()?,
             }
         }
+        ("limitedLinearV", 1) => {
+            let a = arg.unwrap_or("");
+            let k: f64 = a.parse().map_err(|_| unsupported(&w[1..].join(" ")))?;
+            if !(0.0..=1.0).contains(&k) {
+                return Err(bad(
+                    s,
+                    "divSchemes",
+                    term,
+                    &w[1..].join(" "),
+                    "limitedLinearV <k> with 0 <= k <= 1",
+                ));
+            }
+            ConvectionScheme::LimitedLinearV {
+                k,
+                grad: limiter_grad()?,
+            }
+        }
         ("vanLeer", 0) => ConvectionScheme::VanLeer {
             grad: limiter_grad()?,
         },
@@ -232,6 +249,19 @@ pub fn div_scheme(s: &FvSchemes, term: &str) -> Result<DivScheme, FoamError> {
 /// [`div_scheme`] and [`crate::fvm::div_bounded`] to honour it.
 pub fn convection_scheme(s: &FvSchemes, term: &str) -> Result<ConvectionScheme, FoamError> {
     div_scheme(s, term).map(|d| d.scheme)
+}
+
+/// [`convection_scheme`] where the solver has a default: `Gauss upwind` when fvSchemes has no
+/// entry for `term` (nor a usable `default`), an error naming the entry when it has one the
+/// solver cannot run (not upwind in its place).
+pub fn convection_scheme_or_upwind(
+    s: &FvSchemes,
+    term: &str,
+) -> Result<ConvectionScheme, FoamError> {
+    if s.scheme("divSchemes", term).is_err() {
+        return Ok(ConvectionScheme::Upwind);
+    }
+    convection_scheme(s, term)
 }
 
 /// Parse the snGrad part (`corrected`, `limited corrected 0.33`, …); Err(word) when unknown.
@@ -343,6 +373,38 @@ interpolationSchemes { default linear; interpolate(s) skewCorrected linear;
   interpolate(q) skewCorrected linear grad(q); interpolate(r) skewCorrected; }
 snGradSchemes { default corrected; sn(a) limited 0.5; sn(c) boundaryCorrected; sn(d) skewCorrected; }
 ";
+
+    /// `limitedLinearV k` is read (with the limiter's gradient of the convected field); where
+    /// a solver defaults to upwind, a missing entry gives upwind and one it cannot run an
+    /// error naming it (it used to give upwind too, silently).
+    #[test]
+    fn limited_linear_v_and_the_upwind_default() {
+        let s = schemes(
+            "gradSchemes { default Gauss linear; grad(U.a) leastSquares; }
+divSchemes { default none; div(alphaRhoPhi.a,U.a) Gauss limitedLinearV 1;
+  div(alphaRhoPhi.b,U.b) Gauss limitedLinearW 1; div(phi,q) Gauss limitedLinearV 2; }",
+        );
+        assert_eq!(
+            convection_scheme_or_upwind(&s, "div(alphaRhoPhi.a,U.a)").unwrap(),
+            ConvectionScheme::LimitedLinearV {
+                k: 1.0,
+                grad: GradScheme::LEAST_SQUARES
+            }
+        );
+        assert_eq!(
+            convection_scheme_or_upwind(&s, "div(alphaRhoPhi.c,U.c)").unwrap(),
+            ConvectionScheme::Upwind
+        );
+        let e = convection_scheme_or_upwind(&s, "div(alphaRhoPhi.b,U.b)")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("limitedLinearW") && e.contains("limitedLinearV <k>"),
+            "{e}"
+        );
+        let e = convection_scheme(&s, "div(phi,q)").unwrap_err().to_string();
+        assert!(e.contains("0 <= k <= 1"), "{e}");
+    }
 
     #[test]
     fn selects_all_schemes() {

@@ -136,6 +136,23 @@ pub fn convection_weights<T: FieldValue>(
         None => (0..ni)
             .map(|f| scheme.weight(geo.weights[f], phi[f]))
             .collect(),
+        Some(gs) if T::N == 3 && matches!(scheme, ConvectionScheme::LimitedLinearV { .. }) => {
+            // one limiter from the ratio along the face's difference (NVDVTVDV)
+            let g = fvc::grad::grad_components(mesh, geo, psi, gs);
+            (0..ni)
+                .map(|f| {
+                    let o = mesh.owner[f] as usize;
+                    let n = mesh.neighbour[f] as usize;
+                    let d = geo.cell_centres[n] - geo.cell_centres[o];
+                    let (po, pn) = (&psi.internal[o], &psi.internal[n]);
+                    let dpsi = [0, 1, 2].map(|k| pn.cmpt(k) - po.cmpt(k));
+                    let gc_p = [0, 1, 2].map(|k| d.dot(&g[k][o]));
+                    let gc_n = [0, 1, 2].map(|k| d.dot(&g[k][n]));
+                    let r = convection::nvd_r_vector(phi[f], &dpsi, &gc_p, &gc_n);
+                    scheme.limited_weight(geo.weights[f], phi[f], scheme.limiter(r))
+                })
+                .collect()
+        }
         Some(gs) => {
             let (cells, bnd) = limiter_field(psi);
             let g = fvc::grad::grad_cells(mesh, geo, &cells, &bnd, gs);
@@ -513,4 +530,131 @@ pub fn su_sp<T: FieldValue>(
         }
     }
     m
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::discretisation::grad::GradScheme;
+    use crate::fields::VolField;
+    use crate::io::foam::parse_str;
+    use crate::linear::test_util::{box_mesh, PATCHES};
+
+    fn field<T: FieldValue>(
+        mesh: &PolyMesh,
+        geo: &Geometry,
+        class: &str,
+        v: Vec<T>,
+    ) -> GeoField<T> {
+        let zero = if class == "volScalarField" {
+            "0"
+        } else {
+            "(0 0 0)"
+        };
+        let patches: String = PATCHES
+            .iter()
+            .map(|p| format!("{p} {{ type zeroGradient; }} "))
+            .collect();
+        let text = format!(
+            "FoamFile {{ version 2.0; format ascii; class {class}; object psi; }}
+dimensions [0 0 0 0 0 0 0]; internalField uniform {zero};
+boundaryField {{ {patches} }}"
+        );
+        let f = parse_str(&text, "psi").unwrap();
+        let mut vf = VolField::<T>::from_file(&f, mesh).unwrap();
+        vf.internal = v;
+        GeoField::from_vol(vf, mesh, geo, "psi").unwrap()
+    }
+
+    /// limitedLinearV limits a vector field with the scalar ratio along the face's difference:
+    /// on ψ = (f, 2f, 0) its weights are limitedLinear's on f (the ratio is the same), and
+    /// they lie between upwind and linear; on a field whose components differ it is not the
+    /// |ψ|²-limited limitedLinear of vectors.
+    #[test]
+    fn limited_linear_v_uses_the_ratio_along_the_difference() {
+        let mesh = box_mesh(9, 7, 2);
+        let geo = Geometry::new(&mesh);
+        let f = |x: &Vec3| (3.0 * x[0]).sin() + x[1] * x[1] + if x[0] > 0.5 { 0.7 } else { 0.0 };
+        let cells = &geo.cell_centres;
+        let s = field(&mesh, &geo, "volScalarField", cells.iter().map(f).collect());
+        let v = field(
+            &mesh,
+            &geo,
+            "volVectorField",
+            cells
+                .iter()
+                .map(|x| Vec3::new(f(x), 2.0 * f(x), 0.0))
+                .collect(),
+        );
+        let ni = mesh.n_internal_faces();
+        let phi: Vec<f64> = (0..ni)
+            .map(|k| {
+                geo.face_areas[k].dot(&Vec3::new(1.0, -0.6, 0.2))
+                    * (1.0 + 0.3 * (k % 3) as f64 - 0.4)
+            })
+            .collect();
+        let (k, grad) = (1.0, GradScheme::GAUSS_LINEAR);
+        let wv = convection_weights(
+            &mesh,
+            &geo,
+            &phi,
+            &v,
+            ConvectionScheme::LimitedLinearV { k, grad },
+        );
+        let ws = convection_weights(
+            &mesh,
+            &geo,
+            &phi,
+            &s,
+            ConvectionScheme::LimitedLinear { k, grad },
+        );
+        let mut limited = 0;
+        for f in 0..ni {
+            // (where ψ_P = ψ_N the weight does not matter and the degenerate ratios differ)
+            let df = s.internal[mesh.neighbour[f] as usize] - s.internal[mesh.owner[f] as usize];
+            if df.abs() < 1e-12 {
+                continue;
+            }
+            assert!(
+                (wv[f] - ws[f]).abs() < 1e-12,
+                "face {f}: {} {}",
+                wv[f],
+                ws[f]
+            );
+            let (w, up) = (geo.weights[f], if phi[f] >= 0.0 { 1.0 } else { 0.0 });
+            assert!((wv[f] - w.min(up)) >= -1e-15 && (w.max(up) - wv[f]) >= -1e-15);
+            if (wv[f] - w).abs() > 1e-9 {
+                limited += 1;
+            }
+        }
+        assert!(
+            limited > 0 && limited < ni,
+            "{limited} of {ni} faces limited"
+        );
+        // components that differ: not the |ψ|² limiter of limitedLinear
+        let u = field(
+            &mesh,
+            &geo,
+            "volVectorField",
+            cells
+                .iter()
+                .map(|x| Vec3::new(f(x), -x[0] * x[1] + 0.2, (2.0 * x[1]).cos()))
+                .collect(),
+        );
+        let a = convection_weights(
+            &mesh,
+            &geo,
+            &phi,
+            &u,
+            ConvectionScheme::LimitedLinearV { k, grad },
+        );
+        let b = convection_weights(
+            &mesh,
+            &geo,
+            &phi,
+            &u,
+            ConvectionScheme::LimitedLinear { k, grad },
+        );
+        assert!(a.iter().zip(&b).any(|(x, y)| (x - y).abs() > 1e-6));
+    }
 }

@@ -222,8 +222,7 @@ impl TwoPhaseCase {
                 m.source[cell] = (cap * old[cell] + h[cell] * t_partner[cell]) * v;
             }
             let name = format!("div(alphaRhoPhi.{},e.{})", ph.name, ph.name);
-            let scheme = crate::discretisation::convection_scheme(&self.schemes, &name)
-                .unwrap_or(ConvectionScheme::Upwind);
+            let scheme = crate::discretisation::convection_scheme_or_upwind(&self.schemes, &name)?;
             // implicit upwind (an M-matrix whatever the phase fraction: the particles' T in
             // nearly empty cells has almost no capacity) and the scheme's difference from
             // it explicit (deferred correction, converged by the outer iterations)

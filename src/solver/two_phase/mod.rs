@@ -17,7 +17,7 @@
 //! | 0/T.&lt;phase&gt;, 0/p | the initial temperatures and pressure (first time directory); both phases at one uniform temperature with no boundary bringing another one: isothermal, no energy equation; otherwise both phases' temperature equations are solved and written |
 //! | constant/g | `value (gx gy gz)` |
 //! | system/fvSolution | `PIMPLE { nOuterCorrectors nCorrectors nNonOrthogonalCorrectors nEnergyCorrectors faceMomentum pRefCell pRefValue hydrostaticDensity extrapolatePressure }`, `solvers { "alpha.*" { nAlphaCorr nAlphaSubCycles cAlpha implicitPhasePressure } }` |
-//! | system/fvSchemes | `ddtSchemes`: `Euler`; the momentum terms `ddt(alpha.<phase>,thermo:rho.<phase>,U.<phase>)` also `backward` (any other scheme is refused where it is written); `divSchemes` `div(phi,alpha.*)`, `div(phir,alpha.*)`, `div(alphaRhoPhi.*,U.*)`; `laplacianSchemes` |
+//! | system/fvSchemes | `ddtSchemes`: `Euler`; the momentum terms `ddt(alpha.<phase>,thermo:rho.<phase>,U.<phase>)` also `backward` (any other scheme is refused where it is written); `divSchemes` `div(phi,alpha.*)`, `div(phir,alpha.*)`, `div(alphaRhoPhi.*,U.*)` (the convection schemes of [`crate::discretisation::convection`], `limitedLinearV` included; no entry: upwind; an entry that cannot be run is an error where it is written, it used to be upwind); `laplacianSchemes` (`laplacian(p_rgh)`: no entry, uncorrected) |
 //! | system/controlDict | `deltaT adjustTimeStep maxCo maxAlphaCo maxDeltaT` |
 //! | constant/MRFProperties, constant/dynamicMeshDict | as the single-phase solvers read them ([`crate::solver::mrf`], [`crate::motion::dict`]) |
 //!

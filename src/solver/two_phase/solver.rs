@@ -1133,8 +1133,8 @@ impl TwoPhaseCase {
                         .collect()
                 };
                 let name = format!("div(alphaRhoPhi.{},U.{})", ph.name, ph.name);
-                let scheme = crate::discretisation::convection_scheme(&self.schemes, &name)
-                    .unwrap_or(ConvectionScheme::Upwind);
+                let scheme =
+                    crate::discretisation::convection_scheme_or_upwind(&self.schemes, &name)?;
                 m.add_scaled(
                     &fvm::div(&self.addr, mesh, geo, &mass_flux, &st.u[k], scheme),
                     1.0,
@@ -1638,12 +1638,14 @@ impl TwoPhaseCase {
         // the scheme's difference from upwind as an explicit face correction evaluated on
         // the latest α (deferred correction, `nAlphaCorr` passes; each face still carries
         // one flux, so Σ α V stays exact)
-        let scheme =
-            crate::discretisation::convection_scheme(&self.schemes, &format!("div(phi,{name})"))
-                .unwrap_or(ConvectionScheme::Upwind);
-        let scheme_r =
-            crate::discretisation::convection_scheme(&self.schemes, &format!("div(phir,{name})"))
-                .unwrap_or(ConvectionScheme::Upwind);
+        let scheme = crate::discretisation::convection_scheme_or_upwind(
+            &self.schemes,
+            &format!("div(phi,{name})"),
+        )?;
+        let scheme_r = crate::discretisation::convection_scheme_or_upwind(
+            &self.schemes,
+            &format!("div(phir,{name})"),
+        )?;
         let passes = if scheme == ConvectionScheme::Upwind && scheme_r == ConvectionScheme::Upwind {
             1
         } else {
@@ -1983,8 +1985,16 @@ impl TwoPhaseCase {
         // the gas's compressibility (non-isothermal runs with a p- or T-dependent density)
         let comp = self.compressibility(st, rho_cells, rho_faces, &|f| alpha_f(c, f), dt);
         let n_non_orth = self.setup.pimple.n_non_orth;
-        let lap_scheme = crate::discretisation::laplacian_scheme(&self.schemes, "laplacian(p_rgh)")
-            .unwrap_or(LaplacianScheme::Uncorrected);
+        // (no entry: uncorrected; an entry that cannot be read is an error, not uncorrected)
+        let lap_scheme = if self
+            .schemes
+            .scheme("laplacianSchemes", "laplacian(p_rgh)")
+            .is_ok()
+        {
+            crate::discretisation::laplacian_scheme(&self.schemes, "laplacian(p_rgh)")?
+        } else {
+            LaplacianScheme::Uncorrected
+        };
         let mut gflux = vec![0.0; nf];
         for nonorth in 0..=n_non_orth {
             let gp = fvc::grad(mesh, geo, &st.p_rgh);
