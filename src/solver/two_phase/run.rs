@@ -30,6 +30,24 @@ pub fn laplacian_warning(case: &Path) -> Result<Option<String>, FoamError> {
     }))
 }
 
+/// Warnings for the phases' momentum convection entries that the two-fluid solver runs
+/// otherwise than written: `limitedLinearV` runs as upwind (see `TwoPhaseCase::step`).
+pub fn momentum_scheme_warnings(case: &Path, phases: &[&str]) -> Result<Vec<String>, FoamError> {
+    let schemes = crate::case::FvSchemes::read(case)?;
+    let mut out = Vec::new();
+    for ph in phases {
+        let term = format!("div(alphaRhoPhi.{ph},U.{ph})");
+        if let crate::discretisation::ConvectionScheme::LimitedLinearV { .. } =
+            crate::discretisation::convection_scheme_or_upwind(&schemes, &term)?
+        {
+            out.push(format!(
+                "warning: system/fvSchemes divSchemes {term}: limitedLinearV runs as upwind in granfoam's two-fluid momentum equations (its implicit weights made the laminar fluidisedBed tutorial's momentum solve diverge at t = 1.59 s; upwind plus a deferred TVD correction is not implemented yet)"
+            ));
+        }
+    }
+    Ok(out)
+}
+
 /// Run the two-fluid case; returns the final time.
 pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamError> {
     let cd = ControlDict::read(case)?;
@@ -43,6 +61,10 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
     }
     // what the coupled solver does not model yet is said, not skipped silently
     if let Some(w) = laplacian_warning(case)? {
+        log.line(&w);
+    }
+    let names: Vec<&str> = setup.phases.iter().map(|p| p.name.as_str()).collect();
+    for w in momentum_scheme_warnings(case, &names)? {
         log.line(&w);
     }
     for ph in &setup.phases {
@@ -435,6 +457,36 @@ fn particle_pressure_courant(tc: &TwoPhaseCase, st: &TwoPhaseState, dt: f64) -> 
 mod tests {
     /// A two-fluid case whose laplacianSchemes ask for a correction is warned about; the
     /// shipped drum case (uncorrected) is not.
+    /// limitedLinearV for a phase's momentum (the fluidisedBed tutorials') is said to run as
+    /// upwind; the shipped drum case asks for upwind and gets no warning.
+    #[test]
+    fn momentum_limited_linear_v_is_warned_about() {
+        let repo = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let drum = repo.join("foam-cases/drum-numerical");
+        let phases = ["particles", "air"];
+        assert!(super::momentum_scheme_warnings(&drum, &phases)
+            .unwrap()
+            .is_empty());
+        let dir = std::env::temp_dir().join(format!("granfoam-momwarn-{}", std::process::id()));
+        std::fs::create_dir_all(dir.join("system")).unwrap();
+        let text = std::fs::read_to_string(drum.join("system/fvSchemes"))
+            .unwrap()
+            .replace(
+                "\"div\\(alphaRhoPhi.*,U.*\\)\"      Gauss upwind;",
+                "\"div\\(alphaRhoPhi.*,U.*\\)\"      Gauss limitedLinearV 1;",
+            );
+        assert!(text.contains("limitedLinearV 1;"));
+        std::fs::write(dir.join("system/fvSchemes"), text).unwrap();
+        let w = super::momentum_scheme_warnings(&dir, &phases).unwrap();
+        let _ = std::fs::remove_dir_all(&dir);
+        assert_eq!(w.len(), 2, "{w:?}");
+        assert!(
+            w[0].contains("U.particles") && w[0].contains("runs as upwind"),
+            "{}",
+            w[0]
+        );
+    }
+
     #[test]
     fn corrected_laplacian_is_warned_about() {
         let repo = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));

@@ -1133,8 +1133,15 @@ impl TwoPhaseCase {
                         .collect()
                 };
                 let name = format!("div(alphaRhoPhi.{},U.{})", ph.name, ph.name);
+                // limitedLinearV runs as upwind here, with a warning at the start of the run
+                // (run::momentum_v_warning): fully implicit, its weights made the laminar
+                // fluidisedBed tutorial's momentum solve diverge at t = 1.59 s
                 let scheme =
-                    crate::discretisation::convection_scheme_or_upwind(&self.schemes, &name)?;
+                    match crate::discretisation::convection_scheme_or_upwind(&self.schemes, &name)?
+                    {
+                        ConvectionScheme::LimitedLinearV { .. } => ConvectionScheme::Upwind,
+                        s => s,
+                    };
                 m.add_scaled(
                     &fvm::div(&self.addr, mesh, geo, &mass_flux, &st.u[k], scheme),
                     1.0,
