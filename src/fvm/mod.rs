@@ -252,6 +252,36 @@ pub fn div<T: FieldValue>(
     m
 }
 
+/// [`div`] with `scheme`'s face values deferred: upwind in the matrix (an M-matrix for a
+/// conservative flux, whatever the limiter does), and the scheme's difference from upwind,
+/// c_f = (λ_f − pos0(F_f)) (ψ_P − ψ_N) on the current `psi`, as the explicit correction
+/// F_f c_f in the source (s_P −= F c, s_N += F c). At a converged ψ it is the scheme's
+/// operator; within a step it lags by the last iterate.
+pub fn div_deferred<T: FieldValue>(
+    addr: &Arc<LduAddressing>,
+    mesh: &PolyMesh,
+    geo: &Geometry,
+    phi: &[f64],
+    psi: &GeoField<T>,
+    scheme: ConvectionScheme,
+) -> FvMatrix<T> {
+    let mut m = div(addr, mesh, geo, phi, psi, ConvectionScheme::Upwind);
+    if scheme == ConvectionScheme::Upwind {
+        return m;
+    }
+    let weights = convection_weights(mesh, geo, phi, psi, scheme);
+    for (f, &w) in weights.iter().enumerate() {
+        let up = if phi[f] >= 0.0 { 1.0 } else { 0.0 };
+        let o = mesh.owner[f] as usize;
+        let n = mesh.neighbour[f] as usize;
+        let c = psi.internal[o].add(&psi.internal[n].scale(-1.0));
+        let fc = c.scale((w - up) * phi[f]);
+        m.source[o] = m.source[o].add(&fc.scale(-1.0));
+        m.source[n] = m.source[n].add(&fc);
+    }
+    m
+}
+
 /// Convection by a full divSchemes entry: [`div`], minus `Sp(div(phi))` when `bounded`.
 pub fn div_bounded<T: FieldValue>(
     addr: &Arc<LduAddressing>,
@@ -656,5 +686,73 @@ boundaryField {{ {patches} }}"
             ConvectionScheme::LimitedLinear { k, grad },
         );
         assert!(a.iter().zip(&b).any(|(x, y)| (x - y).abs() > 1e-6));
+    }
+
+    /// The deferred operator at the current ψ is the implicit one: (A ψ − s) of upwind plus
+    /// the explicit correction equals (A ψ − s) of limitedLinearV's weights, cell by cell,
+    /// and its matrix is upwind's.
+    #[test]
+    fn deferred_convection_is_the_scheme_at_the_current_field() {
+        let mesh = box_mesh(7, 6, 2);
+        let geo = Geometry::new(&mesh);
+        let addr = Arc::new(LduAddressing::from_mesh(&mesh));
+        let cells = &geo.cell_centres;
+        let u = field(
+            &mesh,
+            &geo,
+            "volVectorField",
+            cells
+                .iter()
+                .map(|x| {
+                    Vec3::new(
+                        (3.0 * x[0]).sin() + x[1],
+                        x[0] * x[1],
+                        0.3 * x[2] - (x[0] > 0.5) as u8 as f64,
+                    )
+                })
+                .collect(),
+        );
+        let ni = mesh.n_internal_faces();
+        let mut phi: Vec<f64> = (0..ni)
+            .map(|k| {
+                geo.face_areas[k].dot(&Vec3::new(1.0, -0.6, 0.2))
+                    * (1.0 + 0.3 * (k % 3) as f64 - 0.4)
+            })
+            .collect();
+        phi.extend((ni..mesh.n_faces()).map(|f| geo.face_areas[f].dot(&Vec3::new(1.0, -0.6, 0.2))));
+        let sch = ConvectionScheme::LimitedLinearV {
+            k: 1.0,
+            grad: GradScheme::GAUSS_LINEAR,
+        };
+        let imp = div(&addr, &mesh, &geo, &phi, &u, sch);
+        let dfr = div_deferred(&addr, &mesh, &geo, &phi, &u, sch);
+        let up = div(&addr, &mesh, &geo, &phi, &u, ConvectionScheme::Upwind);
+        assert_eq!(dfr.ldu.lower, up.ldu.lower);
+        assert_eq!(dfr.ldu.diag, up.ldu.diag);
+        let op = |m: &FvMatrix<Vec3>| -> Vec<Vec3> {
+            let mut out = vec![Vec3::zeros(); mesh.n_cells];
+            for c in 0..mesh.n_cells {
+                out[c] = u.internal[c] * m.ldu.diag[c] - m.source[c];
+            }
+            for f in 0..ni {
+                let (o, n) = (mesh.owner[f] as usize, mesh.neighbour[f] as usize);
+                out[o] += u.internal[n] * m.ldu.upper[f];
+                out[n] += u.internal[o] * m.ldu.lower[f];
+            }
+            out
+        };
+        let (a, b) = (op(&imp), op(&dfr));
+        let scale = a.iter().map(|v| v.norm()).fold(0.0, f64::max);
+        let mut differs = false;
+        for c in 0..mesh.n_cells {
+            assert!(
+                (a[c] - b[c]).norm() <= 1e-12 * scale,
+                "cell {c}: {:?} {:?}",
+                a[c],
+                b[c]
+            );
+            differs |= (op(&up)[c] - a[c]).norm() > 1e-9 * scale;
+        }
+        assert!(differs, "the limiter changed nothing");
     }
 }

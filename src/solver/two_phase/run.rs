@@ -30,8 +30,8 @@ pub fn laplacian_warning(case: &Path) -> Result<Option<String>, FoamError> {
     }))
 }
 
-/// Warnings for the phases' momentum convection entries that the two-fluid solver runs
-/// otherwise than written: `limitedLinearV` runs as upwind (see `TwoPhaseCase::step`).
+/// Notes on the phases' momentum convection entries that the two-fluid solver runs
+/// otherwise than OpenFOAM: `limitedLinearV` deferred (see `TwoPhaseCase::step`).
 pub fn momentum_scheme_warnings(case: &Path, phases: &[&str]) -> Result<Vec<String>, FoamError> {
     let schemes = crate::case::FvSchemes::read(case)?;
     let mut out = Vec::new();
@@ -41,7 +41,7 @@ pub fn momentum_scheme_warnings(case: &Path, phases: &[&str]) -> Result<Vec<Stri
             crate::discretisation::convection_scheme_or_upwind(&schemes, &term)?
         {
             out.push(format!(
-                "warning: system/fvSchemes divSchemes {term}: limitedLinearV runs as upwind in granfoam's two-fluid momentum equations (its implicit weights made the laminar fluidisedBed tutorial's momentum solve diverge at t = 1.59 s; upwind plus a deferred TVD correction is not implemented yet)"
+                "note: system/fvSchemes divSchemes {term}: limitedLinearV is deferred in granfoam's two-fluid momentum equations: upwind in the matrix, the limited face values as an explicit correction from the current velocity (fully implicit, as OpenFOAM runs it, its weights made the laminar fluidisedBed tutorial's momentum solve diverge at t = 1.59 s)"
             ));
         }
     }
@@ -457,10 +457,10 @@ fn particle_pressure_courant(tc: &TwoPhaseCase, st: &TwoPhaseState, dt: f64) -> 
 mod tests {
     /// A two-fluid case whose laplacianSchemes ask for a correction is warned about; the
     /// shipped drum case (uncorrected) is not.
-    /// limitedLinearV for a phase's momentum (the fluidisedBed tutorials') is said to run as
-    /// upwind; the shipped drum case asks for upwind and gets no warning.
+    /// limitedLinearV for a phase's momentum (the fluidisedBed tutorials') is said to run
+    /// deferred; the shipped drum case asks for upwind and gets no note.
     #[test]
-    fn momentum_limited_linear_v_is_warned_about() {
+    fn momentum_limited_linear_v_is_noted() {
         let repo = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
         let drum = repo.join("foam-cases/drum-numerical");
         let phases = ["particles", "air"];
@@ -481,7 +481,7 @@ mod tests {
         let _ = std::fs::remove_dir_all(&dir);
         assert_eq!(w.len(), 2, "{w:?}");
         assert!(
-            w[0].contains("U.particles") && w[0].contains("runs as upwind"),
+            w[0].contains("U.particles") && w[0].contains("deferred"),
             "{}",
             w[0]
         );

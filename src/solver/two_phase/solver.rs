@@ -1133,19 +1133,19 @@ impl TwoPhaseCase {
                         .collect()
                 };
                 let name = format!("div(alphaRhoPhi.{},U.{})", ph.name, ph.name);
-                // limitedLinearV runs as upwind here, with a warning at the start of the run
-                // (run::momentum_v_warning): fully implicit, its weights made the laminar
-                // fluidisedBed tutorial's momentum solve diverge at t = 1.59 s
-                let scheme =
-                    match crate::discretisation::convection_scheme_or_upwind(&self.schemes, &name)?
-                    {
-                        ConvectionScheme::LimitedLinearV { .. } => ConvectionScheme::Upwind,
-                        s => s,
-                    };
-                m.add_scaled(
-                    &fvm::div(&self.addr, mesh, geo, &mass_flux, &st.u[k], scheme),
-                    1.0,
-                );
+                // limitedLinearV deferred: upwind in the matrix, its TVD face values as an
+                // explicit correction on the current U (see run::momentum_scheme_warnings):
+                // fully implicit, its weights made the laminar fluidisedBed tutorial's
+                // momentum solve diverge at t = 1.59 s
+                let written =
+                    crate::discretisation::convection_scheme_or_upwind(&self.schemes, &name)?;
+                let conv = match written {
+                    ConvectionScheme::LimitedLinearV { .. } => {
+                        fvm::div_deferred(&self.addr, mesh, geo, &mass_flux, &st.u[k], written)
+                    }
+                    s => fvm::div(&self.addr, mesh, geo, &mass_flux, &st.u[k], s),
+                };
+                m.add_scaled(&conv, 1.0);
                 let dv = fvc::div_flux(mesh, geo, &mass_flux);
                 let neg: Vec<f64> = dv.iter().map(|x| -x).collect();
                 m.add_scaled(&fvm::sp(&self.addr, mesh, geo, &neg), 1.0);
