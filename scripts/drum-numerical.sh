@@ -17,7 +17,7 @@
 #   scripts/drum-numerical.sh [--end T] [--sample-time T] [--work DIR]
 #                             [--variants "slidingWall rotorStator staticRotor mrf"]
 #                             [--max-dt DT] [--outer N] [--p-smoother S] [--alpha-subcycles N]
-#                             [--ddt-u SCHEME] [--threads N]
+#                             [--ddt-u SCHEME] [--div-u SCHEME] [--threads N]
 #                             [--side-by-side]
 #                             [--compare-with DIR]
 #                             [--fluctuation-coeff C] [--refine N]
@@ -25,6 +25,9 @@
 # --outer N     fvSolution's nOuterCorrectors (the case ships 1)
 # --p-smoother S  the smoother of p_rgh's GAMG (the case ships GaussSeidel; DIC before)
 # --alpha-subcycles N  fvSolution's nAlphaSubCycles (the α equation in N sub-steps a step)
+# --div-u SCHEME  the momentum equations' convection, the divSchemes entries
+#               div(alphaRhoPhi.*,U.*) (upwind as shipped; e.g. "limitedLinearV 1", which the
+#               two-fluid solver runs deferred)
 # --ddt-u SCHEME  the momentum equations' time scheme, the ddtSchemes entries
 #               ddt(alpha.<phase>,thermo:rho.<phase>,U.<phase>) (backward as shipped, or Euler)
 # --max-dt DT   controlDict's maxDeltaT (the case ships 7.5e-3; maxCo 0.5 still applies)
@@ -42,7 +45,7 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 end=40; ts=30; work=/tmp/granfoam-drum-numerical; variants="slidingWall rotorStator staticRotor mrf"
-maxdt=""; threads=""; other=""; fcoeff=""; outer=""; side_by_side=0; psmoother=""; subcycles=""; ddtu=""
+maxdt=""; threads=""; other=""; fcoeff=""; outer=""; side_by_side=0; psmoother=""; subcycles=""; ddtu=""; divu=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --end) end="$2"; shift 2 ;;
@@ -54,6 +57,7 @@ while [ $# -gt 0 ]; do
     --p-smoother) psmoother="$2"; shift 2 ;;
     --alpha-subcycles) subcycles="$2"; shift 2 ;;
     --ddt-u) ddtu="$2"; shift 2 ;;
+    --div-u) divu="$2"; shift 2 ;;
     --threads) threads="$2"; shift 2 ;;
     --side-by-side) side_by_side=1; shift ;;
     --compare-with) other="$2"; shift 2 ;;
@@ -80,6 +84,11 @@ prepare_variant() { # variant
       || { echo "drum-numerical: p_rgh smoother not set" >&2; exit 2; }
   fi
   [ -z "$subcycles" ] || set_count "$d/system/fvSolution" nAlphaSubCycles "$subcycles"
+  if [ -n "$divu" ]; then
+    sed -i -E "s/^(\s*\"div\\\\\(alphaRhoPhi\.\*,U\.\*\\\\\)\"\s+Gauss )[^;]+;/\1$divu;/" "$d/system/fvSchemes"
+    grep -qE "alphaRhoPhi.*U.*Gauss $divu;" "$d/system/fvSchemes" \
+      || { echo "drum-numerical: div(alphaRhoPhi.*,U.*) not set" >&2; exit 2; }
+  fi
   if [ -n "$ddtu" ]; then
     sed -i -E "s/^(\s*ddt\(alpha\.[a-z]+,thermo:rho\.[a-z]+,U\.[a-z]+\)\s+)[A-Za-z]+;/\1$ddtu;/" "$d/system/fvSchemes"
     [ "$(grep -cE "^\s*ddt\(alpha\.[a-z]+,thermo:rho\.[a-z]+,U\.[a-z]+\)\s+$ddtu;" "$d/system/fvSchemes")" = 2 ] \
