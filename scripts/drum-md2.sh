@@ -7,14 +7,20 @@
 # report of all variants in WORK/report by converters/drum_report.py.
 #
 #   scripts/drum-md2.sh [--end T] [--work DIR] [--variants "slidingWall rotorStator"]
+#                       [--div-u SCHEME]
+#
+# --div-u SCHEME  the momentum equations' convection, the divSchemes entries
+#               div(alphaRhoPhi.*,U.*) (upwind as shipped; e.g. "limitedLinearV 1", which the
+#               two-fluid solver runs deferred)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-end=20; work=/tmp/granfoam-drum-md2; variants="slidingWall rotorStator"
+end=20; work=/tmp/granfoam-drum-md2; variants="slidingWall rotorStator"; divu=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --end) end="$2"; shift 2 ;;
     --work) work="$2"; shift 2 ;;
     --variants) variants="$2"; shift 2 ;;
+    --div-u) divu="$2"; shift 2 ;;
     *) echo "unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -25,6 +31,11 @@ mkdir -p "$work"
 for v in $variants; do
   d="$work/$v"
   "$root/foam-cases/drum-md2/prepare.sh" "$d" "$v" "$end" > /dev/null
+  if [ -n "$divu" ]; then
+    sed -i -E "s/^(\s*\"div\\\\\(alphaRhoPhi\.\*,U\.\*\\\\\)\"\s+Gauss )[^;]+;/\1$divu;/" "$d/system/fvSchemes"
+    grep -qE "alphaRhoPhi.*U.*Gauss $divu;" "$d/system/fvSchemes" \
+      || { echo "drum-md2: div(alphaRhoPhi.*,U.*) not set" >&2; exit 2; }
+  fi
   t0=$(date +%s.%N)
   (cd "$d" && "$gf" run -case . > log.granfoam 2>&1)
   t1=$(date +%s.%N)
