@@ -202,7 +202,7 @@ pub fn div_scheme(s: &FvSchemes, term: &str) -> Result<DivScheme, FoamError> {
         }
         ("upwind", 0) => ConvectionScheme::Upwind,
         ("linearUpwind", 1) => ConvectionScheme::LinearUpwind(grad_scheme(s, arg.unwrap_or(""))?),
-        ("limitedLinear", 1) => {
+        (lim @ ("limitedLinear" | "limitedLinearV"), 1) => {
             let a = arg.unwrap_or("");
             let k: f64 = a.parse().map_err(|_| unsupported(&w[1..].join(" ")))?;
             if !(0.0..=1.0).contains(&k) {
@@ -211,29 +211,14 @@ pub fn div_scheme(s: &FvSchemes, term: &str) -> Result<DivScheme, FoamError> {
                     "divSchemes",
                     term,
                     &w[1..].join(" "),
-                    "limitedLinear <k> with 0 <= k <= 1",
+                    &format!("{lim} <k> with 0 <= k <= 1"),
                 ));
             }
-            ConvectionScheme::LimitedLinear {
-                k,
-                grad: limiter_grad()?,
-            }
-        }
-        ("limitedLinearV", 1) => {
-            let a = arg.unwrap_or("");
-            let k: f64 = a.parse().map_err(|_| unsupported(&w[1..].join(" ")))?;
-            if !(0.0..=1.0).contains(&k) {
-                return Err(bad(
-                    s,
-                    "divSchemes",
-                    term,
-                    &w[1..].join(" "),
-                    "limitedLinearV <k> with 0 <= k <= 1",
-                ));
-            }
-            ConvectionScheme::LimitedLinearV {
-                k,
-                grad: limiter_grad()?,
+            let grad = limiter_grad()?;
+            if lim == "limitedLinear" {
+                ConvectionScheme::LimitedLinear { k, grad }
+            } else {
+                ConvectionScheme::LimitedLinearV { k, grad }
             }
         }
         ("vanLeer", 0) => ConvectionScheme::VanLeer {

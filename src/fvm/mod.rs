@@ -596,6 +596,22 @@ boundaryField {{ {patches} }}"
         GeoField::from_vol(vf, mesh, geo, "psi").unwrap()
     }
 
+    /// A face flux of both signs on the first `n` faces: S·(1, −0.6, 0.2), scaled per internal
+    /// face by 0.6, 0.9 or 1.2.
+    fn test_flux(mesh: &PolyMesh, geo: &Geometry, n: usize) -> Vec<f64> {
+        let ni = mesh.n_internal_faces();
+        (0..n)
+            .map(|f| {
+                let s = if f < ni {
+                    0.6 + 0.3 * (f % 3) as f64
+                } else {
+                    1.0
+                };
+                geo.face_areas[f].dot(&Vec3::new(1.0, -0.6, 0.2)) * s
+            })
+            .collect()
+    }
+
     /// limitedLinearV limits a vector field with the scalar ratio along the face's difference:
     /// on ψ = (f, 2f, 0) its weights are limitedLinear's on f (the ratio is the same), and
     /// they lie between upwind and linear; on a field whose components differ it is not the
@@ -617,12 +633,7 @@ boundaryField {{ {patches} }}"
                 .collect(),
         );
         let ni = mesh.n_internal_faces();
-        let phi: Vec<f64> = (0..ni)
-            .map(|k| {
-                geo.face_areas[k].dot(&Vec3::new(1.0, -0.6, 0.2))
-                    * (1.0 + 0.3 * (k % 3) as f64 - 0.4)
-            })
-            .collect();
+        let phi = test_flux(&mesh, &geo, ni);
         let (k, grad) = (1.0, GradScheme::GAUSS_LINEAR);
         let wv = convection_weights(
             &mesh,
@@ -713,13 +724,7 @@ boundaryField {{ {patches} }}"
                 .collect(),
         );
         let ni = mesh.n_internal_faces();
-        let mut phi: Vec<f64> = (0..ni)
-            .map(|k| {
-                geo.face_areas[k].dot(&Vec3::new(1.0, -0.6, 0.2))
-                    * (1.0 + 0.3 * (k % 3) as f64 - 0.4)
-            })
-            .collect();
-        phi.extend((ni..mesh.n_faces()).map(|f| geo.face_areas[f].dot(&Vec3::new(1.0, -0.6, 0.2))));
+        let phi = test_flux(&mesh, &geo, mesh.n_faces());
         let sch = ConvectionScheme::LimitedLinearV {
             k: 1.0,
             grad: GradScheme::GAUSS_LINEAR,
@@ -741,7 +746,7 @@ boundaryField {{ {patches} }}"
             }
             out
         };
-        let (a, b) = (op(&imp), op(&dfr));
+        let (a, b, c_up) = (op(&imp), op(&dfr), op(&up));
         let scale = a.iter().map(|v| v.norm()).fold(0.0, f64::max);
         let mut differs = false;
         for c in 0..mesh.n_cells {
@@ -751,7 +756,7 @@ boundaryField {{ {patches} }}"
                 a[c],
                 b[c]
             );
-            differs |= (op(&up)[c] - a[c]).norm() > 1e-9 * scale;
+            differs |= (c_up[c] - a[c]).norm() > 1e-9 * scale;
         }
         assert!(differs, "the limiter changed nothing");
     }

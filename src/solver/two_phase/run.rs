@@ -36,7 +36,7 @@ pub fn momentum_scheme_warnings(case: &Path, phases: &[&str]) -> Result<Vec<Stri
     let schemes = crate::case::FvSchemes::read(case)?;
     let mut out = Vec::new();
     for ph in phases {
-        let term = format!("div(alphaRhoPhi.{ph},U.{ph})");
+        let term = super::solver::momentum_div_term(ph);
         if let crate::discretisation::ConvectionScheme::LimitedLinearV { .. } =
             crate::discretisation::convection_scheme_or_upwind(&schemes, &term)?
         {
@@ -455,30 +455,42 @@ fn particle_pressure_courant(tc: &TwoPhaseCase, st: &TwoPhaseState, dt: f64) -> 
 
 #[cfg(test)]
 mod tests {
-    /// A two-fluid case whose laplacianSchemes ask for a correction is warned about; the
-    /// shipped drum case (uncorrected) is not.
+    /// The shipped drum case's directory.
+    fn drum() -> std::path::PathBuf {
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("foam-cases/drum-numerical")
+    }
+
+    /// `f` on a temporary case holding the drum's fvSchemes with `from` replaced by `to`.
+    fn with_drum_schemes<R>(
+        tag: &str,
+        from: &str,
+        to: &str,
+        f: impl FnOnce(&std::path::Path) -> R,
+    ) -> R {
+        let dir = std::env::temp_dir().join(format!("granfoam-{tag}-{}", std::process::id()));
+        std::fs::create_dir_all(dir.join("system")).unwrap();
+        let text = std::fs::read_to_string(drum().join("system/fvSchemes")).unwrap();
+        assert!(text.contains(from), "the drum's fvSchemes has no '{from}'");
+        std::fs::write(dir.join("system/fvSchemes"), text.replace(from, to)).unwrap();
+        let r = f(&dir);
+        let _ = std::fs::remove_dir_all(&dir);
+        r
+    }
+
     /// limitedLinearV for a phase's momentum (the fluidisedBed tutorials') is said to run
     /// deferred; the shipped drum case asks for upwind and gets no note.
     #[test]
     fn momentum_limited_linear_v_is_noted() {
-        let repo = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-        let drum = repo.join("foam-cases/drum-numerical");
         let phases = ["particles", "air"];
-        assert!(super::momentum_scheme_warnings(&drum, &phases)
+        assert!(super::momentum_scheme_warnings(&drum(), &phases)
             .unwrap()
             .is_empty());
-        let dir = std::env::temp_dir().join(format!("granfoam-momwarn-{}", std::process::id()));
-        std::fs::create_dir_all(dir.join("system")).unwrap();
-        let text = std::fs::read_to_string(drum.join("system/fvSchemes"))
-            .unwrap()
-            .replace(
-                "\"div\\(alphaRhoPhi.*,U.*\\)\"      Gauss upwind;",
-                "\"div\\(alphaRhoPhi.*,U.*\\)\"      Gauss limitedLinearV 1;",
-            );
-        assert!(text.contains("limitedLinearV 1;"));
-        std::fs::write(dir.join("system/fvSchemes"), text).unwrap();
-        let w = super::momentum_scheme_warnings(&dir, &phases).unwrap();
-        let _ = std::fs::remove_dir_all(&dir);
+        let w = with_drum_schemes(
+            "momwarn",
+            "\"div\\(alphaRhoPhi.*,U.*\\)\"      Gauss upwind;",
+            "\"div\\(alphaRhoPhi.*,U.*\\)\"      Gauss limitedLinearV 1;",
+            |dir| super::momentum_scheme_warnings(dir, &phases).unwrap(),
+        );
         assert_eq!(w.len(), 2, "{w:?}");
         assert!(
             w[0].contains("U.particles") && w[0].contains("deferred"),
@@ -487,22 +499,17 @@ mod tests {
         );
     }
 
+    /// A two-fluid case whose laplacianSchemes ask for a correction is warned about; the
+    /// shipped drum case (uncorrected) is not.
     #[test]
     fn corrected_laplacian_is_warned_about() {
-        let repo = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-        let drum = repo.join("foam-cases/drum-numerical");
-        assert_eq!(super::laplacian_warning(&drum).unwrap(), None);
-        let dir = std::env::temp_dir().join(format!("granfoam-lapwarn-{}", std::process::id()));
-        std::fs::create_dir_all(dir.join("system")).unwrap();
-        let text = std::fs::read_to_string(drum.join("system/fvSchemes"))
-            .unwrap()
-            .replace(
-                "default         Gauss linear uncorrected;",
-                "default         Gauss linear corrected;",
-            );
-        std::fs::write(dir.join("system/fvSchemes"), text).unwrap();
-        let w = super::laplacian_warning(&dir).unwrap();
-        let _ = std::fs::remove_dir_all(&dir);
+        assert_eq!(super::laplacian_warning(&drum()).unwrap(), None);
+        let w = with_drum_schemes(
+            "lapwarn",
+            "default         Gauss linear uncorrected;",
+            "default         Gauss linear corrected;",
+            |dir| super::laplacian_warning(dir).unwrap(),
+        );
         let w = w.expect("a warning");
         assert!(
             w.contains("uncorrected") && w.contains("laplacianSchemes"),

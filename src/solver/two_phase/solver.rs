@@ -76,7 +76,9 @@
 
 use super::setup::{PhaseTurbulence, TwoPhaseSetup};
 use crate::case::{FvSchemes, FvSolution};
-use crate::discretisation::{ConvectionScheme, DdtScheme, LaplacianScheme};
+use crate::discretisation::{
+    convection_scheme_or_upwind, ConvectionScheme, DdtScheme, LaplacianScheme,
+};
 use crate::fields::{GeoField, VolField};
 use crate::io::foam::{read_file, FoamError};
 use crate::matrix::{FvMatrix, LduAddressing};
@@ -98,6 +100,11 @@ pub const ALPHA_PICARD_MIN_DIFFUSION: f64 = 0.1;
 /// The momentum equation's ddtSchemes term of phase `name`, as twoPhaseEulerFoam names it.
 pub fn momentum_ddt_term(name: &str) -> String {
     format!("ddt(alpha.{name},thermo:rho.{name},U.{name})")
+}
+
+/// The divSchemes term of a phase's momentum convection.
+pub(super) fn momentum_div_term(phase: &str) -> String {
+    format!("div(alphaRhoPhi.{phase},U.{phase})")
 }
 
 /// The time schemes: each phase's momentum term (see [`momentum_ddt_term`]) may be `Euler`
@@ -171,6 +178,9 @@ pub struct TwoPhaseCase {
     /// The time scheme of each phase's momentum equation (`ddt(alpha.<k>,thermo:rho.<k>,U.<k>)`:
     /// Euler or backward; every other term Euler).
     pub ddt_u: [DdtScheme; 2],
+    /// The phases' momentum convection schemes (`div(alphaRhoPhi.<phase>,U.<phase>)`, upwind
+    /// without an entry), read once.
+    pub div_u: [ConvectionScheme; 2],
     /// fvSolution.
     pub solution: FvSolution,
     /// Linear solvers, reused.
@@ -301,6 +311,10 @@ impl TwoPhaseCase {
         let addr = Arc::new(LduAddressing::from_mesh(&mesh));
         let schemes = FvSchemes::read(&setup.case)?;
         let ddt_u = check_ddt_schemes(&schemes, &[&setup.phases[0].name, &setup.phases[1].name])?;
+        let div_u = [
+            convection_scheme_or_upwind(&schemes, &momentum_div_term(&setup.phases[0].name))?,
+            convection_scheme_or_upwind(&schemes, &momentum_div_term(&setup.phases[1].name))?,
+        ];
         let solution = FvSolution::read(&setup.case)?;
         let dirs = solution_directions(&mesh, &geo);
         let g = setup.g;
@@ -318,6 +332,7 @@ impl TwoPhaseCase {
             addr,
             schemes,
             ddt_u,
+            div_u,
             solution,
             solvers: Default::default(),
             directions: [dirs[0] == 1, dirs[1] == 1, dirs[2] == 1],
@@ -1132,13 +1147,11 @@ impl TwoPhaseCase {
                         .map(|((p, a), r)| p * (1.0 - a) * r)
                         .collect()
                 };
-                let name = format!("div(alphaRhoPhi.{},U.{})", ph.name, ph.name);
                 // limitedLinearV deferred: upwind in the matrix, its TVD face values as an
                 // explicit correction on the current U (see run::momentum_scheme_warnings):
                 // fully implicit, its weights made the laminar fluidisedBed tutorial's
                 // momentum solve diverge at t = 1.59 s
-                let written =
-                    crate::discretisation::convection_scheme_or_upwind(&self.schemes, &name)?;
+                let written = self.div_u[k];
                 let conv = match written {
                     ConvectionScheme::LimitedLinearV { .. } => {
                         fvm::div_deferred(&self.addr, mesh, geo, &mass_flux, &st.u[k], written)
@@ -1645,14 +1658,8 @@ impl TwoPhaseCase {
         // the scheme's difference from upwind as an explicit face correction evaluated on
         // the latest α (deferred correction, `nAlphaCorr` passes; each face still carries
         // one flux, so Σ α V stays exact)
-        let scheme = crate::discretisation::convection_scheme_or_upwind(
-            &self.schemes,
-            &format!("div(phi,{name})"),
-        )?;
-        let scheme_r = crate::discretisation::convection_scheme_or_upwind(
-            &self.schemes,
-            &format!("div(phir,{name})"),
-        )?;
+        let scheme = convection_scheme_or_upwind(&self.schemes, &format!("div(phi,{name})"))?;
+        let scheme_r = convection_scheme_or_upwind(&self.schemes, &format!("div(phir,{name})"))?;
         let passes = if scheme == ConvectionScheme::Upwind && scheme_r == ConvectionScheme::Upwind {
             1
         } else {
