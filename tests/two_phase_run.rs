@@ -276,6 +276,99 @@ fn drum_v1_short(variant: Variant) {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// A run restarted from a time it wrote goes on as the run itself did: `variant`'s coarse V1
+/// drum (backward momentum) run to t = 0.08 s with a write at 0.04, and again from 0.04;
+/// the largest difference of α_p, U_p and p_rgh at 0.08 s relative to each field's range
+/// is returned. Needs the face fluxes (`phi.<phase>`), their old-time level (`_0`), the α
+/// equation's face coefficients and the step size (`uniform/time`) written and read back:
+/// with the velocities interpolated to the faces instead, the first step's p_rgh solve of
+/// an MD2 restart started at an initial residual of 0.64 against 9e-6 in the run itself.
+fn restart_difference(variant: Variant, fields_only: bool) -> f64 {
+    let dir = drum_v1_case(variant, &format!("restart-{variant:?}-{fields_only}"));
+    let cd = dir.join("system/controlDict");
+    set_entry(&cd, "endTime", "0.08");
+    set_entry(&cd, "writeInterval", "0.04");
+    set_entry(&cd, "writeFormat", "binary");
+    assert!((run(&dir) - 0.08).abs() < 1e-9);
+    let again = tmp(&format!("restart-{variant:?}-{fields_only}-again"));
+    for d in ["system", "constant", "0.04"] {
+        common::copy_dir(&dir.join(d), &again.join(d));
+    }
+    if fields_only {
+        // only what an initial condition has: the fields, no fluxes, no old-time level
+        let t = again.join("0.04");
+        let _ = std::fs::remove_dir_all(t.join("uniform"));
+        for e in std::fs::read_dir(&t).unwrap().flatten() {
+            let n = e.file_name().to_string_lossy().to_string();
+            if n.starts_with("phi")
+                || n.ends_with("_0")
+                || n.starts_with("dps")
+                || n.starts_with("mobility")
+            {
+                std::fs::remove_file(e.path()).unwrap();
+            }
+        }
+    }
+    assert!((run(&again) - 0.08).abs() < 1e-9);
+    let mut mesh = read_poly_mesh(&dir).unwrap();
+    if variant == Variant::RotorStator {
+        mesh.points =
+            granfoam::mesh::io::read_points_file(&dir.join("0.08/polyMesh/points")).unwrap();
+    }
+    let rel = |a: &[f64], b: &[f64]| {
+        let (lo, hi) = min_max(a);
+        let d = a
+            .iter()
+            .zip(b)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max);
+        d / (hi - lo).max(1e-300)
+    };
+    let mut worst = 0.0f64;
+    for name in ["alpha.particles", "p_rgh"] {
+        let a = read_vol_field::<f64>(&dir.join("0.08"), name, &mesh).unwrap();
+        let b = read_vol_field::<f64>(&again.join("0.08"), name, &mesh).unwrap();
+        let r = rel(&a.internal, &b.internal);
+        println!("{variant:?} {name}: restart differs by {r:e} of the range");
+        worst = worst.max(r);
+    }
+    let a = read_vol_field::<Vec3>(&dir.join("0.08"), "U.particles", &mesh).unwrap();
+    let b = read_vol_field::<Vec3>(&again.join("0.08"), "U.particles", &mesh).unwrap();
+    for c in 0..2 {
+        let x: Vec<f64> = a.internal.iter().map(|v| v[c]).collect();
+        let y: Vec<f64> = b.internal.iter().map(|v| v[c]).collect();
+        let r = rel(&x, &y);
+        println!("{variant:?} U.particles[{c}]: restart differs by {r:e} of the range");
+        worst = worst.max(r);
+    }
+    if std::env::var("KEEP").is_err() {
+        let _ = std::fs::remove_dir_all(&dir);
+        let _ = std::fs::remove_dir_all(&again);
+    }
+    worst
+}
+
+#[test]
+fn drum_v1_restart_continues_the_run() {
+    // conformal mesh: everything the step carries is written; what remains is p_rgh's solver
+    // tolerance: GAMG agglomerates on the first matrix it is given (no face-area weights are
+    // passed, so faceAreaPair falls back to |a_f|), which is another one after a restart
+    // (the same initial residuals, final ones within tolerance: 8.3e-7 of p_rgh's range)
+    let sw = restart_difference(Variant::SlidingWall, false);
+    assert!(sw < 1e-5, "sliding-wall restart differs by {sw:e}");
+    // from the fields alone (the fluxes interpolated from U, one Euler step) it does not
+    let cold = restart_difference(Variant::SlidingWall, true);
+    assert!(
+        cold > 100.0 * sw,
+        "a start from the fields alone differs by {cold:e} only"
+    );
+    // rotor/stator: the interface sub-faces' fluxes are written on their base faces and
+    // spread back conservatively (each cell keeps its net flux), which is not exactly the
+    // split they had
+    let rs = restart_difference(Variant::RotorStator, false);
+    assert!(rs < 1e-5, "rotor/stator restart differs by {rs:e}");
+}
+
 /// twoPhaseEulerFoam's laminar fluidisedBed tutorial copied to a temporary case and meshed by
 /// OpenFOAM's blockMesh (`cells` replaces its 30 x 200 x 1); `None`, with a message, where
 /// OpenFOAM is not installed.

@@ -4,4 +4,7 @@ pub mod control;
 pub mod time_dirs;
 
 pub use control::{ControlDict, FvSchemes, FvSolution, SolverControls};
-pub use time_dirs::{latest_time, list_times, time_name, write_time_dir, TimeDir};
+pub use time_dirs::{
+    latest_time, list_times, read_uniform_time, time_name, write_time_dir, write_uniform_time,
+    TimeDir,
+};

@@ -122,6 +122,64 @@ pub fn write_time_dir(
     Ok(target)
 }
 
+/// Write `<time dir>/uniform/time` as OpenFOAM does (value, name, deltaT, deltaT0): the
+/// time to full precision (the directory's name is rounded to `timePrecision`) and the
+/// step size, which a restart from this time goes on with. `dir` is the time directory.
+pub fn write_uniform_time(
+    dir: &Path,
+    time_name: &str,
+    value: f64,
+    delta_t: f64,
+) -> Result<(), FoamError> {
+    use crate::io::foam::{Dict, Format, Header, Item};
+    let u = dir.join("uniform");
+    std::fs::create_dir_all(&u).map_err(|e| FoamError::Io {
+        file: u.display().to_string(),
+        source: e,
+    })?;
+    let h = Header {
+        format: Format::Ascii,
+        class: "dictionary".into(),
+        object: "time".into(),
+        location: Some(format!("{time_name}/uniform")),
+        note: None,
+    };
+    let mut d = Dict::new();
+    d.set_stream("value", vec![Item::Scalar(value)]);
+    d.set_stream("name", vec![Item::Str(time_name.into())]);
+    d.set_stream("deltaT", vec![Item::Scalar(delta_t)]);
+    d.set_stream("deltaT0", vec![Item::Scalar(delta_t)]);
+    let bytes = crate::io::foam::file_bytes(&h, &d, &[]);
+    crate::io::foam::write_atomic(&u.join("time"), &bytes, false)
+}
+
+/// `value` and `deltaT` of `<time dir>/uniform/time`, if that file exists (a time written by
+/// a run).
+pub fn read_uniform_time(dir: &Path) -> Result<Option<(f64, f64)>, FoamError> {
+    let p = dir.join("uniform/time");
+    if !p.exists() {
+        return Ok(None);
+    }
+    let f = crate::io::foam::read_file(&p)?;
+    let get = |key: &str| -> Result<f64, FoamError> {
+        match f.dict.opt_scalar(key)? {
+            Some(x) if x.is_finite() => Ok(x),
+            _ => Err(FoamError::content(
+                f.dict.location(key),
+                format!("'{key}': a number was expected"),
+            )),
+        }
+    };
+    let (value, dt) = (get("value")?, get("deltaT")?);
+    if dt <= 0.0 {
+        return Err(FoamError::content(
+            f.dict.location("deltaT"),
+            format!("deltaT {dt}: a positive step size was expected"),
+        ));
+    }
+    Ok(Some((value, dt)))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -486,6 +486,11 @@ impl MovingMesh {
             .with_regions(self.cell_regions())
     }
 
+    /// |S| of the base mesh's faces (rotation leaves them unchanged).
+    pub fn base_face_areas(&self) -> Vec<f64> {
+        self.base_geo.face_areas.iter().map(|s| s.norm()).collect()
+    }
+
     /// Give back the stitched geometry of an earlier step, once the solver has replaced it:
     /// the next re-stitching reuses its arrays instead of allocating new ones.
     pub fn recycle_geometry(&mut self, g: Geometry) {

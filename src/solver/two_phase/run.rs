@@ -78,7 +78,13 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
             ));
         }
     }
-    let mut moving = MovingMesh::new(mesh.clone(), &setup.motion, start.value)?;
+    // a restart goes on from the time to full precision and, with adjustTimeStep, with the
+    // last step's Δt (uniform/time, where a run wrote it; the directory's name is the time
+    // rounded to timePrecision)
+    let written = crate::case::read_uniform_time(&case.join(&start.name))?
+        .filter(|(v, _)| (v - start.value).abs() <= 1e-4 * v.abs().max(1.0));
+    let t0 = written.map_or(start.value, |(v, _)| v);
+    let mut moving = MovingMesh::new(mesh.clone(), &setup.motion, t0)?;
     let mut tc = match &mut moving {
         Some(mm) => {
             let m = std::mem::take(&mut mm.stitched.mesh);
@@ -98,7 +104,12 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
             log.line(&r.to_string());
         }
     }
-    let mut st = tc.read_state(&case.join(&start.name))?;
+    let mut st = tc.read_state(
+        &case.join(&start.name),
+        moving.as_ref().map(|m| &m.stitched),
+        moving.as_ref().map(|m| &m.base),
+        moving.as_ref().is_some_and(|m| m.rotating()),
+    )?;
     let scheme_name = |s: crate::discretisation::DdtScheme| match s {
         crate::discretisation::DdtScheme::Backward => "backward",
         _ => "Euler",
@@ -110,7 +121,7 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
         scheme_name(tc.ddt_u[1]),
         tc.setup.phases[1].name
     ));
-    tc.update_mrf_frame_flux(start.value);
+    tc.update_mrf_frame_flux(t0);
     for z in &tc.mrf {
         log.line(&format!(
             "MRF zone {} on cellZone {} ({} cells)",
@@ -124,8 +135,11 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
         case.display(),
         start.name
     ));
-    let mut dt = cd.delta_t;
-    let mut t = start.value;
+    let mut dt = match written {
+        Some((_, x)) if cd.adjust_time_step => x,
+        _ => cd.delta_t,
+    };
+    let mut t = t0;
     let mut step = 0usize;
     // time-loop and mesh-motion wall time, logged at the end for a rotating mesh
     let run_start = std::time::Instant::now();
@@ -220,7 +234,7 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
         } || t >= cd.end_time - eps;
         let interrupted = stop.load(Ordering::SeqCst);
         if write || interrupted {
-            write_state(case, &tn, &tc, &st, &cd, moving.as_ref())?;
+            write_state(case, &tn, t, &tc, &st, &cd, moving.as_ref())?;
         }
         log.end_step(t, start.value, cd.end_time, step);
         if interrupted {
@@ -243,6 +257,7 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
 pub fn write_state(
     case: &Path,
     time_name: &str,
+    t: f64,
     tc: &TwoPhaseCase,
     st: &TwoPhaseState,
     cd: &ControlDict,
@@ -304,6 +319,103 @@ pub fn write_state(
                 fmt,
                 time_name,
             )?;
+        }
+        // backward momentum: the old-time level too (OpenFOAM's `U_0`, `phi_0`), the old
+        // flux on the current faces (on a rotating mesh the carried old flux defect plus
+        // S·U⁰_f there), so that a restart goes on with BDF2 instead of one Euler step
+        for k in 0..2 {
+            if tc.ddt_u[k] != crate::discretisation::DdtScheme::Backward || st.u[k].old.is_none() {
+                continue;
+            }
+            let mut u0 = st.u[k].to_vol();
+            u0.name = format!("U.{}_0", names[k]);
+            u0.internal = st.u[k].old_values().to_vec();
+            write_vol_field(dir, &u0, fmt, time_name)?;
+            let phi0: Vec<f64> = match &st.ddt_defect {
+                Some(def) => {
+                    let fixed = super::solver::fixed_faces(&tc.mesh, &st.u[k]);
+                    let fu = super::solver::flux_cells(
+                        &tc.mesh,
+                        &tc.geo,
+                        st.u[k].old_values(),
+                        &st.u[k],
+                        &fixed,
+                    );
+                    fu.iter().zip(&def[k]).map(|(a, b)| a + b).collect()
+                }
+                None => st.phi_old[k].clone(),
+            };
+            let (phi0, m) = match moving {
+                Some(mm) => {
+                    let mut b = vec![];
+                    mm.stitched.flux_to_base(&phi0, &mut b);
+                    (b, &mm.base)
+                }
+                None => (phi0, &tc.mesh),
+            };
+            crate::fields::surface::write_surface_scalar(
+                dir,
+                &format!("phi.{}_0", names[k]),
+                &phi0,
+                dims.clone(),
+                m,
+                fmt,
+                time_name,
+            )?;
+        }
+        // the step size (OpenFOAM's uniform/time): a restart goes on with it
+        if let Some(dt) = st.dt_last {
+            crate::case::write_uniform_time(dir, time_name, t, dt)?;
+        }
+        // what the next step takes from this one besides the fields, for a restart that
+        // continues the run: the particle flux without its particle-pressure part (the α
+        // equation's convecting flux) and the α equation's two face coefficients (per unit
+        // area; on a stitched mesh written on the base faces as fluxes are, times |S|)
+        let area: Vec<f64> = tc.geo.face_areas.iter().map(|s| s.norm()).collect();
+        let pp = &tc.setup.phases[tc.d()].name;
+        let carried: [(String, &[f64], [i64; 7], bool); 3] = [
+            (
+                format!("phiStar.{pp}"),
+                &st.phi_star,
+                [0, 3, -1, 0, 0, 0, 0],
+                false,
+            ),
+            (format!("dps.{pp}"), &st.dps, [0, 2, -1, 0, 0, 0, 0], true),
+            (
+                format!("mobility.{pp}"),
+                &st.mob_d,
+                [-1, 3, 1, 0, 0, 0, 0],
+                true,
+            ),
+        ];
+        for (name, x, dim, per_area) in carried {
+            let x: Vec<f64> = if per_area {
+                x.iter().zip(&area).map(|(a, s)| a * s).collect()
+            } else {
+                x.to_vec()
+            };
+            let (v, m) = match moving {
+                Some(mm) => {
+                    let mut b = vec![];
+                    mm.stitched.flux_to_base(&x, &mut b);
+                    (b, &mm.base)
+                }
+                None => (x, &tc.mesh),
+            };
+            let v: Vec<f64> = if per_area {
+                let base_area: Vec<f64> = match moving {
+                    Some(mm) => mm.base_face_areas(),
+                    None => area.clone(),
+                };
+                v.iter()
+                    .zip(&base_area)
+                    .map(|(a, s)| if *s > 0.0 { a / s } else { 0.0 })
+                    .collect()
+            } else {
+                v
+            };
+            let dims = Item::Sqr(dim.iter().map(|&x| Item::Label(x)).collect());
+            crate::fields::surface::write_surface_scalar(dir, &name, &v, dims, m, fmt, time_name)?;
         }
         if let Some(mm) = moving.filter(|mm| mm.rotating()) {
             crate::solver::piso::write_moving_points(dir, mm, cd.write_format)?;

@@ -386,7 +386,19 @@ impl TwoPhaseCase {
     }
 
     /// Read the fields of time directory `dir`.
-    pub fn read_state(&self, dir: &Path) -> Result<TwoPhaseState, FoamError> {
+    /// The state written in time directory `dir`. The phase fluxes are read from
+    /// `phi.<phase>` where present (as twoPhaseEulerFoam reads them: a restart continues
+    /// with the fluxes the run ended with, each face's own memory of the momentum
+    /// equation), else from the interpolated velocities. On a stitched mesh (`stitched`)
+    /// they are written on the base faces and spread onto the sub-faces so that every
+    /// cell keeps its net flux ([`crate::nonconformal::stitch::Stitched::flux_from_base_conservative`]).
+    pub fn read_state(
+        &self,
+        dir: &Path,
+        stitched: Option<&crate::nonconformal::stitch::Stitched>,
+        base: Option<&PolyMesh>,
+        rotating: bool,
+    ) -> Result<TwoPhaseState, FoamError> {
         let d = self.d();
         let names = [&self.setup.phases[0].name, &self.setup.phases[1].name];
         let alpha = read_scalar(dir, &format!("alpha.{}", names[d]), self)?;
@@ -408,28 +420,112 @@ impl TwoPhaseCase {
             }
             _ => None,
         };
-        let phi = [
-            fvc::flux(&self.mesh, &self.geo, &u[0]),
-            fvc::flux(&self.mesh, &self.geo, &u[1]),
-        ];
+        let read_phi = |k: usize| -> Result<Vec<f64>, FoamError> {
+            let name = format!("phi.{}", names[k]);
+            if !crate::io::foam::file::resolve(&dir.join(&name)).exists() {
+                return Ok(fvc::flux(&self.mesh, &self.geo, &u[k]));
+            }
+            match (stitched, base) {
+                (Some(s), Some(b)) => {
+                    let pb = crate::fields::surface::read_surface_scalar(dir, &name, b)?;
+                    let mut out = vec![];
+                    s.flux_from_base_conservative(&pb, &mut out);
+                    Ok(out)
+                }
+                _ => crate::fields::surface::read_surface_scalar(dir, &name, &self.mesh),
+            }
+        };
+        let phi = [read_phi(0)?, read_phi(1)?];
+        // what the last step left for the next (see `write_state`): the particle flux
+        // without its particle-pressure part and the α equation's face coefficients per
+        // unit area; without them (a first start) the flux itself and no implicit particle
+        // pressure in the first α step
+        let pp = &names[d];
+        let carried = |name: String, per_area: bool| -> Result<Option<Vec<f64>>, FoamError> {
+            if !crate::io::foam::file::resolve(&dir.join(&name)).exists() {
+                return Ok(None);
+            }
+            let area: Vec<f64> = self.geo.face_areas.iter().map(|s| s.norm()).collect();
+            Ok(Some(match (stitched, base) {
+                (Some(s), Some(b)) => {
+                    let mut pb = crate::fields::surface::read_surface_scalar(dir, &name, b)?;
+                    let mut out = vec![];
+                    if per_area {
+                        let bg = Geometry::new(b);
+                        for (x, a) in pb.iter_mut().zip(&bg.face_areas) {
+                            *x *= a.norm();
+                        }
+                        s.flux_from_base(&pb, &mut out);
+                        for (x, a) in out.iter_mut().zip(&area) {
+                            *x = if *a > 0.0 { *x / a } else { 0.0 };
+                        }
+                    } else {
+                        s.flux_from_base_conservative(&pb, &mut out);
+                    }
+                    out
+                }
+                _ => crate::fields::surface::read_surface_scalar(dir, &name, &self.mesh)?,
+            }))
+        };
+        // backward momentum: the old-time level written with the fields (`U.<phase>_0`,
+        // `phi.<phase>_0`, see `write_state`), as OpenFOAM reads it
+        let mut u = u;
+        let mut phi_old = phi.clone();
+        let mut ddt_defect: Option<[Vec<f64>; 2]> = None;
+        let mut dt_last = None;
+        for k in 0..2 {
+            let n0 = format!("U.{}_0", names[k]);
+            let p0 = format!("phi.{}_0", names[k]);
+            if self.ddt_u[k] != DdtScheme::Backward
+                || !crate::io::foam::file::resolve(&dir.join(&n0)).exists()
+                || !crate::io::foam::file::resolve(&dir.join(&p0)).exists()
+            {
+                continue;
+            }
+            let u0 = read_vector(dir, &n0, self)?;
+            let phi0 = match (stitched, base) {
+                (Some(s), Some(b)) => {
+                    let pb = crate::fields::surface::read_surface_scalar(dir, &p0, b)?;
+                    let mut out = vec![];
+                    s.flux_from_base_conservative(&pb, &mut out);
+                    out
+                }
+                _ => crate::fields::surface::read_surface_scalar(dir, &p0, &self.mesh)?,
+            };
+            if stitched.is_some_and(|_| rotating) {
+                let fixed = fixed_faces(&self.mesh, &u[k]);
+                let fu = flux_cells(&self.mesh, &self.geo, &u0.internal, &u[k], &fixed);
+                let def: Vec<f64> = phi0.iter().zip(&fu).map(|(a, b)| a - b).collect();
+                let nf = self.mesh.n_faces();
+                let dd = ddt_defect.get_or_insert_with(|| [vec![0.0; nf], vec![0.0; nf]]);
+                dd[k] = def;
+            } else {
+                phi_old[k] = phi0;
+            }
+            u[k].old = Some(u0.internal);
+            dt_last = crate::case::read_uniform_time(dir)?.map(|(_, dt)| dt);
+        }
+        let nf = self.mesh.n_faces();
+        let phi_star = carried(format!("phiStar.{pp}"), false)?.unwrap_or_else(|| phi[d].clone());
+        let dps = carried(format!("dps.{pp}"), true)?.unwrap_or_else(|| vec![0.0; nf]);
+        let mob_d = carried(format!("mobility.{pp}"), true)?.unwrap_or_else(|| vec![0.0; nf]);
         let particle_volume0 = alpha
             .internal
             .iter()
             .zip(&self.geo.cell_volumes)
             .map(|(a, v)| a * v)
             .sum();
-        let nf = self.mesh.n_faces();
         let thermal = self.read_thermal(dir, &p)?;
         let k_eps = self.read_k_epsilon(dir)?;
         Ok(TwoPhaseState {
             thermal,
             k_eps,
-            phi_star: phi[d].clone(),
-            phi_old: phi.clone(),
+            phi_star,
+            phi_old,
             phi_old_old: None,
             ddt_defect_old: None,
-            dt_last: None,
-            ddt_defect: None,
+            dt_last,
+            ddt_defect,
             p_rgh_history: Default::default(),
             p_rgh_guess: None,
             phi,
@@ -438,8 +534,8 @@ impl TwoPhaseCase {
             p_rgh,
             p,
             theta,
-            dps: vec![0.0; nf],
-            mob_d: vec![0.0; nf],
+            dps,
+            mob_d,
             alpha_phi: vec![0.0; nf],
             k_drag: vec![0.0; self.mesh.n_cells],
             particle_volume0,
