@@ -158,8 +158,10 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
         // the particle-pressure Courant number per second of Δt (it is linear in Δt):
         // evaluated once a step, for the Δt choice and the log
         let pp_co_rate = max_pp_co.map(|_| particle_pressure_courant(&tc, &st, 1.0));
+        // the Courant numbers are linear in Δt: evaluated once a step, per second of Δt
+        let co_rate = co_of(&tc, &st, 1.0);
         if cd.adjust_time_step {
-            let (co, aco) = co_of(&tc, &st, dt);
+            let (co, aco) = (co_rate.0 * dt, co_rate.1 * dt);
             let small = 1e-15;
             let mut fact = cd.max_co / (co + small);
             if let Some(m) = max_alpha_co {
@@ -201,7 +203,7 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
         t += dt;
         step += 1;
         let tn = time_name(t, cd.time_precision);
-        let (co, aco) = co_of(&tc, &st, dt);
+        let (co, aco) = (co_rate.0 * dt, co_rate.1 * dt);
         let pp_co = match pp_co_rate {
             Some(rate) => format!("  particle-pressure Courant max: {}", g6(rate * dt)),
             None => String::new(),
@@ -516,6 +518,9 @@ fn move_mesh(
     }
     tc.mesh = std::mem::take(&mut mm.stitched.mesh);
     let old_geo = std::mem::replace(&mut tc.geo, std::mem::take(&mut mm.stitched.geo));
+    *tc.reconstruction
+        .get_mut()
+        .unwrap_or_else(|e| e.into_inner()) = None;
     mm.recycle_geometry(old_geo);
     tc.addr = Arc::new(mm.addressing(&tc.mesh));
     tc.mesh_phi = Some(mm.mesh_phi.clone());

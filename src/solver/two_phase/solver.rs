@@ -167,6 +167,9 @@ pub(super) struct DdtOld {
 pub struct TwoPhaseCase {
     /// The dictionaries.
     pub setup: TwoPhaseSetup,
+    /// [`Reconstruction`] of the current geometry, built on first use; cleared where the
+    /// geometry changes (a rotor's step).
+    pub reconstruction: std::sync::Mutex<Option<Arc<Reconstruction>>>,
     /// Mesh.
     pub mesh: PolyMesh,
     /// Geometry.
@@ -326,6 +329,7 @@ impl TwoPhaseCase {
             .unwrap_or(true);
         let mrf = setup.read_mrf(&mesh)?;
         Ok(TwoPhaseCase {
+            reconstruction: std::sync::Mutex::new(None),
             setup,
             mesh,
             geo,
@@ -751,6 +755,59 @@ fn div_explicit_stress(
         *v /= *vol;
     }
     d
+}
+
+/// The geometry part of [`reconstruct`] without skipped faces: the inverse tensor
+/// (Σ_f S_f S_fᵀ/|S_f|)⁻¹ of every cell (zero where singular) and S_f/|S_f| of every face
+/// (zero on zero-area faces), so that a reconstruction is one pass over the faces.
+#[derive(Debug, Clone)]
+pub struct Reconstruction {
+    inv: Vec<nalgebra::Matrix3<f64>>,
+    unit: Vec<Vec3>,
+}
+
+impl Reconstruction {
+    /// The tensors and unit normals of `geo`.
+    pub fn new(mesh: &PolyMesh, geo: &Geometry) -> Self {
+        use nalgebra::Matrix3;
+        let mut t = vec![Matrix3::<f64>::zeros(); mesh.n_cells];
+        let mut unit = vec![Vec3::zeros(); mesh.n_faces()];
+        for f in 0..mesh.n_faces() {
+            let s = &geo.face_areas[f];
+            let m = s.norm();
+            if m == 0.0 {
+                continue;
+            }
+            unit[f] = s / m;
+            let ss = s * s.transpose() / m;
+            t[mesh.owner[f] as usize] += ss;
+            if f < mesh.n_internal_faces() {
+                t[mesh.neighbour[f] as usize] += ss;
+            }
+        }
+        let inv = t
+            .iter()
+            .map(|m| m.try_inverse().unwrap_or_else(Matrix3::zeros))
+            .collect();
+        Reconstruction { inv, unit }
+    }
+
+    /// [`reconstruct`] of the face fluxes `phi` (no face skipped).
+    pub fn apply(&self, mesh: &PolyMesh, phi: &[f64]) -> Vec<Vec3> {
+        let mut r = vec![Vec3::zeros(); mesh.n_cells];
+        let ni = mesh.n_internal_faces();
+        for f in 0..mesh.n_faces() {
+            let v = self.unit[f] * phi[f];
+            r[mesh.owner[f] as usize] += v;
+            if f < ni {
+                r[mesh.neighbour[f] as usize] += v;
+            }
+        }
+        for (x, m) in r.iter_mut().zip(&self.inv) {
+            *x = m * *x;
+        }
+        r
+    }
 }
 
 /// fvc::reconstruct: the cell vector whose face projections best fit the face fluxes,
@@ -2187,13 +2244,21 @@ impl TwoPhaseCase {
             }
         }
         // velocities
+        let recon = {
+            let mut g = self
+                .reconstruction
+                .lock()
+                .unwrap_or_else(|e| e.into_inner());
+            g.get_or_insert_with(|| Arc::new(Reconstruction::new(mesh, geo)))
+                .clone()
+        };
         for k in 0..2 {
             // the face forces only: the old-time part stays the cell's own (module docs)
             let diff: Vec<f64> = (0..nf).map(|f| st.phi[k][f] - phi_hbya_ddt[k][f]).collect();
             // all faces in the fit, fixed-velocity boundary faces included: leaving those
             // out (their flux difference is the wall's reaction) made the rotor/stator drum
             // diverge at the first re-match near t = 0.095 s; not understood yet
-            let r = reconstruct(mesh, geo, &diff, None);
+            let r = recon.apply(mesh, &diff);
             for cell in 0..ncells {
                 st.u[k].internal[cell] = hbya[k][cell] + r[cell];
             }
@@ -2519,6 +2584,52 @@ mod bound_tests {
                 "cell {c}: {} {}",
                 check[c],
                 alpha[c]
+            );
+        }
+    }
+}
+
+#[cfg(test)]
+mod reconstruction_tests {
+    use super::{reconstruct, Reconstruction};
+    use crate::mesh::{Geometry, Vec3};
+    use crate::meshgen::drum::{drum_mesh, DrumParams};
+
+    /// The cached reconstruction is `reconstruct` (no skipped faces) on the drum mesh's
+    /// distorted core and ring cells and its empty faces, and gives a uniform vector back
+    /// from its face fluxes.
+    #[test]
+    fn cached_reconstruction_is_reconstruct() {
+        let p = DrumParams {
+            n_core: 8,
+            n_ring: 4,
+            n_crown_tangential: 32,
+            n_crown_radial: 3,
+            ..DrumParams::conformal()
+        };
+        let mesh = drum_mesh(&p).unwrap();
+        let geo = Geometry::new(&mesh);
+        let rec = Reconstruction::new(&mesh, &geo);
+        let phi: Vec<f64> = (0..mesh.n_faces())
+            .map(|f| ((f * 7919) % 1000) as f64 / 1000.0 - 0.5)
+            .collect();
+        let a = reconstruct(&mesh, &geo, &phi, None);
+        let b = rec.apply(&mesh, &phi);
+        let scale = a.iter().fold(0.0f64, |m, v| m.max(v.norm()));
+        let err = a
+            .iter()
+            .zip(&b)
+            .fold(0.0f64, |m, (x, y)| m.max((x - y).norm()));
+        assert!(
+            err <= 1e-12 * scale,
+            "cached reconstruction off by {err:e} (scale {scale:e})"
+        );
+        let u = Vec3::new(0.3, -1.2, 0.0);
+        let phi_u: Vec<f64> = geo.face_areas.iter().map(|s| s.dot(&u)).collect();
+        for v in rec.apply(&mesh, &phi_u) {
+            assert!(
+                (v - u).norm() < 1e-12,
+                "uniform {u:?} reconstructed as {v:?}"
             );
         }
     }
