@@ -362,9 +362,9 @@ fn drum_v1_restart_continues_the_run() {
         cold > 100.0 * sw,
         "a start from the fields alone differs by {cold:e} only"
     );
-    // rotor/stator: the interface sub-faces' fluxes are written on their base faces and
-    // spread back conservatively (each cell keeps its net flux), which is not exactly the
-    // split they had
+    // rotor/stator: the interface sub-faces' values are written beside the base faces'
+    // (interfaceSubFaces) and taken back from there (spread from the base faces instead,
+    // conservatively, the difference was 1.4e-6)
     let rs = restart_difference(Variant::RotorStator, false);
     assert!(rs < 1e-5, "rotor/stator restart differs by {rs:e}");
 }

@@ -303,7 +303,21 @@ pub fn write_state(
                 .map(|&x| Item::Label(x))
                 .collect(),
         );
+        // the interface sub-faces' values of every face field written (stitched mesh)
+        let mut sub: Vec<(String, Vec<f64>)> = vec![];
+        let sub_of = |x: &[f64]| -> Vec<f64> {
+            moving.map_or(vec![], |mm| {
+                mm.stitched
+                    .subs
+                    .iter()
+                    .map(|sf| x[sf.face as usize])
+                    .collect()
+            })
+        };
         for k in 0..2 {
+            if moving.is_some() {
+                sub.push((format!("phi.{}", names[k]), sub_of(&st.phi[k])));
+            }
             let (phi, m) = match moving {
                 Some(mm) => {
                     let mut b = vec![];
@@ -347,6 +361,9 @@ pub fn write_state(
                 }
                 None => st.phi_old[k].clone(),
             };
+            if moving.is_some() {
+                sub.push((format!("phi.{}_0", names[k]), sub_of(&phi0)));
+            }
             let (phi0, m) = match moving {
                 Some(mm) => {
                     let mut b = vec![];
@@ -391,6 +408,9 @@ pub fn write_state(
             ),
         ];
         for (name, x, dim, per_area) in carried {
+            if moving.is_some() {
+                sub.push((name.clone(), sub_of(x)));
+            }
             let x: Vec<f64> = if per_area {
                 x.iter().zip(&area).map(|(a, s)| a * s).collect()
             } else {
@@ -418,6 +438,9 @@ pub fn write_state(
             };
             let dims = Item::Sqr(dim.iter().map(|&x| Item::Label(x)).collect());
             crate::fields::surface::write_surface_scalar(dir, &name, &v, dims, m, fmt, time_name)?;
+        }
+        if moving.is_some() {
+            crate::fields::surface::write_sub_faces(dir, time_name, &sub, fmt)?;
         }
         if let Some(mm) = moving.filter(|mm| mm.rotating()) {
             crate::solver::piso::write_moving_points(dir, mm, cd.write_format)?;

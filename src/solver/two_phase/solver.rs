@@ -394,8 +394,10 @@ impl TwoPhaseCase {
     /// `phi.<phase>` where present (as twoPhaseEulerFoam reads them: a restart continues
     /// with the fluxes the run ended with, each face's own memory of the momentum
     /// equation), else from the interpolated velocities. On a stitched mesh (`stitched`)
-    /// they are written on the base faces and spread onto the sub-faces so that every
-    /// cell keeps its net flux ([`crate::nonconformal::stitch::Stitched::flux_from_base_conservative`]).
+    /// they are written on the base faces, the sub-faces' own values in
+    /// `interfaceSubFaces` ([`crate::fields::surface::write_sub_faces`]), taken from there;
+    /// without that file they are spread onto the sub-faces so that every cell keeps its net
+    /// flux ([`crate::nonconformal::stitch::Stitched::flux_from_base_conservative`]).
     pub fn read_state(
         &self,
         dir: &Path,
@@ -424,6 +426,20 @@ impl TwoPhaseCase {
             }
             _ => None,
         };
+        // a stitched mesh: the sub-faces' own values where the run wrote them
+        let written_subs = match stitched {
+            Some(s) => crate::fields::surface::read_sub_faces(dir, s.subs.len())?,
+            None => vec![],
+        };
+        let sub_values = |name: &str, out: &mut [f64]| {
+            if let (Some(s), Some((_, v))) =
+                (stitched, written_subs.iter().find(|(n, _)| n == name))
+            {
+                for (sf, x) in s.subs.iter().zip(v) {
+                    out[sf.face as usize] = *x;
+                }
+            }
+        };
         let read_phi = |k: usize| -> Result<Vec<f64>, FoamError> {
             let name = format!("phi.{}", names[k]);
             if !crate::io::foam::file::resolve(&dir.join(&name)).exists() {
@@ -434,6 +450,7 @@ impl TwoPhaseCase {
                     let pb = crate::fields::surface::read_surface_scalar(dir, &name, b)?;
                     let mut out = vec![];
                     s.flux_from_base_conservative(&pb, &mut out);
+                    sub_values(&name, &mut out);
                     Ok(out)
                 }
                 _ => crate::fields::surface::read_surface_scalar(dir, &name, &self.mesh),
@@ -466,6 +483,7 @@ impl TwoPhaseCase {
                     } else {
                         s.flux_from_base_conservative(&pb, &mut out);
                     }
+                    sub_values(&name, &mut out);
                     out
                 }
                 _ => crate::fields::surface::read_surface_scalar(dir, &name, &self.mesh)?,
@@ -492,6 +510,7 @@ impl TwoPhaseCase {
                     let pb = crate::fields::surface::read_surface_scalar(dir, &p0, b)?;
                     let mut out = vec![];
                     s.flux_from_base_conservative(&pb, &mut out);
+                    sub_values(&p0, &mut out);
                     out
                 }
                 _ => crate::fields::surface::read_surface_scalar(dir, &p0, &self.mesh)?,
