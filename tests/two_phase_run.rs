@@ -283,14 +283,31 @@ fn drum_v1_short(variant: Variant) {
 /// equation's face coefficients and the step size (`uniform/time`) written and read back:
 /// with the velocities interpolated to the faces instead, the first step's p_rgh solve of
 /// an MD2 restart started at an initial residual of 0.64 against 9e-6 in the run itself.
-fn restart_difference(variant: Variant, fields_only: bool) -> f64 {
-    let dir = drum_v1_case(variant, &format!("restart-{variant:?}-{fields_only}"));
+fn restart_difference(variant: Variant, fields_only: bool, static_rotor: bool) -> f64 {
+    let dir = drum_v1_case(
+        variant,
+        &format!("restart-{variant:?}-{fields_only}-{static_rotor}"),
+    );
+    if static_rotor {
+        // the rotor/stator mesh with its crown at rest and the wall turning (the shipped
+        // staticRotor variant)
+        set_entry(&dir.join("constant/dynamicMeshDict"), "omega", "0");
+        for f in ["U.air", "U.particles"] {
+            edit(
+                &dir.join("0").join(f),
+                "type            movingWallVelocity;",
+                "type            rotatingWallVelocity;\n        origin          (0 0 0);\n        axis            (0 0 1);\n        omega           1.21;",
+            );
+        }
+    }
     let cd = dir.join("system/controlDict");
     set_entry(&cd, "endTime", "0.08");
     set_entry(&cd, "writeInterval", "0.04");
     set_entry(&cd, "writeFormat", "binary");
     assert!((run(&dir) - 0.08).abs() < 1e-9);
-    let again = tmp(&format!("restart-{variant:?}-{fields_only}-again"));
+    let again = tmp(&format!(
+        "restart-{variant:?}-{fields_only}-{static_rotor}-again"
+    ));
     for d in ["system", "constant", "0.04"] {
         common::copy_dir(&dir.join(d), &again.join(d));
     }
@@ -354,10 +371,10 @@ fn drum_v1_restart_continues_the_run() {
     // tolerance: GAMG agglomerates on the first matrix it is given (no face-area weights are
     // passed, so faceAreaPair falls back to |a_f|), which is another one after a restart
     // (the same initial residuals, final ones within tolerance: 8.3e-7 of p_rgh's range)
-    let sw = restart_difference(Variant::SlidingWall, false);
+    let sw = restart_difference(Variant::SlidingWall, false, false);
     assert!(sw < 1e-5, "sliding-wall restart differs by {sw:e}");
     // from the fields alone (the fluxes interpolated from U, one Euler step) it does not
-    let cold = restart_difference(Variant::SlidingWall, true);
+    let cold = restart_difference(Variant::SlidingWall, true, false);
     assert!(
         cold > 100.0 * sw,
         "a start from the fields alone differs by {cold:e} only"
@@ -365,8 +382,13 @@ fn drum_v1_restart_continues_the_run() {
     // rotor/stator: the interface sub-faces' values are written beside the base faces'
     // (interfaceSubFaces) and taken back from there (spread from the base faces instead,
     // conservatively, the difference was 1.4e-6)
-    let rs = restart_difference(Variant::RotorStator, false);
+    let rs = restart_difference(Variant::RotorStator, false, false);
     assert!(rs < 1e-5, "rotor/stator restart differs by {rs:e}");
+    // the crown at rest: the static mesh's old fluxes, no carried defect (taking the
+    // rotor/stator's path there, an MD2 static-rotor restart began its first p_rgh solve at
+    // 0.027 against the run's 0.0025)
+    let st = restart_difference(Variant::RotorStator, false, true);
+    assert!(st < 1e-5, "static-rotor restart differs by {st:e}");
 }
 
 /// twoPhaseEulerFoam's laminar fluidisedBed tutorial copied to a temporary case and meshed by

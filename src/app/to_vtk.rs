@@ -41,7 +41,8 @@ fn fields_in(dir: &Path, mesh: &PolyMesh) -> Result<Vec<AnyField>, AppError> {
                 .trim_end_matches(".gz")
                 .to_string()
         })
-        .filter(|n| !n.starts_with('.'))
+        // old-time levels (`U_0`, a restart's) are not converted, as foamToVTK
+        .filter(|n| !n.starts_with('.') && !n.ends_with("_0"))
         .collect();
     names.sort();
     names.dedup();

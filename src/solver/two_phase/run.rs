@@ -108,7 +108,12 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
         &case.join(&start.name),
         moving.as_ref().map(|m| &m.stitched),
         moving.as_ref().map(|m| &m.base),
-        moving.as_ref().is_some_and(|m| m.rotating()),
+        // the old-time flux defect is carried only where the rotor turned over the last step
+        // (a rotor held at rest keeps the static mesh's old fluxes, see move_mesh)
+        moving.as_ref().is_some_and(|m| {
+            m.zone()
+                .is_some_and(|z| written.is_some_and(|(_, dt0)| z.angle(t0) != z.angle(t0 - dt0)))
+        }),
     )?;
     let scheme_name = |s: crate::discretisation::DdtScheme| match s {
         crate::discretisation::DdtScheme::Backward => "backward",

@@ -403,7 +403,7 @@ impl TwoPhaseCase {
         dir: &Path,
         stitched: Option<&crate::nonconformal::stitch::Stitched>,
         base: Option<&PolyMesh>,
-        rotating: bool,
+        turned: bool,
     ) -> Result<TwoPhaseState, FoamError> {
         let d = self.d();
         let names = [&self.setup.phases[0].name, &self.setup.phases[1].name];
@@ -515,7 +515,7 @@ impl TwoPhaseCase {
                 }
                 _ => crate::fields::surface::read_surface_scalar(dir, &p0, &self.mesh)?,
             };
-            if stitched.is_some_and(|_| rotating) {
+            if stitched.is_some() && turned {
                 let fixed = fixed_faces(&self.mesh, &u[k]);
                 let fu = flux_cells(&self.mesh, &self.geo, &u0.internal, &u[k], &fixed);
                 let def: Vec<f64> = phi0.iter().zip(&fu).map(|(a, b)| a - b).collect();
