@@ -297,6 +297,18 @@ pub fn write_state(
         if let Some(th) = &st.theta {
             write_vol_field(dir, &th.to_vol(), fmt, time_name)?;
         }
+        // the relaxed particle viscosity (its next value starts from it)
+        if let Some(mu) = &st.mu_used {
+            let mut f = st.alpha.clone_as(&format!("mu.{}", names[tc.d()])).to_vol();
+            f.internal = mu.clone();
+            f.dimensions = Item::Sqr(
+                [1, -1, -1, 0, 0, 0, 0]
+                    .iter()
+                    .map(|&x| Item::Label(x))
+                    .collect(),
+            );
+            write_vol_field(dir, &f, fmt, time_name)?;
+        }
         if let Some(th) = &st.thermal {
             for tk in &th.t {
                 write_vol_field(dir, &tk.to_vol(), fmt, time_name)?;

@@ -217,6 +217,17 @@ pub struct PimpleControls {
     /// step: V1 (rotor/stator), p_rgh's mean V-cycles a solve 15.8 → 10.7 over the first
     /// 5 s but 20.0 → 21.2 after 10 s; over the 40 s 18.1 → 18.2.
     pub extrapolate_pressure: bool,
+    /// The particle viscosity's relaxation factor w (fvSolution `relaxationFactors { fields
+    /// { mu.<particles> w; } }`, granfoam's own entry; default 1, none): the viscosity used
+    /// is w μ(α, Θ, ∇U) + (1 − w) of the one used last (the last outer iteration's, or the
+    /// last step's). A frictional viscosity μ_f ∝ p_c/|D| (`fluctuationCoeff 0`) re-evaluated
+    /// from the last velocity is a Picard iteration that does not converge where the bed
+    /// barely shears: μ swings by 30–50 % from one evaluation to the next in the passive
+    /// bed, a period-2 oscillation that the time steps carry on (MD2 with the crown held
+    /// static, its non-conformal interface through the passive bed: p_rgh's initial
+    /// residual stays at 2.8e-3 a step, 15 V-cycles). w = 0.5 takes out that mode; the
+    /// converged viscosity is the same.
+    pub mu_relaxation: f64,
 }
 
 /// The values of PIMPLE's `hydrostaticDensity`.
@@ -1223,7 +1234,27 @@ fn read_g(case: &Path) -> Result<Vec3, FoamError> {
     }
 }
 
-fn read_pimple(sol: &FvSolution) -> Result<PimpleControls, FoamError> {
+/// `relaxationFactors { fields { mu.<dispersed> w; } }` (default 1), in (0, 1].
+fn read_mu_relaxation(sol: &FvSolution, dispersed: &str) -> Result<f64, FoamError> {
+    let name = format!("mu.{dispersed}");
+    let Some(fields) = sol
+        .dict
+        .sub_dict("relaxationFactors")
+        .and_then(|r| r.sub_dict("fields"))
+    else {
+        return Ok(1.0);
+    };
+    match fields.opt_scalar(&name)? {
+        None => Ok(1.0),
+        Some(w) if w > 0.0 && w <= 1.0 => Ok(w),
+        Some(w) => Err(FoamError::content(
+            fields.location(&name),
+            format!("relaxation factor {w} of {name}: a value in (0, 1] was expected"),
+        )),
+    }
+}
+
+fn read_pimple(sol: &FvSolution, dispersed: &str) -> Result<PimpleControls, FoamError> {
     let d = sol.algorithm("PIMPLE");
     if d.contains("pRefPoint") && !d.contains("pRefCell") {
         return Err(not_supported(
@@ -1252,6 +1283,7 @@ fn read_pimple(sol: &FvSolution) -> Result<PimpleControls, FoamError> {
             true
         },
         extrapolate_pressure: d.opt_switch("extrapolatePressure")?.unwrap_or(false),
+        mu_relaxation: read_mu_relaxation(sol, dispersed)?,
     })
 }
 
@@ -1498,7 +1530,7 @@ impl TwoPhaseSetup {
         }
         let g = read_g(case)?;
         let sol = FvSolution::read(case)?;
-        let pimple = read_pimple(&sol)?;
+        let pimple = read_pimple(&sol, &names[di])?;
         let alpha = read_alpha_controls(&sol, &names[0])?;
         let time = read_time_controls(case)?;
         let mrf_zones = read_mrf_names(case)?;
@@ -1638,6 +1670,15 @@ impl TwoPhaseSetup {
             self.alpha.n_alpha_sub_cycles,
             if self.alpha.implicit_phase_pressure { "on" } else { "off" },
         ));
+        if pm.mu_relaxation < 1.0 {
+            v.push(format!(
+                "relaxationFactors: fields mu.{} {} (the particle viscosity used is {} of the new one and {} of the last)",
+                self.phases[self.dispersed].name,
+                g6(pm.mu_relaxation),
+                g6(pm.mu_relaxation),
+                g6(1.0 - pm.mu_relaxation)
+            ));
+        }
         if !self.mrf_zones.is_empty() {
             v.push(format!("MRF zones: {}", self.mrf_zones.join(", ")));
         }

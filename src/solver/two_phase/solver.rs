@@ -252,6 +252,9 @@ pub struct TwoPhaseState {
     pub alpha_phi: Vec<f64>,
     /// Drag coefficient K per cell \[kg/(m³ s)\].
     pub k_drag: Vec<f64>,
+    /// The particle viscosity per cell used last, kept where it is relaxed (PIMPLE's
+    /// [`super::setup::PimpleControls::mu_relaxation`] below 1; written as `mu.<particles>`).
+    pub mu_used: Option<Vec<f64>>,
     /// Total particle volume at the start (Σ α V).
     pub particle_volume0: f64,
     /// Particle volume that left through the boundary since the start.
@@ -528,6 +531,15 @@ impl TwoPhaseCase {
             u[k].old = Some(u0.internal);
             dt_last = crate::case::read_uniform_time(dir)?.map(|(_, dt)| dt);
         }
+        // the relaxed particle viscosity of the last step
+        let mu_name = format!("mu.{pp}");
+        let mu_used = if self.setup.pimple.mu_relaxation < 1.0
+            && crate::io::foam::file::resolve(&dir.join(&mu_name)).exists()
+        {
+            Some(read_scalar(dir, &mu_name, self)?.internal)
+        } else {
+            None
+        };
         let nf = self.mesh.n_faces();
         let phi_star = carried(format!("phiStar.{pp}"), false)?.unwrap_or_else(|| phi[d].clone());
         let dps = carried(format!("dps.{pp}"), true)?.unwrap_or_else(|| vec![0.0; nf]);
@@ -561,6 +573,7 @@ impl TwoPhaseCase {
             mob_d,
             alpha_phi: vec![0.0; nf],
             k_drag: vec![0.0; self.mesh.n_cells],
+            mu_used,
             particle_volume0,
             particle_volume_out: 0.0,
         })
@@ -1239,7 +1252,18 @@ impl TwoPhaseCase {
             let rho = &rho_cells;
             // 2. properties
             let (g_d, gb_d) = fvc::tensor::grad_vector(mesh, geo, &st.u[d]);
-            let props = self.particle_props(st, &g_d);
+            let mut props = self.particle_props(st, &g_d);
+            // relaxationFactors fields mu.<particles>: the viscosity's Picard iteration
+            // damped (see PimpleControls::mu_relaxation)
+            let w = self.setup.pimple.mu_relaxation;
+            if w < 1.0 {
+                if let Some(prev) = st.mu_used.as_ref().filter(|p| p.len() == ncells) {
+                    for (m, p) in props.mu.iter_mut().zip(prev) {
+                        *m = w * *m + (1.0 - w) * p;
+                    }
+                }
+                st.mu_used = Some(props.mu.clone());
+            }
             self.check_finite_props(&props, &g_d, t)?;
             self.update_granular_wall_bcs(st, &props, t, self.wall_velocity.as_deref())?;
             let ph_d = &self.setup.phases[d];

@@ -155,6 +155,7 @@ fn reads_the_ras_fluidised_bed() {
             p_ref: None,
             hydrostatic_mixture: true,
             extrapolate_pressure: false,
+            mu_relaxation: 1.0,
         }
     );
     assert_eq!(
@@ -453,6 +454,31 @@ fn hydrostatic_density_keyword() {
             .pimple
             .hydrostatic_mixture
     );
+}
+
+#[test]
+fn particle_viscosity_relaxation_entry() {
+    let Some(c) = bed("murelax") else { return };
+    assert_eq!(TwoPhaseSetup::read(&c.0).unwrap().pimple.mu_relaxation, 1.0);
+    let fv = "system/fvSolution";
+    let l = c.edit(
+        fv,
+        "relaxationFactors\n{",
+        "relaxationFactors\n{\n    fields { mu.particles 1.5; }",
+    ) + 2;
+    has(
+        &c.err(),
+        &[&format!(
+            "system/fvSolution:{l}: relaxation factor 1.5 of mu.particles: a value in (0, 1] was expected"
+        )],
+    );
+    c.edit(fv, "mu.particles 1.5;", "\"mu.*\" 0.5;");
+    let s = TwoPhaseSetup::read(&c.0).unwrap();
+    assert_eq!(s.pimple.mu_relaxation, 0.5);
+    assert!(s
+        .log_lines()
+        .iter()
+        .any(|l| l.starts_with("relaxationFactors: fields mu.particles 0.5")));
 }
 
 #[test]
