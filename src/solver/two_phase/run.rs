@@ -320,6 +320,18 @@ pub fn write_state(
                 .map(|&x| Item::Label(x))
                 .collect(),
         );
+        // a face field as written: on a stitched mesh on the base faces (an interface face
+        // the sum of its sub-faces'), the sub-faces' own values kept in `sub`
+        let to_base = |x: Vec<f64>| -> (Vec<f64>, &crate::mesh::PolyMesh) {
+            match moving {
+                Some(mm) => {
+                    let mut b = vec![];
+                    mm.stitched.flux_to_base(&x, &mut b);
+                    (b, &mm.base)
+                }
+                None => (x, &tc.mesh),
+            }
+        };
         // the interface sub-faces' values of every face field written (stitched mesh)
         let mut sub: Vec<(String, Vec<f64>)> = vec![];
         let sub_of = |x: &[f64]| -> Vec<f64> {
@@ -381,14 +393,7 @@ pub fn write_state(
             if moving.is_some() {
                 sub.push((format!("phi.{}_0", names[k]), sub_of(&phi0)));
             }
-            let (phi0, m) = match moving {
-                Some(mm) => {
-                    let mut b = vec![];
-                    mm.stitched.flux_to_base(&phi0, &mut b);
-                    (b, &mm.base)
-                }
-                None => (phi0, &tc.mesh),
-            };
+            let (phi0, m) = to_base(phi0);
             crate::fields::surface::write_surface_scalar(
                 dir,
                 &format!("phi.{}_0", names[k]),
@@ -433,14 +438,7 @@ pub fn write_state(
             } else {
                 x.to_vec()
             };
-            let (v, m) = match moving {
-                Some(mm) => {
-                    let mut b = vec![];
-                    mm.stitched.flux_to_base(&x, &mut b);
-                    (b, &mm.base)
-                }
-                None => (x, &tc.mesh),
-            };
+            let (v, m) = to_base(x);
             let v: Vec<f64> = if per_area {
                 let base_area: Vec<f64> = match moving {
                     Some(mm) => mm.base_face_areas(),
