@@ -1254,6 +1254,44 @@ fn read_mu_relaxation(sol: &FvSolution, dispersed: &str) -> Result<f64, FoamErro
     }
 }
 
+/// Notes on the `relaxationFactors` entries below 1 that the two-fluid solver does not apply
+/// (all but `fields { mu.<dispersed> }`): its equations and fields are not relaxed.
+fn unapplied_relaxation(sol: &FvSolution, dispersed: &str, notes: &mut Vec<String>) {
+    let Some(rf) = sol.dict.sub_dict("relaxationFactors") else {
+        return;
+    };
+    let mu = format!("mu.{dispersed}");
+    for section in ["fields", "equations"] {
+        let Some(d) = rf.sub_dict(section) else {
+            continue;
+        };
+        for e in &d.entries {
+            let EntryValue::Stream(items) = &e.value else {
+                continue;
+            };
+            let w = match items.first() {
+                Some(Item::Scalar(x)) => *x,
+                Some(Item::Label(x)) => *x as f64,
+                _ => continue,
+            };
+            let is_mu = section == "fields"
+                && if e.pattern {
+                    crate::io::foam::pattern::matches(&e.key, &mu)
+                } else {
+                    e.key == mu
+                };
+            if w < 1.0 && !is_mu {
+                notes.push(format!(
+                    "note: {}: relaxationFactors {section} {} {}: not applied, granfoam's two-fluid solver relaxes no equation or field but the particle viscosity (fields {mu})",
+                    d.location(&e.key),
+                    e.key,
+                    g6(w)
+                ));
+            }
+        }
+    }
+}
+
 fn read_pimple(sol: &FvSolution, dispersed: &str) -> Result<PimpleControls, FoamError> {
     let d = sol.algorithm("PIMPLE");
     if d.contains("pRefPoint") && !d.contains("pRefCell") {
@@ -1531,6 +1569,7 @@ impl TwoPhaseSetup {
         let g = read_g(case)?;
         let sol = FvSolution::read(case)?;
         let pimple = read_pimple(&sol, &names[di])?;
+        unapplied_relaxation(&sol, &names[di], &mut notes);
         let alpha = read_alpha_controls(&sol, &names[0])?;
         let time = read_time_controls(case)?;
         let mrf_zones = read_mrf_names(case)?;

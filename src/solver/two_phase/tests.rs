@@ -479,6 +479,17 @@ fn particle_viscosity_relaxation_entry() {
         .log_lines()
         .iter()
         .any(|l| l.starts_with("relaxationFactors: fields mu.particles 0.5")));
+    assert!(!s.log_lines().iter().any(|l| l.contains("not applied")));
+    // the factors it does not apply are said, with where they are
+    let l = c.line_of(fv, "equations", "\".*\"");
+    c.edit(fv, "\".*\"            1;", "\".*\"            0.7;");
+    let s = TwoPhaseSetup::read(&c.0).unwrap();
+    has(
+        &s.log_lines().join("\n"),
+        &[&format!(
+            "system/fvSolution:{l}: relaxationFactors equations .* 0.7: not applied"
+        )],
+    );
 }
 
 #[test]
