@@ -276,6 +276,42 @@ fn drum_v1_short(variant: Variant) {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// `relaxationFactors { equations { "U.*" w; } }` relaxes the momentum equations
+/// (OpenFOAM's UEqn.relax()): the coarse V1 sliding wall to t = 0.05 s with w = 0.7 differs
+/// from the unrelaxed run (by 0.31 of the largest velocity: with one outer iteration the
+/// relaxation lags each step's solution, and this is the spin-up from rest).
+#[test]
+fn momentum_relaxation_is_applied() {
+    let run_with = |w: Option<&str>| -> Vec<Vec3> {
+        let dir = drum_v1_case(
+            Variant::SlidingWall,
+            &format!("urelax-{}", w.unwrap_or("1")),
+        );
+        if let Some(w) = w {
+            // after the case's ".*" 1 (the last matching pattern wins, as in OpenFOAM)
+            edit(
+                &dir.join("system/fvSolution"),
+                "        \".*\"            1;",
+                &format!("        \".*\"            1;\n        \"U.*\"          {w};"),
+            );
+        }
+        run_to(&dir, "0.05");
+        let mesh = read_poly_mesh(&dir).unwrap();
+        let u = read_vol_field::<Vec3>(&dir.join("0.05"), "U.particles", &mesh).unwrap();
+        let _ = std::fs::remove_dir_all(&dir);
+        u.internal
+    };
+    let (a, b) = (run_with(None), run_with(Some("0.7")));
+    let scale = a.iter().fold(0.0f64, |m, v| m.max(v.norm()));
+    let d = a
+        .iter()
+        .zip(&b)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).norm()))
+        / scale;
+    println!("U.particles with U.* 0.7 differs by {d:e} of its largest value");
+    assert!(d > 1e-3 && d < 1.0, "relaxed momentum differs by {d:e}");
+}
+
 /// A run restarted from a time it wrote goes on as the run itself did: `variant`'s coarse V1
 /// drum (backward momentum) run to t = 0.08 s with a write at 0.04, and again from 0.04;
 /// the largest difference of α_p, U_p and p_rgh at 0.08 s relative to each field's range

@@ -1254,13 +1254,24 @@ fn read_mu_relaxation(sol: &FvSolution, dispersed: &str) -> Result<f64, FoamErro
     }
 }
 
-/// Notes on the `relaxationFactors` entries below 1 that the two-fluid solver does not apply
-/// (all but `fields { mu.<dispersed> }`): its equations and fields are not relaxed.
-fn unapplied_relaxation(sol: &FvSolution, dispersed: &str, notes: &mut Vec<String>) {
+/// Notes on the `relaxationFactors` entries below 1 that the two-fluid solver does not apply:
+/// it relaxes the momentum equations (`equations { U.<phase> }`, the final outer iteration's
+/// `U.<phase>Final`) and the particle viscosity (`fields { mu.<dispersed> }`), no other
+/// equation or field.
+fn unapplied_relaxation(
+    sol: &FvSolution,
+    phases: &[String],
+    dispersed: &str,
+    notes: &mut Vec<String>,
+) {
     let Some(rf) = sol.dict.sub_dict("relaxationFactors") else {
         return;
     };
     let mu = format!("mu.{dispersed}");
+    let momentum: Vec<String> = phases
+        .iter()
+        .flat_map(|p| [format!("U.{p}"), format!("U.{p}Final")])
+        .collect();
     for section in ["fields", "equations"] {
         let Some(d) = rf.sub_dict(section) else {
             continue;
@@ -1274,20 +1285,38 @@ fn unapplied_relaxation(sol: &FvSolution, dispersed: &str, notes: &mut Vec<Strin
                 Some(Item::Label(x)) => *x as f64,
                 _ => continue,
             };
-            let is_mu = section == "fields"
-                && if e.pattern {
-                    crate::io::foam::pattern::matches(&e.key, &mu)
-                } else {
-                    e.key == mu
-                };
-            if w < 1.0 && !is_mu {
-                notes.push(format!(
-                    "note: {}: relaxationFactors {section} {} {}: not applied, granfoam's two-fluid solver relaxes no equation or field but the particle viscosity (fields {mu})",
-                    d.location(&e.key),
-                    e.key,
-                    g6(w)
-                ));
+            if w >= 1.0 {
+                continue;
             }
+            let hits = |name: &str| {
+                if e.pattern {
+                    crate::io::foam::pattern::matches(&e.key, name)
+                } else {
+                    e.key == name
+                }
+            };
+            let applied: Vec<&str> = if section == "fields" {
+                [mu.as_str()].into_iter().filter(|n| hits(n)).collect()
+            } else {
+                momentum
+                    .iter()
+                    .map(|s| s.as_str())
+                    .filter(|n| hits(n))
+                    .collect()
+            };
+            let what = if applied.is_empty() {
+                "not applied".to_string()
+            } else if e.pattern {
+                format!("applied to {} only", applied.join(", "))
+            } else {
+                continue;
+            };
+            notes.push(format!(
+                "note: {}: relaxationFactors {section} {} {}: {what}: granfoam's two-fluid solver relaxes the momentum equations (equations U.<phase>) and the particle viscosity (fields {mu}), no other equation or field",
+                d.location(&e.key),
+                e.key,
+                g6(w)
+            ));
         }
     }
 }
@@ -1569,7 +1598,7 @@ impl TwoPhaseSetup {
         let g = read_g(case)?;
         let sol = FvSolution::read(case)?;
         let pimple = read_pimple(&sol, &names[di])?;
-        unapplied_relaxation(&sol, &names[di], &mut notes);
+        unapplied_relaxation(&sol, &names, &names[di], &mut notes);
         let alpha = read_alpha_controls(&sol, &names[0])?;
         let time = read_time_controls(case)?;
         let mrf_zones = read_mrf_names(case)?;

@@ -387,6 +387,29 @@ impl TwoPhaseCase {
         self.setup.dispersed
     }
 
+    /// The momentum equation's relaxation factor of phase `k` (fvSolution's
+    /// `relaxationFactors { equations { U.<phase> w; } }`; in the final outer iteration
+    /// `U.<phase>Final` where given, else the same entry, as OpenFOAM's fvMatrix::relax; 1
+    /// without an entry).
+    pub fn momentum_relaxation(&self, k: usize, final_iter: bool) -> f64 {
+        let Some(eq) = self
+            .solution
+            .dict
+            .sub_dict("relaxationFactors")
+            .and_then(|r| r.sub_dict("equations"))
+        else {
+            return 1.0;
+        };
+        let name = format!("U.{}", self.setup.phases[k].name);
+        let w = if final_iter {
+            eq.scalar(&format!("{name}Final"))
+                .or_else(|| eq.scalar(&name))
+        } else {
+            eq.scalar(&name)
+        };
+        w.unwrap_or(1.0)
+    }
+
     /// Index of the continuous phase.
     pub fn c(&self) -> usize {
         1 - self.setup.dispersed
@@ -1408,6 +1431,12 @@ impl TwoPhaseCase {
                         mz.source[cell] *= s;
                     }
                     m.add_scaled(&mz, 1.0);
+                }
+                // relaxationFactors equations U.<phase> (U.<phase>Final in the final outer
+                // iteration, else U.<phase>), as UEqn.relax() in twoPhaseEulerFoam
+                let w_u = self.momentum_relaxation(k, final_outer);
+                if w_u < 1.0 {
+                    crate::solver::piso::relax_matrix(&mut m, &st.u[k], mesh, w_u);
                 }
                 eqns.push(m);
             }

@@ -487,7 +487,7 @@ fn particle_viscosity_relaxation_entry() {
     has(
         &s.log_lines().join("\n"),
         &[&format!(
-            "system/fvSolution:{l}: relaxationFactors equations .* 0.7: not applied"
+            "system/fvSolution:{l}: relaxationFactors equations .* 0.7: applied to U.particles, U.particlesFinal, U.air, U.airFinal only"
         )],
     );
 }
