@@ -406,7 +406,8 @@ fn drum_v1_restart_continues_the_run() {
     // conformal mesh: everything the step carries is written; what remains is p_rgh's solver
     // tolerance: GAMG agglomerates on the first matrix it is given (no face-area weights are
     // passed, so faceAreaPair falls back to |a_f|), which is another one after a restart
-    // (the same initial residuals, final ones within tolerance: 8.3e-7 of p_rgh's range)
+    // (the same initial residuals, final ones within tolerance: 2.7e-6 of p_rgh's range with
+    // the case's viscosity relaxation, 7.8e-7 without)
     let sw = restart_difference(Variant::SlidingWall, false, false);
     assert!(sw < 1e-5, "sliding-wall restart differs by {sw:e}");
     // from the fields alone (the fluxes interpolated from U, one Euler step) it does not
@@ -416,8 +417,8 @@ fn drum_v1_restart_continues_the_run() {
         "a start from the fields alone differs by {cold:e} only"
     );
     // rotor/stator: the interface sub-faces' values are written beside the base faces'
-    // (interfaceSubFaces) and taken back from there (spread from the base faces instead,
-    // conservatively, the difference was 1.4e-6)
+    // (interfaceSubFaces) and taken back from there: 8.3e-7 (without the relaxation 3.1e-7;
+    // spread from the base faces instead, conservatively, 1.4e-6)
     let rs = restart_difference(Variant::RotorStator, false, false);
     assert!(rs < 1e-5, "rotor/stator restart differs by {rs:e}");
     // the crown at rest: the static mesh's old fluxes, no carried defect (taking the

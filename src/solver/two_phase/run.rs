@@ -104,10 +104,14 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
             log.line(&r.to_string());
         }
     }
+    let base_area = moving.as_ref().map(|m| m.base_face_areas());
     let mut st = tc.read_state(
         &case.join(&start.name),
         moving.as_ref().map(|m| &m.stitched),
-        moving.as_ref().map(|m| &m.base),
+        moving
+            .as_ref()
+            .zip(base_area.as_deref())
+            .map(|(m, a)| (&m.base, a)),
         // the old-time flux defect is carried only where the rotor turned over the last step
         // (a rotor held at rest keeps the static mesh's old fluxes, see move_mesh)
         moving.as_ref().is_some_and(|m| {
@@ -314,57 +318,18 @@ pub fn write_state(
                 write_vol_field(dir, &tk.to_vol(), fmt, time_name)?;
             }
         }
-        let dims = Item::Sqr(
-            [0, 3, -1, 0, 0, 0, 0]
-                .iter()
-                .map(|&x| Item::Label(x))
-                .collect(),
-        );
-        // a face field as written: on a stitched mesh on the base faces (an interface face
-        // the sum of its sub-faces'), the sub-faces' own values kept in `sub`
-        let to_base = |x: Vec<f64>| -> (Vec<f64>, &crate::mesh::PolyMesh) {
-            match moving {
-                Some(mm) => {
-                    let mut b = vec![];
-                    mm.stitched.flux_to_base(&x, &mut b);
-                    (b, &mm.base)
-                }
-                None => (x, &tc.mesh),
-            }
-        };
-        // the interface sub-faces' values of every face field written (stitched mesh)
-        let mut sub: Vec<(String, Vec<f64>)> = vec![];
-        let sub_of = |x: &[f64]| -> Vec<f64> {
-            moving.map_or(vec![], |mm| {
-                mm.stitched
-                    .subs
-                    .iter()
-                    .map(|sf| x[sf.face as usize])
-                    .collect()
+        // the face fields: (name, stitched values, dimensions, per unit area)
+        let flux_dims = [0, 3, -1, 0, 0, 0, 0];
+        let mut faces: Vec<(String, Vec<f64>, [i64; 7], bool)> = (0..2)
+            .map(|k| {
+                (
+                    format!("phi.{}", names[k]),
+                    st.phi[k].clone(),
+                    flux_dims,
+                    false,
+                )
             })
-        };
-        for k in 0..2 {
-            if moving.is_some() {
-                sub.push((format!("phi.{}", names[k]), sub_of(&st.phi[k])));
-            }
-            let (phi, m) = match moving {
-                Some(mm) => {
-                    let mut b = vec![];
-                    mm.stitched.flux_to_base(&st.phi[k], &mut b);
-                    (std::borrow::Cow::Owned(b), &mm.base)
-                }
-                None => (std::borrow::Cow::Borrowed(&st.phi[k][..]), &tc.mesh),
-            };
-            crate::fields::surface::write_surface_scalar(
-                dir,
-                &format!("phi.{}", names[k]),
-                &phi,
-                dims.clone(),
-                m,
-                fmt,
-                time_name,
-            )?;
-        }
+            .collect();
         // backward momentum: the old-time level too (OpenFOAM's `U_0`, `phi_0`), the old
         // flux on the current faces (on a rotating mesh the carried old flux defect plus
         // S·U⁰_f there), so that a restart goes on with BDF2 instead of one Euler step
@@ -390,19 +355,7 @@ pub fn write_state(
                 }
                 None => st.phi_old[k].clone(),
             };
-            if moving.is_some() {
-                sub.push((format!("phi.{}_0", names[k]), sub_of(&phi0)));
-            }
-            let (phi0, m) = to_base(phi0);
-            crate::fields::surface::write_surface_scalar(
-                dir,
-                &format!("phi.{}_0", names[k]),
-                &phi0,
-                dims.clone(),
-                m,
-                fmt,
-                time_name,
-            )?;
+            faces.push((format!("phi.{}_0", names[k]), phi0, flux_dims, false));
         }
         // the step size (OpenFOAM's uniform/time): a restart goes on with it
         if let Some(dt) = st.dt_last {
@@ -411,48 +364,65 @@ pub fn write_state(
         // what the next step takes from this one besides the fields, for a restart that
         // continues the run: the particle flux without its particle-pressure part (the α
         // equation's convecting flux) and the α equation's two face coefficients (per unit
-        // area; on a stitched mesh written on the base faces as fluxes are, times |S|)
-        let area: Vec<f64> = tc.geo.face_areas.iter().map(|s| s.norm()).collect();
+        // area)
         let pp = &tc.setup.phases[tc.d()].name;
-        let carried: [(String, &[f64], [i64; 7], bool); 3] = [
-            (
-                format!("phiStar.{pp}"),
-                &st.phi_star,
-                [0, 3, -1, 0, 0, 0, 0],
-                false,
-            ),
-            (format!("dps.{pp}"), &st.dps, [0, 2, -1, 0, 0, 0, 0], true),
-            (
-                format!("mobility.{pp}"),
-                &st.mob_d,
-                [-1, 3, 1, 0, 0, 0, 0],
-                true,
-            ),
-        ];
-        for (name, x, dim, per_area) in carried {
-            if moving.is_some() {
-                sub.push((name.clone(), sub_of(x)));
-            }
-            let x: Vec<f64> = if per_area {
-                x.iter().zip(&area).map(|(a, s)| a * s).collect()
-            } else {
-                x.to_vec()
+        faces.push((
+            format!("phiStar.{pp}"),
+            st.phi_star.clone(),
+            flux_dims,
+            false,
+        ));
+        faces.push((
+            format!("dps.{pp}"),
+            st.dps.clone(),
+            [0, 2, -1, 0, 0, 0, 0],
+            true,
+        ));
+        faces.push((
+            format!("mobility.{pp}"),
+            st.mob_d.clone(),
+            [-1, 3, 1, 0, 0, 0, 0],
+            true,
+        ));
+        // on a stitched mesh each is written on the base faces (an interface face the sum of
+        // its sub-faces', a coefficient per unit area its sub-faces' area-weighted mean), the
+        // sub-faces' own values in `interfaceSubFaces`
+        let mut sub: Vec<(String, Vec<f64>)> = vec![];
+        let base_area = moving.map(|mm| mm.base_face_areas());
+        for (name, x, dim, per_area) in faces {
+            let dims = Item::Sqr(dim.iter().map(|&x| Item::Label(x)).collect());
+            let Some(mm) = moving else {
+                crate::fields::surface::write_surface_scalar(
+                    dir, &name, &x, dims, &tc.mesh, fmt, time_name,
+                )?;
+                continue;
             };
-            let (v, m) = to_base(x);
-            let v: Vec<f64> = if per_area {
-                let base_area: Vec<f64> = match moving {
-                    Some(mm) => mm.base_face_areas(),
-                    None => area.clone(),
-                };
-                v.iter()
-                    .zip(&base_area)
-                    .map(|(a, s)| if *s > 0.0 { a / s } else { 0.0 })
+            sub.push((
+                name.clone(),
+                mm.stitched
+                    .subs
+                    .iter()
+                    .map(|sf| x[sf.face as usize])
+                    .collect(),
+            ));
+            let x: Vec<f64> = if per_area {
+                x.iter()
+                    .zip(&tc.geo.face_areas)
+                    .map(|(a, s)| a * s.norm())
                     .collect()
             } else {
-                v
+                x
             };
-            let dims = Item::Sqr(dim.iter().map(|&x| Item::Label(x)).collect());
-            crate::fields::surface::write_surface_scalar(dir, &name, &v, dims, m, fmt, time_name)?;
+            let mut b = vec![];
+            mm.stitched.flux_to_base(&x, &mut b);
+            if let (true, Some(ba)) = (per_area, &base_area) {
+                for (v, s) in b.iter_mut().zip(ba) {
+                    *v = if *s > 0.0 { *v / s } else { 0.0 };
+                }
+            }
+            crate::fields::surface::write_surface_scalar(
+                dir, &name, &b, dims, &mm.base, fmt, time_name,
+            )?;
         }
         if moving.is_some() {
             crate::fields::surface::write_sub_faces(dir, time_name, &sub, fmt)?;

@@ -97,6 +97,28 @@ pub const ALPHA_PICARD_MAX: usize = 4;
 /// lagged particle-pressure coefficient is kept (`solve_alpha`).
 pub const ALPHA_PICARD_MIN_DIFFUSION: f64 = 0.1;
 
+/// The momentum equation's relaxation factor of phase `phase` (fvSolution's
+/// `relaxationFactors { equations { U.<phase> w; } }`; in the final outer iteration
+/// `U.<phase>Final` where given, else the same entry, as OpenFOAM's fvMatrix::relax; 1 without
+/// an entry).
+pub fn momentum_relaxation(solution: &FvSolution, phase: &str, final_iter: bool) -> f64 {
+    let Some(eq) = solution
+        .dict
+        .sub_dict("relaxationFactors")
+        .and_then(|r| r.sub_dict("equations"))
+    else {
+        return 1.0;
+    };
+    let name = format!("U.{phase}");
+    let w = if final_iter {
+        eq.scalar(&format!("{name}Final"))
+            .or_else(|| eq.scalar(&name))
+    } else {
+        eq.scalar(&name)
+    };
+    w.unwrap_or(1.0)
+}
+
 /// The momentum equation's ddtSchemes term of phase `name`, as twoPhaseEulerFoam names it.
 pub fn momentum_ddt_term(name: &str) -> String {
     format!("ddt(alpha.{name},thermo:rho.{name},U.{name})")
@@ -184,6 +206,9 @@ pub struct TwoPhaseCase {
     /// The phases' momentum convection schemes (`div(alphaRhoPhi.<phase>,U.<phase>)`, upwind
     /// without an entry), read once.
     pub div_u: [ConvectionScheme; 2],
+    /// The phases' momentum relaxation factors (not final, final outer iteration), read once
+    /// (see [`momentum_relaxation`]).
+    pub relax_u: [(f64, f64); 2],
     /// fvSolution.
     pub solution: FvSolution,
     /// Linear solvers, reused.
@@ -322,6 +347,13 @@ impl TwoPhaseCase {
             convection_scheme_or_upwind(&schemes, &momentum_div_term(&setup.phases[1].name))?,
         ];
         let solution = FvSolution::read(&setup.case)?;
+        let relax_u = [0, 1].map(|k| {
+            let name = &setup.phases[k].name;
+            (
+                momentum_relaxation(&solution, name, false),
+                momentum_relaxation(&solution, name, true),
+            )
+        });
         let dirs = solution_directions(&mesh, &geo);
         let g = setup.g;
         let gh = geo.cell_centres.iter().map(|x| g.dot(x)).collect();
@@ -340,6 +372,7 @@ impl TwoPhaseCase {
             schemes,
             ddt_u,
             div_u,
+            relax_u,
             solution,
             solvers: Default::default(),
             directions: [dirs[0] == 1, dirs[1] == 1, dirs[2] == 1],
@@ -387,29 +420,6 @@ impl TwoPhaseCase {
         self.setup.dispersed
     }
 
-    /// The momentum equation's relaxation factor of phase `k` (fvSolution's
-    /// `relaxationFactors { equations { U.<phase> w; } }`; in the final outer iteration
-    /// `U.<phase>Final` where given, else the same entry, as OpenFOAM's fvMatrix::relax; 1
-    /// without an entry).
-    pub fn momentum_relaxation(&self, k: usize, final_iter: bool) -> f64 {
-        let Some(eq) = self
-            .solution
-            .dict
-            .sub_dict("relaxationFactors")
-            .and_then(|r| r.sub_dict("equations"))
-        else {
-            return 1.0;
-        };
-        let name = format!("U.{}", self.setup.phases[k].name);
-        let w = if final_iter {
-            eq.scalar(&format!("{name}Final"))
-                .or_else(|| eq.scalar(&name))
-        } else {
-            eq.scalar(&name)
-        };
-        w.unwrap_or(1.0)
-    }
-
     /// Index of the continuous phase.
     pub fn c(&self) -> usize {
         1 - self.setup.dispersed
@@ -424,11 +434,13 @@ impl TwoPhaseCase {
     /// `interfaceSubFaces` ([`crate::fields::surface::write_sub_faces`]), taken from there;
     /// without that file they are spread onto the sub-faces so that every cell keeps its net
     /// flux ([`crate::nonconformal::stitch::Stitched::flux_from_base_conservative`]).
+    /// `base`: the stitched mesh's base mesh and its faces' |S|. `turned`: the rotor turned
+    /// over the last step (the old flux is then carried as a defect, see `move_mesh`).
     pub fn read_state(
         &self,
         dir: &Path,
         stitched: Option<&crate::nonconformal::stitch::Stitched>,
-        base: Option<&PolyMesh>,
+        base: Option<(&PolyMesh, &[f64])>,
         turned: bool,
     ) -> Result<TwoPhaseState, FoamError> {
         let d = self.d();
@@ -466,21 +478,40 @@ impl TwoPhaseCase {
                 }
             }
         };
-        let read_phi = |k: usize| -> Result<Vec<f64>, FoamError> {
-            let name = format!("phi.{}", names[k]);
-            if !crate::io::foam::file::resolve(&dir.join(&name)).exists() {
-                return Ok(fvc::flux(&self.mesh, &self.geo, &u[k]));
+        // a face field written with the fields (`None` where absent): on a stitched mesh from
+        // the base faces, fluxes spread so that every cell keeps its net flux, coefficients
+        // per unit area taken as the base face's, then the sub-faces' own values
+        let stitched_area: Vec<f64> = match stitched {
+            Some(_) => self.geo.face_areas.iter().map(|s| s.norm()).collect(),
+            None => vec![],
+        };
+        let face_field = |name: &str, per_area: bool| -> Result<Option<Vec<f64>>, FoamError> {
+            if !crate::io::foam::file::resolve(&dir.join(name)).exists() {
+                return Ok(None);
             }
-            match (stitched, base) {
-                (Some(s), Some(b)) => {
-                    let pb = crate::fields::surface::read_surface_scalar(dir, &name, b)?;
-                    let mut out = vec![];
-                    s.flux_from_base_conservative(&pb, &mut out);
-                    sub_values(&name, &mut out);
-                    Ok(out)
+            let (Some(s), Some((b, base_area))) = (stitched, base) else {
+                return crate::fields::surface::read_surface_scalar(dir, name, &self.mesh)
+                    .map(Some);
+            };
+            let mut pb = crate::fields::surface::read_surface_scalar(dir, name, b)?;
+            let mut out = vec![];
+            if per_area {
+                for (x, a) in pb.iter_mut().zip(base_area) {
+                    *x *= a;
                 }
-                _ => crate::fields::surface::read_surface_scalar(dir, &name, &self.mesh),
+                s.flux_from_base(&pb, &mut out);
+                for (x, a) in out.iter_mut().zip(&stitched_area) {
+                    *x = if *a > 0.0 { *x / a } else { 0.0 };
+                }
+            } else {
+                s.flux_from_base_conservative(&pb, &mut out);
             }
+            sub_values(name, &mut out);
+            Ok(Some(out))
+        };
+        let read_phi = |k: usize| -> Result<Vec<f64>, FoamError> {
+            Ok(face_field(&format!("phi.{}", names[k]), false)?
+                .unwrap_or_else(|| fvc::flux(&self.mesh, &self.geo, &u[k])))
         };
         let phi = [read_phi(0)?, read_phi(1)?];
         // what the last step left for the next (see `write_state`): the particle flux
@@ -488,33 +519,6 @@ impl TwoPhaseCase {
         // unit area; without them (a first start) the flux itself and no implicit particle
         // pressure in the first α step
         let pp = &names[d];
-        let carried = |name: String, per_area: bool| -> Result<Option<Vec<f64>>, FoamError> {
-            if !crate::io::foam::file::resolve(&dir.join(&name)).exists() {
-                return Ok(None);
-            }
-            let area: Vec<f64> = self.geo.face_areas.iter().map(|s| s.norm()).collect();
-            Ok(Some(match (stitched, base) {
-                (Some(s), Some(b)) => {
-                    let mut pb = crate::fields::surface::read_surface_scalar(dir, &name, b)?;
-                    let mut out = vec![];
-                    if per_area {
-                        let bg = Geometry::new(b);
-                        for (x, a) in pb.iter_mut().zip(&bg.face_areas) {
-                            *x *= a.norm();
-                        }
-                        s.flux_from_base(&pb, &mut out);
-                        for (x, a) in out.iter_mut().zip(&area) {
-                            *x = if *a > 0.0 { *x / a } else { 0.0 };
-                        }
-                    } else {
-                        s.flux_from_base_conservative(&pb, &mut out);
-                    }
-                    sub_values(&name, &mut out);
-                    out
-                }
-                _ => crate::fields::surface::read_surface_scalar(dir, &name, &self.mesh)?,
-            }))
-        };
         // backward momentum: the old-time level written with the fields (`U.<phase>_0`,
         // `phi.<phase>_0`, see `write_state`), as OpenFOAM reads it
         let mut u = u;
@@ -526,21 +530,13 @@ impl TwoPhaseCase {
             let p0 = format!("phi.{}_0", names[k]);
             if self.ddt_u[k] != DdtScheme::Backward
                 || !crate::io::foam::file::resolve(&dir.join(&n0)).exists()
-                || !crate::io::foam::file::resolve(&dir.join(&p0)).exists()
             {
                 continue;
             }
-            let u0 = read_vector(dir, &n0, self)?;
-            let phi0 = match (stitched, base) {
-                (Some(s), Some(b)) => {
-                    let pb = crate::fields::surface::read_surface_scalar(dir, &p0, b)?;
-                    let mut out = vec![];
-                    s.flux_from_base_conservative(&pb, &mut out);
-                    sub_values(&p0, &mut out);
-                    out
-                }
-                _ => crate::fields::surface::read_surface_scalar(dir, &p0, &self.mesh)?,
+            let Some(phi0) = face_field(&p0, false)? else {
+                continue;
             };
+            let u0 = read_vector(dir, &n0, self)?;
             if stitched.is_some() && turned {
                 let fixed = fixed_faces(&self.mesh, &u[k]);
                 let fu = flux_cells(&self.mesh, &self.geo, &u0.internal, &u[k], &fixed);
@@ -564,9 +560,10 @@ impl TwoPhaseCase {
             None
         };
         let nf = self.mesh.n_faces();
-        let phi_star = carried(format!("phiStar.{pp}"), false)?.unwrap_or_else(|| phi[d].clone());
-        let dps = carried(format!("dps.{pp}"), true)?.unwrap_or_else(|| vec![0.0; nf]);
-        let mob_d = carried(format!("mobility.{pp}"), true)?.unwrap_or_else(|| vec![0.0; nf]);
+        let phi_star =
+            face_field(&format!("phiStar.{pp}"), false)?.unwrap_or_else(|| phi[d].clone());
+        let dps = face_field(&format!("dps.{pp}"), true)?.unwrap_or_else(|| vec![0.0; nf]);
+        let mob_d = face_field(&format!("mobility.{pp}"), true)?.unwrap_or_else(|| vec![0.0; nf]);
         let particle_volume0 = alpha
             .internal
             .iter()
@@ -1434,7 +1431,11 @@ impl TwoPhaseCase {
                 }
                 // relaxationFactors equations U.<phase> (U.<phase>Final in the final outer
                 // iteration, else U.<phase>), as UEqn.relax() in twoPhaseEulerFoam
-                let w_u = self.momentum_relaxation(k, final_outer);
+                let w_u = if final_outer {
+                    self.relax_u[k].1
+                } else {
+                    self.relax_u[k].0
+                };
                 if w_u < 1.0 {
                     crate::solver::piso::relax_matrix(&mut m, &st.u[k], mesh, w_u);
                 }
