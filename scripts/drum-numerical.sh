@@ -21,8 +21,12 @@
 #                             [--side-by-side]
 #                             [--compare-with DIR]
 #                             [--fluctuation-coeff C] [--refine N]
+#                             [--u-tolerance TOL] [--p-tolerance TOL]
 #
 # --outer N     fvSolution's nOuterCorrectors (the case ships 1)
+# --u-tolerance TOL  the momentum solvers' tolerance, fvSolution's "U.*" entry (the case
+#               ships 1e-8; OpenFOAM's twoPhaseEulerFoam tutorials take 1e-5)
+# --p-tolerance TOL  p_rgh's tolerance (the case ships 1e-7; p_rghFinal takes it over)
 # --p-smoother S  the smoother of p_rgh's GAMG (the case ships GaussSeidel; DIC before)
 # --alpha-subcycles N  fvSolution's nAlphaSubCycles (the α equation in N sub-steps a step)
 # --div-u SCHEME  the momentum equations' convection, the divSchemes entries
@@ -45,7 +49,7 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 end=40; ts=30; work=/tmp/granfoam-drum-numerical; variants="slidingWall rotorStator staticRotor mrf"
-maxdt=""; threads=""; other=""; fcoeff=""; outer=""; side_by_side=0; psmoother=""; subcycles=""; ddtu=""; divu=""
+maxdt=""; threads=""; other=""; fcoeff=""; outer=""; side_by_side=0; psmoother=""; utol=""; ptol=""; subcycles=""; ddtu=""; divu=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --end) end="$2"; shift 2 ;;
@@ -55,6 +59,8 @@ while [ $# -gt 0 ]; do
     --max-dt) maxdt="$2"; shift 2 ;;
     --outer) outer="$2"; shift 2 ;;
     --p-smoother) psmoother="$2"; shift 2 ;;
+    --u-tolerance) utol="$2"; shift 2 ;;
+    --p-tolerance) ptol="$2"; shift 2 ;;
     --alpha-subcycles) subcycles="$2"; shift 2 ;;
     --ddt-u) ddtu="$2"; shift 2 ;;
     --div-u) divu="$2"; shift 2 ;;
@@ -83,6 +89,13 @@ prepare_variant() { # variant
     grep -A6 -E "^\s*p_rgh\s*$" "$d/system/fvSolution" | grep -Eq "^\s*smoother\s+$psmoother;" \
       || { echo "drum-numerical: p_rgh smoother not set" >&2; exit 2; }
   fi
+  set_tolerance() { # ENTRY-REGEX TOL: the tolerance line of that solvers entry, check it took
+    sed -i -E "/^\s*$1\s*$/,/\}/ s/^(\s*tolerance\s+)[0-9.eE+-]+;/\1$2;/" "$d/system/fvSolution"
+    grep -A14 -E "^\s*$1\s*$" "$d/system/fvSolution" | grep -Eq "^\s*tolerance\s+$2;" \
+      || { echo "drum-numerical: tolerance of $1 not set" >&2; exit 2; }
+  }
+  [ -z "$utol" ] || set_tolerance '"U\.\*"' "$utol"
+  [ -z "$ptol" ] || set_tolerance 'p_rgh' "$ptol"
   [ -z "$subcycles" ] || set_count "$d/system/fvSolution" nAlphaSubCycles "$subcycles"
   if [ -n "$divu" ]; then
     sed -i -E "s/^(\s*\"div\\\\\(alphaRhoPhi\.\*,U\.\*\\\\\)\"\s+Gauss )[^;]+;/\1$divu;/" "$d/system/fvSchemes"

@@ -32,6 +32,7 @@
 #              8x the cost)
 #   mixture    hydrostaticDensity mixture (twoPhaseEulerFoam's p_rgh; slow: dt ~2e-4 s)
 #   outer1, outer2  nOuterCorrectors 1 or 2 (the cost and effect of the outer iterations)
+#   utolN      the momentum solvers' tolerance 1e-N (e.g. utol6, utol8; fvSolution's "U.*")
 #   jjend      (with endwallsL, e.g. endwalls100+jjend) Johnson-Jackson partial slip for the
 #              particles at the end wall (specularity 0.1), no slip on the cylindrical wall
 #   endwallsL  a 3-D drum of length L mm (e.g. endwalls100) with end walls turning with the
@@ -158,6 +159,11 @@ modify() { # change dir
       cp "$root/foam-cases/drum-numerical/0/alpha.particles" "$d/0/"
       "$gf" set-fields -case "$d" > /dev/null
       ;;
+    utol[0-9]*)
+      # the momentum solvers' tolerance 1e-N (fvSolution's "U.*" entry), e.g. utol6: 1e-6
+      sed -i -E '/^\s*"U\.\*"\s*$/,/\}/ s/^(\s*tolerance\s+)[0-9.eE+-]+;/\11e-'"${c#utol}"';/' "$d/system/fvSolution"
+      grep -A14 -E '^\s*"U\.\*"\s*$' "$d/system/fvSolution" | grep -Eq "^\s*tolerance\s+1e-${c#utol};" \
+        || { echo "$d: the U tolerance not set" >&2; return 2; } ;;
     mixture) sed -i "s/^\(\s*hydrostaticDensity\s*\).*/\1mixture;/" "$d/system/fvSolution" ;;
     outer1|outer2)
       sed -i -E "s/^(\s*nOuterCorrectors\s+)[0-9]+;/\1${c#outer};/" "$d/system/fvSolution"
