@@ -93,6 +93,7 @@ impl CsrPattern {
             cols,
             src,
         }
+        .checked()
     }
 
     /// This pattern with the faces (`lower[k]`, `upper[k]`) added, numbered from `nb` (this
@@ -176,6 +177,40 @@ impl CsrPattern {
             cols,
             src,
         }
+        .checked()
+    }
+
+    /// The invariants the row kernels index by without bounds checks ([`row_dot`], the
+    /// one-block Gauss-Seidel and DILU sweeps), checked once when a pattern is made (both
+    /// constructors; a pattern is immutable once shared through its `Arc`): n + 1
+    /// ascending offsets from 0 to nnz, off[r] <= lo_end[r] <= off[r + 1], every column
+    /// below n, the columns below lo_end[r] below r and the others above it.
+    fn checked(self) -> Self {
+        let n = self.n;
+        assert!(
+            self.offsets.len() == n + 1
+                && self.lo_end.len() == n
+                && self.offsets[0] == 0
+                && self.offsets[n] as usize == self.cols.len()
+                && self.src.len() == self.cols.len(),
+            "CsrPattern: inconsistent lengths"
+        );
+        for r in 0..n {
+            let (a, l, b) = (
+                self.offsets[r] as usize,
+                self.lo_end[r] as usize,
+                self.offsets[r + 1] as usize,
+            );
+            assert!(a <= l && l <= b, "CsrPattern: row {r}'s offsets");
+            assert!(
+                self.cols[a..l].iter().all(|&c| (c as usize) < r)
+                    && self.cols[l..b]
+                        .iter()
+                        .all(|&c| (c as usize) > r && (c as usize) < n),
+                "CsrPattern: row {r}'s columns"
+            );
+        }
+        self
     }
 
     /// From an LDU addressing.
@@ -311,13 +346,20 @@ fn fill_vals(
 }
 
 /// Σ_k v_k x_{j_k} over one row, with two accumulators (a shorter dependency chain).
+/// `cols` is a row of a [`CsrPattern`] and `x` has its `n` entries, so every column indexes
+/// `x` (checked in debug builds; the pattern's invariant, [`CsrPattern::checked`]).
 #[inline(always)]
 pub(crate) fn row_dot(cols: &[u32], vals: &[f64], x: &[f64]) -> f64 {
+    debug_assert!(cols.iter().all(|&c| (c as usize) < x.len()));
     let (mut s0, mut s1) = (0.0, 0.0);
     let mut it = cols.chunks_exact(2).zip(vals.chunks_exact(2));
     for (c, v) in &mut it {
-        s0 += v[0] * x[c[0] as usize];
-        s1 += v[1] * x[c[1] as usize];
+        // SAFETY: every column of a checked pattern is below n = x.len() (the callers
+        // assert the length)
+        unsafe {
+            s0 += v[0] * x.get_unchecked(c[0] as usize);
+            s1 += v[1] * x.get_unchecked(c[1] as usize);
+        }
     }
     if cols.len() % 2 == 1 {
         let k = cols.len() - 1;
@@ -355,6 +397,8 @@ impl<'a> Op<'a> {
     {
         let a = self.a;
         let pat = &*a.pat;
+        // (row_dot indexes x by the pattern's columns, all below n)
+        assert_eq!(x.len(), pat.n, "amul: x has the wrong length");
         let rows = |s: usize, yc: &mut [f64], fused: bool| -> P {
             let mut acc = P::default();
             for (i, yv) in yc.iter_mut().enumerate() {
@@ -419,6 +463,7 @@ impl<'a> Op<'a> {
         if self.interfaces.is_empty() {
             let a = self.a;
             let pat = &*a.pat;
+            assert_eq!(x.len(), pat.n, "residual: x has the wrong length");
             par::map_chunks1::<f64, _>(r, parts, |s, rc| {
                 let mut acc = 0.0;
                 for (i, rv) in rc.iter_mut().enumerate() {
@@ -515,6 +560,15 @@ impl Loaded {
 mod tests {
     use super::*;
     use crate::linear::test_util::{convection_diffusion, poisson_box};
+
+    #[test]
+    #[should_panic(expected = "columns")]
+    fn a_pattern_with_a_column_out_of_range_is_refused() {
+        // the unchecked row kernels rely on every column being below n
+        let mut p = CsrPattern::new(3, &[0, 1], &[1, 2]);
+        p.cols[0] = 7;
+        let _ = p.checked();
+    }
 
     #[test]
     fn csr_products_match_ldu() {

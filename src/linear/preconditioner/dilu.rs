@@ -88,6 +88,9 @@ impl DiagonalIlu {
     /// and w_P ← w_P − Σ_{j>P} vals w_j (one fused multiply–add per neighbour on the
     /// recurrence); otherwise they are a_Pj and each row is scaled by 1/D_P.
     fn substitute<const SCALED: bool>(&self, a: &Csr, vals: &[f64], r: &[f64], w: &mut [f64]) {
+        if w.len() <= self.block {
+            return self.substitute_whole::<SCALED>(a, vals, r, w);
+        }
         let pat = &*a.pat;
         let rd = &self.rd;
         par::for_blocks(w, self.block, |s, wb| {
@@ -119,6 +122,66 @@ impl DiagonalIlu {
                 wb[c - s] = if SCALED { t } else { wb[c - s] - rd[c] * t };
             }
         });
+    }
+}
+
+impl DiagonalIlu {
+    /// [`DiagonalIlu::substitute`] of a matrix that is one block (every neighbour in it):
+    /// the same operations in the same order (bit-identical), indexed without bounds checks.
+    fn substitute_whole<const SCALED: bool>(
+        &self,
+        a: &Csr,
+        vals: &[f64],
+        r: &[f64],
+        w: &mut [f64],
+    ) {
+        let pat = &*a.pat;
+        let rd = &self.rd;
+        let n = w.len();
+        let (off, lo_end, cols) = (&pat.offsets, &pat.lo_end, &pat.cols);
+        assert!(pat.n == n && r.len() == n && rd.len() == n);
+        assert_eq!(vals.len(), cols.len(), "DILU: values off the pattern");
+        // SAFETY: a checked pattern (CsrPattern::checked): offsets ascending to nnz =
+        // vals.len(), off[c] <= lo_end[c] <= off[c + 1], every column below n; r, rd and w
+        // have n entries (asserted above)
+        unsafe {
+            for c in 0..n {
+                let (o, l) = (
+                    *off.get_unchecked(c) as usize,
+                    *lo_end.get_unchecked(c) as usize,
+                );
+                let mut t = if SCALED {
+                    rd.get_unchecked(c) * r.get_unchecked(c)
+                } else {
+                    *r.get_unchecked(c)
+                };
+                for k in o..l {
+                    t -= vals.get_unchecked(k) * w.get_unchecked(*cols.get_unchecked(k) as usize);
+                }
+                *w.get_unchecked_mut(c) = if SCALED { t } else { rd.get_unchecked(c) * t };
+            }
+            for c in (0..n).rev() {
+                let (l, o) = (
+                    *lo_end.get_unchecked(c) as usize,
+                    *off.get_unchecked(c + 1) as usize,
+                );
+                let mut t = if SCALED { *w.get_unchecked(c) } else { 0.0 };
+                for k in l..o {
+                    let v =
+                        vals.get_unchecked(k) * w.get_unchecked(*cols.get_unchecked(k) as usize);
+                    if SCALED {
+                        t -= v;
+                    } else {
+                        t += v;
+                    }
+                }
+                *w.get_unchecked_mut(c) = if SCALED {
+                    t
+                } else {
+                    w.get_unchecked(c) - rd.get_unchecked(c) * t
+                };
+            }
+        }
     }
 }
 

@@ -94,6 +94,9 @@ impl GaussSeidel {
 /// register, and the division is a multiplication by the stored 1/a_PP, which keeps the
 /// loop-carried dependency short.
 pub(crate) fn sweep_forward(a: &Csr, b: &[f64], old: &[f64], new: &mut [f64], block: usize) {
+    if new.len() <= block {
+        return sweep_forward_whole(a, b, old, new);
+    }
     let pat = &*a.pat;
     let (off, lo_end, cols, vals, rd) = (&pat.offsets, &pat.lo_end, &pat.cols, &a.vals, &a.rdiag);
     par::for_blocks(new, block, |s, nb| {
@@ -131,9 +134,104 @@ pub(crate) fn sweep_forward(a: &Csr, b: &[f64], old: &[f64], new: &mut [f64], bl
     });
 }
 
+/// [`sweep_forward`] of a matrix that is one block: every lower neighbour's value is new.
+/// The same operations in the same order (bit-identical), indexed without bounds checks.
+fn sweep_forward_whole(a: &Csr, b: &[f64], old: &[f64], new: &mut [f64]) {
+    let pat = &*a.pat;
+    let n = new.len();
+    let (off, lo_end, cols, vals, rd) = (&pat.offsets, &pat.lo_end, &pat.cols, &a.vals, &a.rdiag);
+    assert!(pat.n == n && b.len() == n && old.len() == n && rd.len() == n);
+    assert_eq!(
+        vals.len(),
+        cols.len(),
+        "Gauss-Seidel: values off the pattern"
+    );
+    let mut prev = 0.0;
+    for c in 0..n {
+        // SAFETY: a checked pattern (CsrPattern::checked): offsets ascending to nnz =
+        // vals.len(), off[c] <= lo_end[c] <= off[c + 1], every column below n; the
+        // vectors have n entries (asserted above)
+        unsafe {
+            let k0 = *off.get_unchecked(c) as usize;
+            let k1 = *lo_end.get_unchecked(c) as usize;
+            let k2 = *off.get_unchecked(c + 1) as usize;
+            let mut tu = 0.0;
+            for k in k1..k2 {
+                tu += vals.get_unchecked(k) * old.get_unchecked(*cols.get_unchecked(k) as usize);
+            }
+            let mut t = *b.get_unchecked(c);
+            if k1 > k0 {
+                for k in k0..k1 - 1 {
+                    t -= vals.get_unchecked(k) * new.get_unchecked(*cols.get_unchecked(k) as usize);
+                }
+                let j = *cols.get_unchecked(k1 - 1) as usize;
+                let xj = if j + 1 == c {
+                    prev
+                } else {
+                    *new.get_unchecked(j)
+                };
+                t -= tu;
+                t -= vals.get_unchecked(k1 - 1) * xj;
+            } else {
+                t -= tu;
+            }
+            prev = t * rd.get_unchecked(c);
+            *new.get_unchecked_mut(c) = prev;
+        }
+    }
+}
+
+/// [`sweep_backward`] of a matrix that is one block: every upper neighbour's value is new.
+/// The same operations in the same order (bit-identical), indexed without bounds checks.
+fn sweep_backward_whole(a: &Csr, b: &[f64], old: &[f64], new: &mut [f64]) {
+    let pat = &*a.pat;
+    let n = new.len();
+    let (off, lo_end, cols, vals, rd) = (&pat.offsets, &pat.lo_end, &pat.cols, &a.vals, &a.rdiag);
+    assert!(pat.n == n && b.len() == n && old.len() == n && rd.len() == n);
+    assert_eq!(
+        vals.len(),
+        cols.len(),
+        "Gauss-Seidel: values off the pattern"
+    );
+    let mut prev = 0.0;
+    for c in (0..n).rev() {
+        // SAFETY: as in sweep_forward_whole
+        unsafe {
+            let k0 = *off.get_unchecked(c) as usize;
+            let k1 = *lo_end.get_unchecked(c) as usize;
+            let k2 = *off.get_unchecked(c + 1) as usize;
+            let mut tl = 0.0;
+            for k in k0..k1 {
+                tl += vals.get_unchecked(k) * old.get_unchecked(*cols.get_unchecked(k) as usize);
+            }
+            let mut t = *b.get_unchecked(c);
+            if k2 > k1 {
+                for k in k1 + 1..k2 {
+                    t -= vals.get_unchecked(k) * new.get_unchecked(*cols.get_unchecked(k) as usize);
+                }
+                let j = *cols.get_unchecked(k1) as usize;
+                let xj = if j == c + 1 {
+                    prev
+                } else {
+                    *new.get_unchecked(j)
+                };
+                t -= tl;
+                t -= vals.get_unchecked(k1) * xj;
+            } else {
+                t -= tl;
+            }
+            prev = t * rd.get_unchecked(c);
+            *new.get_unchecked_mut(c) = prev;
+        }
+    }
+}
+
 /// Backward sweep: `new` ← GS(old) per block, cells descending (the mirror image of
 /// [`sweep_forward`]).
 pub(crate) fn sweep_backward(a: &Csr, b: &[f64], old: &[f64], new: &mut [f64], block: usize) {
+    if new.len() <= block {
+        return sweep_backward_whole(a, b, old, new);
+    }
     let pat = &*a.pat;
     let (off, lo_end, cols, vals, rd) = (&pat.offsets, &pat.lo_end, &pat.cols, &a.vals, &a.rdiag);
     par::for_blocks(new, block, |s, nb| {
