@@ -22,9 +22,11 @@
 #   --work DIR     where the cases go (default /tmp/granfoam-bench-instructions)
 #   --u-tolerance TOL, --p-tolerance TOL  as scripts/drum-numerical.sh's, for all variants
 #
-# Prints, per variant, the instructions of a step (millions), the p_rgh V-cycles and the
-# particles' momentum iterations of a step; then rotorStator / slidingWall and
-# rotorStator / staticRotor.
+# Prints, per variant, the instructions of a step (millions), also without libc's memset and
+# memcpy (valgrind counts a byte of their `rep stos`/`rep movs` as an instruction, ~30-60
+# times what the processor spends on it: with them, zeroing a large temporary looks dear),
+# the p_rgh V-cycles and the particles' momentum iterations of a step; then rotorStator /
+# slidingWall and rotorStator / staticRotor. GRANFOAM=PATH measures another build.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 src=""; start=20; variants="slidingWall rotorStator staticRotor"
@@ -61,7 +63,13 @@ one() { # variant end: a callgrind run to END, its total instructions to DIR/ir
   [ -z "$ptol" ] || set_tolerance "$d/system/fvSolution" 'p_rgh' "$ptol"
   (cd "$d" && RAYON_NUM_THREADS=1 valgrind --tool=callgrind --callgrind-out-file=cg.out \
       "$gf" run -case . > log 2>&1) || { echo "bench-instructions: $v to $e failed" >&2; tail -5 "$d/log" >&2; exit 1; }
-  callgrind_annotate "$d/cg.out" 2> /dev/null | awk '/PROGRAM TOTALS/ { gsub(",", "", $1); print $1 }' > "$d/ir"
+  callgrind_annotate --auto=no --threshold=100 "$d/cg.out" 2> /dev/null > "$d/annotate.txt"
+  awk '/PROGRAM TOTALS/ { gsub(",", "", $1); print $1 }' "$d/annotate.txt" > "$d/ir"
+  # the self instructions of libc's memset/memcpy/memmove: valgrind counts each byte of a
+  # `rep stos`/`rep movs` as an instruction (a 1 MiB memset: 1.05 M instructions), where the
+  # processor stores 32-64 bytes a cycle, so these are shown apart
+  awk '$0 ~ /:__mem(set|move|cpy)[a-z0-9_]* / && $0 !~ /=>/ { gsub(",", "", $1); s += $1 } END { print s + 0 }' \
+    "$d/annotate.txt" > "$d/ir_mem"
   grep -c '^Time =' "$d/log" > "$d/steps"
 }
 e1=$(echo "$start + 0.1" | bc); e2=$(echo "$start + 0.2" | bc)
@@ -76,16 +84,22 @@ while [ $i -lt ${#jobs_list[@]} ]; do
   wait $p1
   i=$((i + 2))
 done
-declare -A per_step
+declare -A per_step per_step_nm
 for v in $variants; do
   a="$work/$v-$e1"; b="$work/$v-$e2"
   n=$(( $(cat "$b/steps") - $(cat "$a/steps") ))
   ir=$(( $(cat "$b/ir") - $(cat "$a/ir") ))
+  im=$(( $(cat "$b/ir_mem") - $(cat "$a/ir_mem") ))
   per_step[$v]=$(echo "scale=3; $ir / $n / 1000000" | bc)
+  per_step_nm[$v]=$(echo "scale=3; ($ir - $im) / $n / 1000000" | bc)
+  mem=$(echo "scale=3; $im / $n / 1000000" | bc)
   vc=$(grep "Solving for p_rgh" "$b/log" | awk '{ s += $NF; n++ } END { printf "%.2f", s / n }')
   ui=$(grep "Solving for U.particlesx" "$b/log" | awk '{ s += $NF; n++ } END { printf "%.2f", s / n }')
-  echo "$v: ${per_step[$v]} M instructions a step ($n steps from t = $start s; p_rgh $vc V-cycles, U.particles $ui iterations a step)"
+  echo "$v: ${per_step[$v]} M instructions a step, ${per_step_nm[$v]} M without memset/memcpy ($mem M, about one a byte) ($n steps from t = $start s; p_rgh $vc V-cycles, U.particles $ui iterations a step)"
 done
-ratio() { [ -n "${per_step[$1]:-}" ] && [ -n "${per_step[$2]:-}" ] && echo "$1 / $2 instructions a step: $(echo "scale=3; ${per_step[$1]} / ${per_step[$2]}" | bc)"; return 0; }
+ratio() {
+  [ -n "${per_step[$1]:-}" ] && [ -n "${per_step[$2]:-}" ] && echo "$1 / $2 instructions a step: $(echo "scale=3; ${per_step[$1]} / ${per_step[$2]}" | bc) (without memset/memcpy $(echo "scale=3; ${per_step_nm[$1]} / ${per_step_nm[$2]}" | bc))"
+  return 0
+}
 ratio rotorStator slidingWall
 ratio rotorStator staticRotor

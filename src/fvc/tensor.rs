@@ -14,12 +14,13 @@ use crate::mesh::{Geometry, PolyMesh, Vec3};
 /// A full tensor, row-major.
 pub type Tensor = [f64; 9];
 
-/// Cell gradient of a vector field and its boundary values per face (zero off patches).
+/// Cell gradient of a vector field and its boundary values per patch face (`gb[patch][j]`,
+/// `j` the face's index in its patch; empty for `empty` patches).
 pub fn grad_vector(
     mesh: &PolyMesh,
     geo: &Geometry,
     u: &GeoField<Vec3>,
-) -> (Vec<Tensor>, Vec<Tensor>) {
+) -> (Vec<Tensor>, Vec<Vec<Tensor>>) {
     grad_vector_with(mesh, geo, u, None)
 }
 
@@ -31,7 +32,7 @@ pub fn grad_vector_with(
     geo: &Geometry,
     u: &GeoField<Vec3>,
     least_squares: Option<&[bool]>,
-) -> (Vec<Tensor>, Vec<Tensor>) {
+) -> (Vec<Tensor>, Vec<Vec<Tensor>>) {
     let uf = u.face_values(mesh, geo);
     let mut g = vec![[0.0; 9]; mesh.n_cells];
     let add = |t: &mut Tensor, s: &Vec3, v: &Vec3, sign: f64| {
@@ -78,12 +79,14 @@ pub fn grad_vector_with(
     if let Some(at) = least_squares {
         least_squares_vector(mesh, geo, u, at, &mut g);
     }
-    let mut gb = vec![[0.0; 9]; mesh.n_faces()];
+    let mut gb: Vec<Vec<Tensor>> = vec![Vec::new(); mesh.patches.len()];
     for (pi, p) in mesh.patches.iter().enumerate() {
         let bc = &u.bcs[pi];
         if bc.is_empty() {
             continue;
         }
+        let gbp = &mut gb[pi];
+        gbp.reserve_exact(p.size);
         let ctx = PatchCtx {
             mesh,
             geo,
@@ -112,7 +115,7 @@ pub fn grad_vector_with(
             let corr = sn - ng;
             let mut t = gp;
             add(&mut t, &n, &corr, 1.0);
-            gb[f] = t;
+            gbp.push(t);
         }
     }
     (g, gb)
@@ -132,13 +135,18 @@ pub fn least_squares_vector(
 ) {
     use nalgebra::Matrix3;
     let ni = mesh.n_internal_faces();
-    let mut dd: std::collections::HashMap<usize, (Matrix3<f64>, Matrix3<f64>)> =
-        std::collections::HashMap::new();
+    // the flagged cells' sums, in the order of the cells (slot[c] indexes `dd`)
+    let mut slot = vec![u32::MAX; mesh.n_cells];
+    let mut cells: Vec<usize> = Vec::new();
+    for (c, _) in at.iter().enumerate().filter(|(_, &a)| a) {
+        slot[c] = cells.len() as u32;
+        cells.push(c);
+    }
+    let mut dd: Vec<(Matrix3<f64>, Matrix3<f64>)> =
+        vec![(Matrix3::zeros(), Matrix3::zeros()); cells.len()];
     let mut add = |c: usize, d: Vec3, du: Vec3| {
         let w = 1.0 / d.norm_squared();
-        let e = dd
-            .entry(c)
-            .or_insert_with(|| (Matrix3::zeros(), Matrix3::zeros()));
+        let e = &mut dd[slot[c] as usize];
         e.0 += w * d * d.transpose();
         // rhs column j: Σ w d (u_j,N − u_j,P)
         e.1 += w * d * du.transpose();
@@ -176,8 +184,11 @@ pub fn least_squares_vector(
             add(o, d, u.boundary[pi][j] - u.internal[o]);
         }
     }
-    for (c, (m, r)) in dd {
-        let x = crate::fvc::grad::inv_dd(&m) * r;
+    for (&c, (m, r)) in cells.iter().zip(&dd) {
+        if m.iter().all(|&x| x == 0.0) {
+            continue; // no neighbour at all (as without a sum before)
+        }
+        let x = crate::fvc::grad::inv_dd(m) * r;
         for i in 0..3 {
             for j in 0..3 {
                 g[c][3 * i + j] = x[(i, j)];
@@ -229,7 +240,7 @@ pub fn div_nu_dev2_grad_u_t(
         if u.bcs[pi].is_empty() {
             continue;
         }
-        for f in p.range() {
+        for (j, f) in p.range().enumerate() {
             let xf = if u.bcs[pi].coupled() {
                 let w = geo.weights[f];
                 let (o, n) = (mesh.owner[f] as usize, geo.partner_cell[f] as usize);
@@ -239,7 +250,7 @@ pub fn div_nu_dev2_grad_u_t(
                 }
                 t
             } else {
-                dev2_t(&gb[f], nu)
+                dev2_t(&gb[pi][j], nu)
             };
             d[mesh.owner[f] as usize] += dot(&geo.face_areas[f], &xf);
         }

@@ -506,6 +506,10 @@ fn patch_coeffs<T: FieldValue>(
             // coupled patches: b multiplies the partner's value (see FvMatrix::coupled)
             m.set_coupled(pi, geo.partner_cell[p.range()].to_vec());
         }
+        // (a patch FvMatrix::new left without coefficients, an `empty` one whose field
+        // does not say so, takes them here)
+        m.internal_coeffs[pi].resize(p.size, T::default());
+        m.boundary_coeffs[pi].resize(p.size, T::default());
         for (j, f) in p.range().enumerate() {
             let s = scale(f);
             m.internal_coeffs[pi][j] = a[j].scale(s);
@@ -610,6 +614,82 @@ boundaryField {{ {patches} }}"
                 geo.face_areas[f].dot(&Vec3::new(1.0, -0.6, 0.2)) * s
             })
             .collect()
+    }
+
+    /// An `empty` patch takes no coefficients in a new matrix; a term of a field that does not
+    /// say `empty` there still gets them (made where it sets them), sums keep them, and
+    /// `add_sp` is `add_scaled(sp, 1)` to the last bit.
+    #[test]
+    fn empty_patches_take_no_coefficients_unless_a_term_sets_them() {
+        let mut mesh = box_mesh(4, 3, 1);
+        for p in mesh.patches.iter_mut().filter(|p| p.name.starts_with('z')) {
+            p.patch_type = "empty".into();
+        }
+        let geo = Geometry::new(&mesh);
+        let addr = Arc::new(LduAddressing::from_mesh(&mesh));
+        let sizes = |m: &FvMatrix<f64>| -> Vec<(usize, usize)> {
+            (0..mesh.patches.len())
+                .map(|pi| (m.internal_coeffs[pi].len(), m.boundary_coeffs[pi].len()))
+                .collect()
+        };
+        let full: Vec<(usize, usize)> = mesh.patches.iter().map(|p| (p.size, p.size)).collect();
+        let none_on_empty: Vec<(usize, usize)> = mesh
+            .patches
+            .iter()
+            .map(|p| {
+                if p.patch_type == "empty" {
+                    (0, 0)
+                } else {
+                    (p.size, p.size)
+                }
+            })
+            .collect();
+        let mut m: FvMatrix<f64> = FvMatrix::new(addr.clone(), &mesh);
+        assert_eq!(sizes(&m), none_on_empty);
+        // zeroGradient on every patch, the empty ones included
+        let x: Vec<f64> = geo.cell_centres.iter().map(|c| c[0] + 2.0 * c[1]).collect();
+        let psi = field(&mesh, &geo, "volScalarField", x.clone());
+        let gamma = vec![1.5; mesh.n_faces()];
+        let lap = laplacian(
+            &addr,
+            &mesh,
+            &geo,
+            &gamma,
+            &psi,
+            LaplacianScheme::Corrected,
+            None,
+        );
+        assert_eq!(sizes(&lap), full);
+        m.add_scaled(&lap, 2.0);
+        assert_eq!(sizes(&m), full);
+        for pi in 0..mesh.patches.len() {
+            for (a, b) in m.internal_coeffs[pi].iter().zip(&lap.internal_coeffs[pi]) {
+                assert_eq!(*a, 2.0 * b);
+            }
+        }
+        let sp_coeff: Vec<f64> = x.iter().map(|v| v - 0.7).collect();
+        let mut a = laplacian(
+            &addr,
+            &mesh,
+            &geo,
+            &gamma,
+            &psi,
+            LaplacianScheme::Corrected,
+            None,
+        );
+        let mut b = laplacian(
+            &addr,
+            &mesh,
+            &geo,
+            &gamma,
+            &psi,
+            LaplacianScheme::Corrected,
+            None,
+        );
+        a.add_scaled(&sp(&addr, &mesh, &geo, &sp_coeff), 1.0);
+        b.add_sp(&sp_coeff, &geo);
+        assert_eq!(a.ldu.diag, b.ldu.diag);
+        assert_ne!(b.ldu.diag, lap.ldu.diag);
     }
 
     /// limitedLinearV limits a vector field with the scalar ratio along the face's difference:

@@ -19,9 +19,11 @@ pub struct FvMatrix<T: FieldValue> {
     pub ldu: LduMatrix,
     /// Right-hand side.
     pub source: Vec<T>,
-    /// Per patch and face: coefficient added to the diagonal of the face's cell.
+    /// Per patch and face: coefficient added to the diagonal of the face's cell (none on an
+    /// `empty` patch: its vector is empty, which every reader allows for).
     pub internal_coeffs: Vec<Vec<T>>,
-    /// Per patch and face: term added to the source of the face's cell.
+    /// Per patch and face: term added to the source of the face's cell (as
+    /// `internal_coeffs`, none on an `empty` patch).
     pub boundary_coeffs: Vec<Vec<T>>,
     /// Face-flux correction of a non-orthogonal laplacian (added to `flux`).
     pub face_flux_correction: Option<Vec<f64>>,
@@ -50,19 +52,25 @@ impl<T: FieldValue> FvMatrix<T> {
     /// A zero matrix.
     pub fn new(addr: Arc<LduAddressing>, mesh: &PolyMesh) -> Self {
         let n = addr.n_cells;
+        // an empty patch's faces take no part in any equation: no coefficients (a 2-D mesh's
+        // two empty patches hold twice as many faces as it has cells)
+        let coeffs = || -> Vec<Vec<T>> {
+            mesh.patches
+                .iter()
+                .map(|p| {
+                    if p.patch_type == "empty" {
+                        Vec::new()
+                    } else {
+                        vec![T::default(); p.size]
+                    }
+                })
+                .collect()
+        };
         FvMatrix {
             ldu: LduMatrix::new(addr),
             source: vec![T::default(); n],
-            internal_coeffs: mesh
-                .patches
-                .iter()
-                .map(|p| vec![T::default(); p.size])
-                .collect(),
-            boundary_coeffs: mesh
-                .patches
-                .iter()
-                .map(|p| vec![T::default(); p.size])
-                .collect(),
+            internal_coeffs: coeffs(),
+            boundary_coeffs: coeffs(),
             face_flux_correction: None,
             coupled: vec![vec![]; mesh.patches.len()],
         }
@@ -87,12 +95,15 @@ impl<T: FieldValue> FvMatrix<T> {
         for (a, b) in self.source.iter_mut().zip(&other.source) {
             *a = a.add(&b.scale(s));
         }
-        for (pa, pb) in self.internal_coeffs.iter_mut().zip(&other.internal_coeffs) {
-            for (a, b) in pa.iter_mut().zip(pb) {
-                *a = a.add(&b.scale(s));
+        for (pa, pb) in self
+            .internal_coeffs
+            .iter_mut()
+            .zip(&other.internal_coeffs)
+            .chain(self.boundary_coeffs.iter_mut().zip(&other.boundary_coeffs))
+        {
+            if pa.len() < pb.len() {
+                pa.resize(pb.len(), T::default());
             }
-        }
-        for (pa, pb) in self.boundary_coeffs.iter_mut().zip(&other.boundary_coeffs) {
             for (a, b) in pa.iter_mut().zip(pb) {
                 *a = a.add(&b.scale(s));
             }
@@ -106,6 +117,13 @@ impl<T: FieldValue> FvMatrix<T> {
             (Some(a), Some(b)) => a.iter_mut().zip(b).for_each(|(x, y)| *x += s * y),
             (None, Some(b)) => self.face_flux_correction = Some(b.iter().map(|y| s * y).collect()),
             _ => {}
+        }
+    }
+
+    /// self += fvm::Sp(a): diagonal += V a (a per unit volume), in place.
+    pub fn add_sp(&mut self, a: &[f64], geo: &Geometry) {
+        for ((d, v), x) in self.ldu.diag.iter_mut().zip(&geo.cell_volumes).zip(a) {
+            *d += v * x;
         }
     }
 

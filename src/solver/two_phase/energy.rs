@@ -270,7 +270,7 @@ impl TwoPhaseCase {
             }
             let dv = fvc::div_flux(mesh, geo, &mass_flux);
             let neg: Vec<f64> = dv.iter().map(|x| -x).collect();
-            m.add_scaled(&fvm::sp(&self.addr, mesh, geo, &neg), 1.0);
+            m.add_sp(&neg, geo);
             if ph.kappa > 0.0 {
                 let gamma: Vec<f64> = af
                     .iter()

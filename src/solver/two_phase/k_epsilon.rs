@@ -302,7 +302,7 @@ pub fn solve_k_epsilon(
             1.0,
         );
         let neg: Vec<f64> = dv.iter().map(|x| -x).collect();
-        m.add_scaled(&fvm::sp(&case.addr, mesh, geo, &neg), 1.0);
+        m.add_sp(&neg, geo);
         let diff: Vec<f64> = (0..n)
             .map(|cell| alpha_c(cell) * rho_c[cell] * (nu(cell) + nut[cell] / sigma))
             .collect();

@@ -811,7 +811,7 @@ pub fn velocity_gradient(
     mesh: &PolyMesh,
     geo: &Geometry,
     u: &GeoField<Vec3>,
-) -> (Vec<[f64; 9]>, Vec<[f64; 9]>) {
+) -> (Vec<[f64; 9]>, Vec<Vec<[f64; 9]>>) {
     let at = interface_cells(mesh);
     fvc::tensor::grad_vector_with(mesh, geo, u, at.as_deref())
 }
@@ -876,7 +876,7 @@ fn div_explicit_stress(
     geo: &Geometry,
     u: &GeoField<Vec3>,
     g: &[[f64; 9]],
-    gb: &[[f64; 9]],
+    gb: &[Vec<[f64; 9]>],
     mu: &[f64],
     lambda: &[f64],
 ) -> Vec<Vec3> {
@@ -921,9 +921,9 @@ fn div_explicit_stress(
         if u.bcs[pi].is_empty() {
             continue;
         }
-        for f in p.range() {
+        for (j, f) in p.range().enumerate() {
             let o = mesh.owner[f] as usize;
-            let xf = x_of(&gb[f], mu[o], lambda[o]);
+            let xf = x_of(&gb[pi][j], mu[o], lambda[o]);
             d[o] += dot(&geo.face_areas[f], &xf);
         }
     }
@@ -1544,7 +1544,7 @@ impl TwoPhaseCase {
                 m.add_scaled(&conv, 1.0);
                 let dv = fvc::div_flux(mesh, geo, &mass_flux);
                 let neg: Vec<f64> = dv.iter().map(|x| -x).collect();
-                m.add_scaled(&fvm::sp(&self.addr, mesh, geo, &neg), 1.0);
+                m.add_sp(&neg, geo);
                 let mut mu_f = face_scalar(mesh, geo, &mu_cells[k], None);
                 // the gas's wall-function viscosity on the wall faces (nutkWallFunction)
                 if k == c {

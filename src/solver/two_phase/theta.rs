@@ -68,7 +68,7 @@ pub fn solve_theta(
     );
     let dv = crate::fvc::div_flux(mesh, geo, &mass);
     let neg: Vec<f64> = dv.iter().map(|x| -x).collect();
-    m.add_scaled(&fvm::sp(&case.addr, mesh, geo, &neg), 1.0);
+    m.add_sp(&neg, geo);
     // α and g0 per cell, once for κ and the source terms
     let contacts: Vec<crate::models::kinetic_theory::Contact> =
         st.alpha.internal.iter().map(|&a| kt.at(a)).collect();
