@@ -23,10 +23,12 @@
 #   --u-tolerance TOL, --p-tolerance TOL  as scripts/drum-numerical.sh's, for all variants
 #
 # Prints, per variant, the instructions of a step (millions), also without libc's memset and
-# memcpy (valgrind counts a byte of their `rep stos`/`rep movs` as an instruction, ~30-60
-# times what the processor spends on it: with them, zeroing a large temporary looks dear),
-# the p_rgh V-cycles and the particles' momentum iterations of a step; then rotorStator /
-# slidingWall and rotorStator / staticRotor. GRANFOAM=PATH measures another build.
+# memcpy, whose count is a byte count (valgrind counts each byte of a `rep stos`/`rep movs`
+# as an instruction): what a byte costs depends on where the buffer lives, and for the
+# 0.1-2 MB temporaries of a V1 step it is not negligible (session 26: 12 MB less memset a
+# step and 3 % fewer other instructions took 7-10 % off the wall time, scripts/bench-builds.sh);
+# then the p_rgh V-cycles and the particles' momentum iterations of a step; then rotorStator
+# / slidingWall and rotorStator / staticRotor. GRANFOAM=PATH measures another build.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 src=""; start=20; variants="slidingWall rotorStator staticRotor"
@@ -65,9 +67,8 @@ one() { # variant end: a callgrind run to END, its total instructions to DIR/ir
       "$gf" run -case . > log 2>&1) || { echo "bench-instructions: $v to $e failed" >&2; tail -5 "$d/log" >&2; exit 1; }
   callgrind_annotate --auto=no --threshold=100 "$d/cg.out" 2> /dev/null > "$d/annotate.txt"
   awk '/PROGRAM TOTALS/ { gsub(",", "", $1); print $1 }' "$d/annotate.txt" > "$d/ir"
-  # the self instructions of libc's memset/memcpy/memmove: valgrind counts each byte of a
-  # `rep stos`/`rep movs` as an instruction (a 1 MiB memset: 1.05 M instructions), where the
-  # processor stores 32-64 bytes a cycle, so these are shown apart
+  # the self instructions of libc's memset/memcpy/memmove, shown apart: valgrind counts each
+  # byte of a `rep stos`/`rep movs` as an instruction (a 1 MiB memset: 1.05 M instructions)
   awk '$0 ~ /:__mem(set|move|cpy)[a-z0-9_]* / && $0 !~ /=>/ { gsub(",", "", $1); s += $1 } END { print s + 0 }' \
     "$d/annotate.txt" > "$d/ir_mem"
   grep -c '^Time =' "$d/log" > "$d/steps"
@@ -95,7 +96,7 @@ for v in $variants; do
   mem=$(echo "scale=3; $im / $n / 1000000" | bc)
   vc=$(grep "Solving for p_rgh" "$b/log" | awk '{ s += $NF; n++ } END { printf "%.2f", s / n }')
   ui=$(grep "Solving for U.particlesx" "$b/log" | awk '{ s += $NF; n++ } END { printf "%.2f", s / n }')
-  echo "$v: ${per_step[$v]} M instructions a step, ${per_step_nm[$v]} M without memset/memcpy ($mem M, about one a byte) ($n steps from t = $start s; p_rgh $vc V-cycles, U.particles $ui iterations a step)"
+  echo "$v: ${per_step[$v]} M instructions a step, ${per_step_nm[$v]} M without memset/memcpy ($mem M, one a byte) ($n steps from t = $start s; p_rgh $vc V-cycles, U.particles $ui iterations a step)"
 done
 ratio() {
   [ -n "${per_step[$1]:-}" ] && [ -n "${per_step[$2]:-}" ] && echo "$1 / $2 instructions a step: $(echo "scale=3; ${per_step[$1]} / ${per_step[$2]}" | bc) (without memset/memcpy $(echo "scale=3; ${per_step_nm[$1]} / ${per_step_nm[$2]}" | bc))"

@@ -14,6 +14,7 @@ use crate::mesh::{Geometry, PolyMesh};
 use std::sync::Arc;
 
 /// A finite-volume matrix.
+#[derive(Clone)]
 pub struct FvMatrix<T: FieldValue> {
     /// Coefficients.
     pub ldu: LduMatrix,

@@ -1513,11 +1513,6 @@ impl TwoPhaseCase {
                     ddt_coeff[k][cell] = ddt_old.c[k]
                         * ((a + (res - a).max(0.0)) * rho[k][cell] / dt + vm[cell] / dt);
                 }
-                let mut m: FvMatrix<Vec3> = FvMatrix::new(self.addr.clone(), mesh);
-                for cell in 0..ncells {
-                    m.ldu.diag[cell] =
-                        (ddt_coeff[k][cell] + st.k_drag[cell]) * geo.cell_volumes[cell];
-                }
                 // mass flux ρ α_f φ (the particles: the α equation's conservative flux)
                 let mass_flux: Vec<f64> = if k == d {
                     st.alpha_phi.iter().map(|x| x * ph.rho).collect()
@@ -1541,7 +1536,14 @@ impl TwoPhaseCase {
                     }
                     s => fvm::div(&self.addr, mesh, geo, &mass_flux, &st.u[k], s),
                 };
-                m.add_scaled(&conv, 1.0);
+                // the convection's matrix with the ddt and drag diagonal added (as a zero
+                // matrix with that diagonal plus the convection's, bit for bit: a sum of two
+                // terms does not depend on their order)
+                let mut m = conv;
+                for cell in 0..ncells {
+                    m.ldu.diag[cell] +=
+                        (ddt_coeff[k][cell] + st.k_drag[cell]) * geo.cell_volumes[cell];
+                }
                 let dv = fvc::div_flux(mesh, geo, &mass_flux);
                 let neg: Vec<f64> = dv.iter().map(|x| -x).collect();
                 m.add_sp(&neg, geo);
@@ -2035,12 +2037,14 @@ impl TwoPhaseCase {
         // pressure correction (P′ of the α before this solve)
         let mut dps = st.dps.clone();
         let build = |dps: &[f64], alpha: &GeoField<f64>| {
-            let mut m: FvMatrix<f64> = FvMatrix::new(self.addr.clone(), mesh);
+            // the first convection term with the ddt terms added, then the second (as a zero
+            // matrix with the ddt terms plus both, bit for bit)
+            let mut m: FvMatrix<f64> = conv[0].clone();
             for cell in 0..mesh.n_cells {
-                m.ldu.diag[cell] = geo.cell_volumes[cell] / dt;
-                m.source[cell] = old[cell] * geo.cell_volumes[cell] / dt;
+                m.ldu.diag[cell] += geo.cell_volumes[cell] / dt;
+                m.source[cell] += old[cell] * geo.cell_volumes[cell] / dt;
             }
-            for c in &conv {
+            for c in &conv[1..] {
                 m.add_scaled(c, 1.0);
             }
             let gamma: Vec<f64> = dps.iter().zip(&af).map(|(d, a)| d * a.max(0.0)).collect();

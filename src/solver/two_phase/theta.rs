@@ -47,25 +47,23 @@ pub fn solve_theta(
     };
     let n = mesh.n_cells;
     let old = theta.old_values().to_vec();
-    let mut m: FvMatrix<f64> = FvMatrix::new(case.addr.clone(), mesh);
+    let mass: Vec<f64> = st.alpha_phi.iter().map(|x| 1.5 * rho * x).collect();
+    // the convection's matrix with the ddt terms added (as a zero matrix with the ddt terms
+    // plus the convection's, bit for bit)
+    let mut m: FvMatrix<f64> = fvm::div(
+        &case.addr,
+        mesh,
+        geo,
+        &mass,
+        theta,
+        ConvectionScheme::Upwind,
+    );
     for cell in 0..n {
         let a = st.alpha.internal[cell].max(ra);
         let v = geo.cell_volumes[cell];
-        m.ldu.diag[cell] = 1.5 * a * rho / dt * v;
-        m.source[cell] = 1.5 * a * rho / dt * v * old[cell];
+        m.ldu.diag[cell] += 1.5 * a * rho / dt * v;
+        m.source[cell] += 1.5 * a * rho / dt * v * old[cell];
     }
-    let mass: Vec<f64> = st.alpha_phi.iter().map(|x| 1.5 * rho * x).collect();
-    m.add_scaled(
-        &fvm::div(
-            &case.addr,
-            mesh,
-            geo,
-            &mass,
-            theta,
-            ConvectionScheme::Upwind,
-        ),
-        1.0,
-    );
     let dv = crate::fvc::div_flux(mesh, geo, &mass);
     let neg: Vec<f64> = dv.iter().map(|x| -x).collect();
     m.add_sp(&neg, geo);

@@ -1,0 +1,75 @@
+#!/usr/bin/env bash
+# Wall time of two or more granfoam builds on the same V1 restart window, run in turn (one
+# build after another, N rounds), 1 thread: the machine's drift (up to 2x within minutes here)
+# falls on every build alike, and the minimum and the median over the rounds are the figures
+# to compare. A restart window of a scripts/drum-numerical.sh run, as in
+# scripts/bench-instructions.sh.
+#
+#   scripts/bench-builds.sh --source DIR [--start T] [--length S] [--variants "..."]
+#                           [--rounds N] [--work DIR] BUILD...
+#
+#   --source DIR   a scripts/drum-numerical.sh work directory whose variants hold time T
+#   --start T      the time to restart from (default 20)
+#   --length S     seconds of physical time a run (default 1: ~133 steps)
+#   --variants V   default "rotorStator slidingWall"
+#   --rounds N     default 5
+#   --work DIR     default /tmp/granfoam-bench-builds
+#   BUILD...       granfoam executables (e.g. a copy of target/release/granfoam of each
+#                  commit: git stash / git checkout, cargo build --release, cp)
+#
+# Prints, per variant and build, the wall seconds of each round, their minimum and median,
+# and each build's minimum and median against the first build's.
+set -euo pipefail
+src=""; start=20; length=1; variants="rotorStator slidingWall"; rounds=5
+work=/tmp/granfoam-bench-builds
+builds=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --source) src="$2"; shift 2 ;;
+    --start) start="$2"; shift 2 ;;
+    --length) length="$2"; shift 2 ;;
+    --variants) variants="$2"; shift 2 ;;
+    --rounds) rounds="$2"; shift 2 ;;
+    --work) work="$2"; shift 2 ;;
+    -h|--help) awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; exit 0 ;;
+    -*) echo "bench-builds: unknown option $1" >&2; exit 2 ;;
+    *) builds+=("$1"); shift ;;
+  esac
+done
+[ -n "$src" ] || { echo "bench-builds: --source DIR is required" >&2; exit 2; }
+[ ${#builds[@]} -ge 1 ] || { echo "bench-builds: name at least one build" >&2; exit 2; }
+for b in "${builds[@]}"; do
+  [ -x "$b" ] || { echo "bench-builds: $b is not an executable" >&2; exit 2; }
+done
+end=$(echo "$start + $length" | bc)
+rm -rf "$work"; mkdir -p "$work"
+stats() { # seconds... -> "min median"
+  printf '%s\n' "$@" | sort -g | awk '{ v[NR] = $1 } END {
+    m = (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2; printf "%.3f %.3f", v[1], m }'
+}
+for v in $variants; do
+  [ -d "$src/$v/$start" ] || { echo "bench-builds: no $src/$v/$start" >&2; exit 2; }
+  declare -A times=()
+  for r in $(seq "$rounds"); do
+    for i in "${!builds[@]}"; do
+      d="$work/$v-$i"
+      rm -rf "$d"; mkdir -p "$d"
+      cp -r "$src/$v/system" "$src/$v/constant" "$src/$v/$start" "$d/"
+      sed -i -E "s/^endTime .*/endTime $end;/; s/^startFrom .*/startFrom latestTime;/" \
+        "$d/system/controlDict"
+      s=$(date +%s.%N)
+      (cd "$d" && RAYON_NUM_THREADS=1 "${builds[$i]}" run -case . > log 2>&1) \
+        || { echo "bench-builds: ${builds[$i]} failed on $v" >&2; tail -5 "$d/log" >&2; exit 1; }
+      e=$(date +%s.%N)
+      times[$i]="${times[$i]:-} $(echo "$e - $s" | bc)"
+    done
+  done
+  read -r min0 med0 <<< "$(stats ${times[0]})"
+  for i in "${!builds[@]}"; do
+    read -r mn md <<< "$(stats ${times[$i]})"
+    printf '%s %s: min %s s, median %s s (against the first: %s / %s; rounds:%s)\n' \
+      "$v" "${builds[$i]}" "$mn" "$md" "$(echo "scale=3; $mn / $min0" | bc)" \
+      "$(echo "scale=3; $md / $med0" | bc)" "${times[$i]}"
+  done
+  unset times
+done
