@@ -1,18 +1,19 @@
 #!/usr/bin/env bash
 # Wall time of two or more granfoam builds on the same V1 restart window, run in turn (one
-# build after another, N rounds), 1 thread: the machine's drift (up to 2x within minutes here)
+# build after another, N rounds), 1 thread unless told: the machine's drift (up to 2x within minutes here)
 # falls on every build alike, and the minimum and the median over the rounds are the figures
 # to compare. A restart window of a scripts/drum-numerical.sh run, as in
 # scripts/bench-instructions.sh.
 #
 #   scripts/bench-builds.sh --source DIR [--start T] [--length S] [--variants "..."]
-#                           [--rounds N] [--work DIR] BUILD...
+#                           [--rounds N] [--threads N] [--work DIR] BUILD...
 #
 #   --source DIR   a scripts/drum-numerical.sh work directory whose variants hold time T
 #   --start T      the time to restart from (default 20)
 #   --length S     seconds of physical time a run (default 1: ~133 steps)
 #   --variants V   default "rotorStator slidingWall"
 #   --rounds N     default 5
+#   --threads N    RAYON_NUM_THREADS of the runs (default 1)
 #   --work DIR     default /tmp/granfoam-bench-builds
 #   BUILD...       granfoam executables (e.g. a copy of target/release/granfoam of each
 #                  commit: git stash / git checkout, cargo build --release, cp)
@@ -21,7 +22,7 @@
 # and each build's minimum and median against the first build's.
 set -euo pipefail
 src=""; start=20; length=1; variants="rotorStator slidingWall"; rounds=5
-work=/tmp/granfoam-bench-builds
+work=/tmp/granfoam-bench-builds; threads=1
 builds=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -30,6 +31,7 @@ while [ $# -gt 0 ]; do
     --length) length="$2"; shift 2 ;;
     --variants) variants="$2"; shift 2 ;;
     --rounds) rounds="$2"; shift 2 ;;
+    --threads) threads="$2"; shift 2 ;;
     --work) work="$2"; shift 2 ;;
     -h|--help) awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; exit 0 ;;
     -*) echo "bench-builds: unknown option $1" >&2; exit 2 ;;
@@ -58,7 +60,7 @@ for v in $variants; do
       sed -i -E "s/^endTime .*/endTime $end;/; s/^startFrom .*/startFrom latestTime;/" \
         "$d/system/controlDict"
       s=$(date +%s.%N)
-      (cd "$d" && RAYON_NUM_THREADS=1 "${builds[$i]}" run -case . > log 2>&1) \
+      (cd "$d" && RAYON_NUM_THREADS=$threads "${builds[$i]}" run -case . > log 2>&1) \
         || { echo "bench-builds: ${builds[$i]} failed on $v" >&2; tail -5 "$d/log" >&2; exit 1; }
       e=$(date +%s.%N)
       times[$i]="${times[$i]:-} $(echo "$e - $s" | bc)"

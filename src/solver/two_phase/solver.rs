@@ -1504,15 +1504,20 @@ impl TwoPhaseCase {
                     v.x * t[2] + v.y * t[5] + v.z * t[8],
                 )
             };
-            let mut eqns: Vec<FvMatrix<Vec3>> = Vec::with_capacity(2);
             for k in 0..2 {
-                let ph = &self.setup.phases[k];
-                let res = ph.residual_alpha;
+                let res = self.setup.phases[k].residual_alpha;
                 for cell in 0..ncells {
                     let a = alpha_k(k, cell).max(0.0);
                     ddt_coeff[k][cell] = ddt_old.c[k]
                         * ((a + (res - a).max(0.0)) * rho[k][cell] / dt + vm[cell] / dt);
                 }
+            }
+            // the two phases' matrices are independent: built side by side where there are
+            // threads (the same operations in the same order either way)
+            let ddt_coeff_ref = &ddt_coeff;
+            let build = |k: usize| -> FvMatrix<Vec3> {
+                let ddt_coeff = ddt_coeff_ref;
+                let ph = &self.setup.phases[k];
                 // mass flux ρ α_f φ (the particles: the α equation's conservative flux)
                 let mass_flux: Vec<f64> = if k == d {
                     st.alpha_phi.iter().map(|x| x * ph.rho).collect()
@@ -1612,8 +1617,10 @@ impl TwoPhaseCase {
                 if w_u < 1.0 {
                     crate::solver::piso::relax_matrix(&mut m, &st.u[k], mesh, w_u);
                 }
-                eqns.push(m);
-            }
+                m
+            };
+            let (m0, m1) = rayon::join(|| build(0), || build(1));
+            let eqns: Vec<FvMatrix<Vec3>> = vec![m0, m1];
             // momentum predictor
             // the hydrostatic density ρ_h (ρ_m, or ρ_c with `hydrostaticDensity continuous`)
             let rho_m: Vec<f64> = (0..ncells)
