@@ -212,6 +212,22 @@ pub(super) struct DdtOld {
     pub phi: [Vec<f64>; 2],
 }
 
+/// One phase's face coefficients of the pressure equation (see
+/// `TwoPhaseCase::pressure_corrector`): a = (α/A)_f, bb = (K/A)_f, big_b the explicit
+/// flux, phi_hbya_ddt its HbyA-and-ddt part, the cells' HbyA, the fixed-velocity faces; the
+/// particles' particle-pressure parts (empty for the gas).
+struct PhaseFaces {
+    a: Vec<f64>,
+    bb: Vec<f64>,
+    big_b: Vec<f64>,
+    phi_hbya_ddt: Vec<f64>,
+    hbya: Vec<Vec3>,
+    fixed: Vec<bool>,
+    ps_part: Vec<f64>,
+    rp_d: Vec<f64>,
+    ra_d_f: Vec<f64>,
+}
+
 /// Mesh, schemes and the per-step constants.
 pub struct TwoPhaseCase {
     /// The dictionaries.
@@ -2287,23 +2303,44 @@ impl TwoPhaseCase {
         };
         let rho_m_b = |f: usize| rho_m_f[f];
         let a_d_b = |f: usize| af_boundary(mesh, &st.alpha, f);
-        let mut rp_d = vec![0.0; nf];
-        let mut a = [vec![0.0; nf], vec![0.0; nf]];
-        let mut bb = [vec![0.0; nf], vec![0.0; nf]];
-        let mut big_b = [vec![0.0; nf], vec![0.0; nf]];
-        let mut hbya: [Vec<Vec3>; 2] = [vec![], vec![]];
-        let mut fixed: [Vec<bool>; 2] = [vec![], vec![]];
-        let mut ps_part = vec![0.0; nf];
-        let mut ra_d_f = vec![];
-        let mut phi_hbya_ddt: [Vec<f64>; 2] = [vec![0.0; nf], vec![0.0; nf]];
-        for k in 0..2 {
+        // each phase's face coefficients, independent of the other's: built side by side
+        // where there are threads (the same operations in the same order either way)
+        let st_r: &TwoPhaseState = st;
+        let phase = |k: usize| -> PhaseFaces {
+            let st = st_r;
+            let mut pf = PhaseFaces {
+                a: vec![0.0; nf],
+                bb: vec![0.0; nf],
+                big_b: vec![0.0; nf],
+                phi_hbya_ddt: vec![0.0; nf],
+                hbya: vec![],
+                fixed: vec![],
+                ps_part: vec![],
+                rp_d: vec![],
+                ra_d_f: vec![],
+            };
+            if k == d {
+                pf.ps_part = vec![0.0; nf];
+                pf.rp_d = vec![0.0; nf];
+            }
+            let PhaseFaces {
+                a: a_k,
+                bb: bb_k,
+                big_b: big_b_k,
+                phi_hbya_ddt: phi_hbya_ddt_k,
+                hbya: hbya_k,
+                fixed: fixed_k,
+                ps_part,
+                rp_d,
+                ra_d_f,
+            } = &mut pf;
             let m = &eqns[k];
             let a_cells = m.a(mesh, geo);
             let ra: Vec<f64> = a_cells.iter().map(|x| 1.0 / x).collect();
             let h = m.h(&st.u[k].internal, mesh, geo);
             let hb: Vec<Vec3> = h.iter().zip(&ra).map(|(h, r)| h * *r).collect();
-            fixed[k] = fixed_faces(mesh, &st.u[k]);
-            let ph = flux_cells(mesh, geo, &hb, &st.u[k], &fixed[k]);
+            *fixed_k = fixed_faces(mesh, &st.u[k]);
+            let ph = flux_cells(mesh, geo, &hb, &st.u[k], &fixed_k[..]);
             // coefficients interpolated as whole products (OpenFOAM's alpharAUf): each is
             // bounded by its cell values, so an empty cell next to a packed one cannot give
             // a face a large particle mobility
@@ -2323,7 +2360,7 @@ impl TwoPhaseCase {
             let rak_f = interp_prod(&|cell| ra[cell] * st.k_drag[cell]);
             let rddt_f = interp_prod(&|cell| ra[cell] * ddt_coeff[k][cell]);
             let rp_f = if k == d {
-                ra_d_f = interp_prod(&|cell| ra[cell]);
+                *ra_d_f = interp_prod(&|cell| ra[cell]);
                 interp_prod(&|cell| ra[cell] * props.p_prime[cell])
             } else {
                 vec![]
@@ -2331,7 +2368,7 @@ impl TwoPhaseCase {
             // the old-time flux of the ddt part (see TwoPhaseState::ddt_defect)
             let phi_old_k: std::borrow::Cow<[f64]> = match &st.ddt_defect {
                 Some(_) => {
-                    let u0 = flux_cells(mesh, geo, &ddt_old.u[k], &st.u[k], &fixed[k]);
+                    let u0 = flux_cells(mesh, geo, &ddt_old.u[k], &st.u[k], &fixed_k[..]);
                     std::borrow::Cow::Owned(
                         u0.iter().zip(&ddt_old.phi[k]).map(|(a, b)| a + b).collect(),
                     )
@@ -2339,30 +2376,50 @@ impl TwoPhaseCase {
                 None => std::borrow::Cow::Borrowed(&ddt_old.phi[k][..]),
             };
             for f in 0..nf {
-                if fixed[k][f] || mag_s[f] == 0.0 {
-                    big_b[k][f] = if mag_s[f] == 0.0 { 0.0 } else { ph[f] };
-                    phi_hbya_ddt[k][f] = big_b[k][f];
+                if fixed_k[f] || mag_s[f] == 0.0 {
+                    big_b_k[f] = if mag_s[f] == 0.0 { 0.0 } else { ph[f] };
+                    phi_hbya_ddt_k[f] = big_b_k[f];
                     continue;
                 }
-                a[k][f] = ar_f[f];
-                bb[k][f] = rak_f[f];
+                a_k[f] = ar_f[f];
+                bb_k[f] = rak_f[f];
                 let buoy = ar_f[f]
                     * ((rho_faces[k][f] - rho_m_f[f]) * self.setup.g.dot(&geo.face_areas[f])
                         - self.ghf[f] * sn(rho_m, &rho_m_b, f) * mag_s[f]);
-                big_b[k][f] = ph[f] + rddt_f[f] * phi_old_k[f] + buoy;
-                phi_hbya_ddt[k][f] = ph[f] + rddt_f[f] * phi_old_k[f];
+                big_b_k[f] = ph[f] + rddt_f[f] * phi_old_k[f] + buoy;
+                phi_hbya_ddt_k[f] = ph[f] + rddt_f[f] * phi_old_k[f];
                 if k == d {
                     let ga = sn(&st.alpha.internal, &a_d_b, f) * mag_s[f];
                     ps_part[f] = rp_f[f] * ga;
                     rp_d[f] = rp_f[f];
-                    big_b[k][f] -= ps_part[f];
+                    big_b_k[f] -= ps_part[f];
                 }
             }
             // the cell velocity's HbyA with the ddt part
             let hb_full: Vec<Vec3> = (0..ncells)
                 .map(|cell| hb[cell] + ddt_old.u[k][cell] * (ddt_coeff[k][cell] * ra[cell]))
                 .collect();
-            hbya[k] = hb_full;
+            *hbya_k = hb_full;
+            pf
+        };
+        let (p0, p1) = rayon::join(|| phase(0), || phase(1));
+        let mut a: [Vec<f64>; 2] = [vec![], vec![]];
+        let mut bb: [Vec<f64>; 2] = [vec![], vec![]];
+        let mut big_b: [Vec<f64>; 2] = [vec![], vec![]];
+        let mut hbya: [Vec<Vec3>; 2] = [vec![], vec![]];
+        let mut fixed: [Vec<bool>; 2] = [vec![], vec![]];
+        let mut phi_hbya_ddt: [Vec<f64>; 2] = [vec![], vec![]];
+        let (mut ps_part, mut rp_d, mut ra_d_f) = (vec![], vec![], vec![]);
+        for (k, pf) in [p0, p1].into_iter().enumerate() {
+            a[k] = pf.a;
+            bb[k] = pf.bb;
+            big_b[k] = pf.big_b;
+            hbya[k] = pf.hbya;
+            fixed[k] = pf.fixed;
+            phi_hbya_ddt[k] = pf.phi_hbya_ddt;
+            if k == d {
+                (ps_part, rp_d, ra_d_f) = (pf.ps_part, pf.rp_d, pf.ra_d_f);
+            }
         }
         // elimination and the pressure equation
         let mut gamma = vec![0.0; nf];
