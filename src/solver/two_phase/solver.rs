@@ -1454,7 +1454,13 @@ impl TwoPhaseCase {
             let (rho_cells, rho_faces) = self.densities(st);
             let rho = &rho_cells;
             // 2. properties
-            let (g_d, gb_d) = velocity_gradient(mesh, geo, &st.u[d]);
+            // both phases' velocity gradients, side by side where there are threads (the
+            // gas's velocity and its boundary values do not change before its momentum
+            // matrix: the wall conditions below are the particles')
+            let ((g_d, gb_d), (g_c, gb_c)) = rayon::join(
+                || velocity_gradient(mesh, geo, &st.u[d]),
+                || velocity_gradient(mesh, geo, &st.u[c]),
+            );
             let mut props = self.particle_props(st, &g_d);
             // relaxationFactors fields mu.<particles>: the viscosity's Picard iteration
             // damped (see PimpleControls::mu_relaxation)
@@ -1491,7 +1497,6 @@ impl TwoPhaseCase {
                 }
             };
             // 3. momentum matrices (without the ddt source)
-            let (g_c, gb_c) = velocity_gradient(mesh, geo, &st.u[c]);
             let mut mu_cells: [Vec<f64>; 2] = [vec![0.0; ncells], vec![0.0; ncells]];
             let mut lambda_cells: [Vec<f64>; 2] = [vec![0.0; ncells], vec![0.0; ncells]];
             mu_cells[d] = props.mu.clone();
