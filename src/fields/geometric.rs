@@ -101,12 +101,17 @@ impl<T: FieldValue> GeoField<T> {
     pub fn face_values(&self, mesh: &PolyMesh, geo: &Geometry) -> Vec<T> {
         let ni = mesh.n_internal_faces();
         let mut out = Vec::with_capacity(mesh.n_faces());
-        for f in 0..ni {
-            let w = geo.weights[f];
-            let a = self.internal[mesh.owner[f] as usize].scale(w);
-            let b = self.internal[mesh.neighbour[f] as usize].scale(1.0 - w);
-            out.push(a.add(&b));
-        }
+        out.extend(
+            mesh.owner[..ni]
+                .iter()
+                .zip(&mesh.neighbour[..ni])
+                .zip(&geo.weights[..ni])
+                .map(|((&o, &n), &w)| {
+                    let a = self.internal[o as usize].scale(w);
+                    let b = self.internal[n as usize].scale(1.0 - w);
+                    a.add(&b)
+                }),
+        );
         for (pi, p) in mesh.patches.iter().enumerate() {
             if self.boundary[pi].len() == p.size {
                 out.extend_from_slice(&self.boundary[pi]);

@@ -215,14 +215,18 @@ pub fn interpolate_with(
 
 /// Linear interpolation of a cell scalar to all faces (cell value on boundary faces).
 pub fn interpolate(mesh: &PolyMesh, geo: &Geometry, x: &[f64]) -> Vec<f64> {
-    let mut out = vec![0.0; mesh.n_faces()];
-    for f in 0..mesh.n_internal_faces() {
-        let w = geo.weights[f];
-        out[f] = w * x[mesh.owner[f] as usize] + (1.0 - w) * x[mesh.neighbour[f] as usize];
-    }
-    for f in mesh.n_internal_faces()..mesh.n_faces() {
-        out[f] = x[mesh.owner[f] as usize];
-    }
+    // every face written once (no zeroed array first)
+    let (ni, nf) = (mesh.n_internal_faces(), mesh.n_faces());
+    let (own, nei, w) = (&mesh.owner[..nf], &mesh.neighbour[..ni], &geo.weights[..ni]);
+    let mut out = Vec::with_capacity(nf);
+    out.extend(
+        own[..ni]
+            .iter()
+            .zip(nei)
+            .zip(w)
+            .map(|((&o, &n), &w)| w * x[o as usize] + (1.0 - w) * x[n as usize]),
+    );
+    out.extend(own[ni..].iter().map(|&o| x[o as usize]));
     out
 }
 

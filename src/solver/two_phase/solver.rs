@@ -1083,25 +1083,37 @@ pub fn flux_cells(
     u: &GeoField<Vec3>,
     fixed: &[bool],
 ) -> Vec<f64> {
-    let mut phi = vec![0.0; mesh.n_faces()];
-    for f in 0..mesh.n_internal_faces() {
-        let w = geo.weights[f];
-        let xf = x[mesh.owner[f] as usize] * w + x[mesh.neighbour[f] as usize] * (1.0 - w);
-        phi[f] = xf.dot(&geo.face_areas[f]);
-    }
+    // every face written once, in order (no zeroed array first; empty patches take 0)
+    let (ni, nf) = (mesh.n_internal_faces(), mesh.n_faces());
+    let mut phi = Vec::with_capacity(nf);
+    phi.extend(
+        mesh.owner[..ni]
+            .iter()
+            .zip(&mesh.neighbour[..ni])
+            .zip(&geo.weights[..ni])
+            .zip(&geo.face_areas[..ni])
+            .map(|(((&o, &n), &w), s)| {
+                let xf = x[o as usize] * w + x[n as usize] * (1.0 - w);
+                xf.dot(s)
+            }),
+    );
     for (pi, p) in mesh.patches.iter().enumerate() {
+        phi.resize(p.start, 0.0); // (patches follow each other: a no-op)
         if u.bcs[pi].is_empty() {
+            phi.resize(p.start + p.size, 0.0);
             continue;
         }
-        for (j, f) in p.range().enumerate() {
+        phi.extend(p.range().zip(&u.boundary[pi]).map(|(f, ub)| {
             let v = if fixed[f] {
-                u.boundary[pi][j]
+                *ub
             } else {
                 x[mesh.owner[f] as usize]
             };
-            phi[f] = v.dot(&geo.face_areas[f]);
-        }
+            v.dot(&geo.face_areas[f])
+        }));
+        phi.resize(p.start + p.size, 0.0);
     }
+    phi.resize(nf, 0.0);
     phi
 }
 
