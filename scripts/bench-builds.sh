@@ -19,7 +19,9 @@
 #                  commit: git stash / git checkout, cargo build --release, cp)
 #
 # Prints, per variant and build, the wall seconds of each round, their minimum and median,
-# and each build's minimum and median against the first build's.
+# each build's minimum and median against the first build's, the median CPU use (cores busy,
+# from /usr/bin/time: what a build's threads add), and whether the fields it wrote are
+# byte-identical to the first build's (every file of every time directory it wrote).
 set -euo pipefail
 src=""; start=20; length=1; variants="rotorStator slidingWall"; rounds=5
 work=/tmp/granfoam-bench-builds; threads=1
@@ -43,6 +45,7 @@ done
 for b in "${builds[@]}"; do
   [ -x "$b" ] || { echo "bench-builds: $b is not an executable" >&2; exit 2; }
 done
+[ -x /usr/bin/time ] || bash "$(cd "$(dirname "$0")" && pwd)/install-system-deps.sh" time
 end=$(echo "$start + $length" | bc)
 rm -rf "$work"; mkdir -p "$work"
 stats() { # seconds... -> "min median"
@@ -51,7 +54,7 @@ stats() { # seconds... -> "min median"
 }
 for v in $variants; do
   [ -d "$src/$v/$start" ] || { echo "bench-builds: no $src/$v/$start" >&2; exit 2; }
-  declare -A times=()
+  declare -A times=() cpus=()
   for r in $(seq "$rounds"); do
     for i in "${!builds[@]}"; do
       d="$work/$v-$i"
@@ -60,18 +63,30 @@ for v in $variants; do
       sed -i -E "s/^endTime .*/endTime $end;/; s/^startFrom .*/startFrom latestTime;/" \
         "$d/system/controlDict"
       s=$(date +%s.%N)
-      (cd "$d" && RAYON_NUM_THREADS=$threads "${builds[$i]}" run -case . > log 2>&1) \
+      (cd "$d" && RAYON_NUM_THREADS=$threads /usr/bin/time -f "%P" -o cpu \
+        "${builds[$i]}" run -case . > log 2>&1) \
         || { echo "bench-builds: ${builds[$i]} failed on $v" >&2; tail -5 "$d/log" >&2; exit 1; }
       e=$(date +%s.%N)
       times[$i]="${times[$i]:-} $(echo "$e - $s" | bc)"
+      cpus[$i]="${cpus[$i]:-} $(tr -d '%' < "$d/cpu" | awk '{ print $1 / 100 }')"
     done
   done
   read -r min0 med0 <<< "$(stats ${times[0]})"
   for i in "${!builds[@]}"; do
     read -r mn md <<< "$(stats ${times[$i]})"
-    printf '%s %s: min %s s, median %s s (against the first: %s / %s; rounds:%s)\n' \
+    read -r _ cpu <<< "$(stats ${cpus[$i]})"
+    same="the first build"
+    if [ "$i" -gt 0 ]; then
+      same="yes"
+      for t in "$work/$v-0"/*/; do
+        t=$(basename "$t")
+        case "$t" in system|constant|"$start") continue ;; esac
+        diff -rq "$work/$v-0/$t" "$work/$v-$i/$t" > /dev/null 2>&1 || same="NO (time $t)"
+      done
+    fi
+    printf '%s %s: min %s s, median %s s (against the first: %s / %s; rounds:%s); %s cores busy; fields byte-identical: %s\n' \
       "$v" "${builds[$i]}" "$mn" "$md" "$(echo "scale=3; $mn / $min0" | bc)" \
-      "$(echo "scale=3; $md / $med0" | bc)" "${times[$i]}"
+      "$(echo "scale=3; $md / $med0" | bc)" "${times[$i]}" "$cpu" "$same"
   done
-  unset times
+  unset times cpus
 done

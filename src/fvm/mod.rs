@@ -650,15 +650,18 @@ boundaryField {{ {patches} }}"
         let x: Vec<f64> = geo.cell_centres.iter().map(|c| c[0] + 2.0 * c[1]).collect();
         let psi = field(&mesh, &geo, "volScalarField", x.clone());
         let gamma = vec![1.5; mesh.n_faces()];
-        let lap = laplacian(
-            &addr,
-            &mesh,
-            &geo,
-            &gamma,
-            &psi,
-            LaplacianScheme::Corrected,
-            None,
-        );
+        let lap_of = || {
+            laplacian(
+                &addr,
+                &mesh,
+                &geo,
+                &gamma,
+                &psi,
+                LaplacianScheme::Corrected,
+                None,
+            )
+        };
+        let lap = lap_of();
         assert_eq!(sizes(&lap), full);
         m.add_scaled(&lap, 2.0);
         assert_eq!(sizes(&m), full);
@@ -668,24 +671,7 @@ boundaryField {{ {patches} }}"
             }
         }
         let sp_coeff: Vec<f64> = x.iter().map(|v| v - 0.7).collect();
-        let mut a = laplacian(
-            &addr,
-            &mesh,
-            &geo,
-            &gamma,
-            &psi,
-            LaplacianScheme::Corrected,
-            None,
-        );
-        let mut b = laplacian(
-            &addr,
-            &mesh,
-            &geo,
-            &gamma,
-            &psi,
-            LaplacianScheme::Corrected,
-            None,
-        );
+        let (mut a, mut b) = (lap_of(), lap_of());
         a.add_scaled(&sp(&addr, &mesh, &geo, &sp_coeff), 1.0);
         b.add_sp(&sp_coeff, &geo);
         assert_eq!(a.ldu.diag, b.ldu.diag);

@@ -134,18 +134,30 @@ pub(crate) fn sweep_forward(a: &Csr, b: &[f64], old: &[f64], new: &mut [f64], bl
     });
 }
 
+/// The arrays the one-block sweeps index without bounds checks (n, offsets, lo_end, columns,
+/// values, 1/diagonal), with the lengths their SAFETY comments rely on asserted once.
+#[allow(clippy::type_complexity)]
+fn whole_parts<'a>(
+    a: &'a Csr,
+    b: &[f64],
+    old: &[f64],
+    new: &[f64],
+) -> (usize, &'a [u32], &'a [u32], &'a [u32], &'a [f64], &'a [f64]) {
+    let pat = &*a.pat;
+    let n = new.len();
+    assert!(pat.n == n && b.len() == n && old.len() == n && a.rdiag.len() == n);
+    assert_eq!(
+        a.vals.len(),
+        pat.cols.len(),
+        "Gauss-Seidel: values off the pattern"
+    );
+    (n, &pat.offsets, &pat.lo_end, &pat.cols, &a.vals, &a.rdiag)
+}
+
 /// [`sweep_forward`] of a matrix that is one block: every lower neighbour's value is new.
 /// The same operations in the same order (bit-identical), indexed without bounds checks.
 fn sweep_forward_whole(a: &Csr, b: &[f64], old: &[f64], new: &mut [f64]) {
-    let pat = &*a.pat;
-    let n = new.len();
-    let (off, lo_end, cols, vals, rd) = (&pat.offsets, &pat.lo_end, &pat.cols, &a.vals, &a.rdiag);
-    assert!(pat.n == n && b.len() == n && old.len() == n && rd.len() == n);
-    assert_eq!(
-        vals.len(),
-        cols.len(),
-        "Gauss-Seidel: values off the pattern"
-    );
+    let (n, off, lo_end, cols, vals, rd) = whole_parts(a, b, old, new);
     let mut prev = 0.0;
     for c in 0..n {
         // SAFETY: a checked pattern (CsrPattern::checked): offsets ascending to nnz =
@@ -184,15 +196,7 @@ fn sweep_forward_whole(a: &Csr, b: &[f64], old: &[f64], new: &mut [f64]) {
 /// [`sweep_backward`] of a matrix that is one block: every upper neighbour's value is new.
 /// The same operations in the same order (bit-identical), indexed without bounds checks.
 fn sweep_backward_whole(a: &Csr, b: &[f64], old: &[f64], new: &mut [f64]) {
-    let pat = &*a.pat;
-    let n = new.len();
-    let (off, lo_end, cols, vals, rd) = (&pat.offsets, &pat.lo_end, &pat.cols, &a.vals, &a.rdiag);
-    assert!(pat.n == n && b.len() == n && old.len() == n && rd.len() == n);
-    assert_eq!(
-        vals.len(),
-        cols.len(),
-        "Gauss-Seidel: values off the pattern"
-    );
+    let (n, off, lo_end, cols, vals, rd) = whole_parts(a, b, old, new);
     let mut prev = 0.0;
     for c in (0..n).rev() {
         // SAFETY: as in sweep_forward_whole

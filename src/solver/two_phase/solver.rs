@@ -2935,9 +2935,6 @@ mod reconstruction_tests {
     use crate::mesh::{Geometry, Vec3};
     use crate::meshgen::drum::{drum_mesh, DrumParams};
 
-    /// The cached reconstruction is `reconstruct` (no skipped faces) on the drum mesh's
-    /// distorted core and ring cells and its empty faces, and gives a uniform vector back
-    /// from its face fluxes.
     /// A small rotor/stator drum (crown 24 x 2 turning at 1.21 rad/s about z, core 4 x 4
     /// with a 3-cell ring) at t = 0.
     fn turning_drum() -> crate::motion::MovingMesh {
@@ -2962,6 +2959,9 @@ mod reconstruction_tests {
             .expect("a rotating zone")
     }
 
+    /// The cached reconstruction is `reconstruct` (no skipped faces) on the drum mesh's
+    /// distorted core and ring cells and its empty faces, and gives a uniform vector back
+    /// from its face fluxes.
     #[test]
     fn cached_reconstruction_is_reconstruct() {
         let p = DrumParams {
