@@ -53,6 +53,7 @@ pub mod performance;
 pub mod preconditioner;
 pub mod smooth;
 pub mod smoother;
+pub(crate) mod team;
 
 mod select;
 #[cfg(test)]

@@ -8,17 +8,33 @@
 //!
 //! with the chunk partials S_k computed in parallel (rayon) and added in chunk order on the
 //! calling thread. The result is therefore bit-identical for any thread count, and identical
-//! between the sequential path (used below [`PAR_MIN`] entries, where spawning costs more than
-//! it saves) and the parallel one. Partials go into a caller-owned buffer (`collect_into_vec`
-//! reuses its capacity), so nothing is allocated once the buffer has grown.
+//! between the sequential path and the parallel one. Partials go into a caller-owned buffer
+//! (`collect_into_vec` reuses its capacity), so nothing is allocated once the buffer has grown.
+//!
+//! Below [`PAR_MIN`] entries, where handing work to rayon costs more than it saves, a loop is
+//! one part below [`TEAM_MIN`] entries and two parts from there on, cut where [`half`] says
+//! (the length alone decides): S = (0 + S₀) + S₁. The two parts run side by side on the
+//! two-thread team ([`crate::linear::team`]) where there is one, one after the other
+//! otherwise, with the same result.
 
+use crate::linear::team::{self, Halves};
 use rayon::prelude::*;
 
 /// Entries per chunk (reduction partial / unit of parallel work).
 pub(crate) const CHUNK: usize = if cfg!(test) { 256 } else { 4096 };
 
-/// Below this many entries loops run on the calling thread.
+/// Below this many entries loops do not use rayon.
 pub(crate) const PAR_MIN: usize = if cfg!(test) { 512 } else { 16384 };
+
+/// From this many entries (and below [`PAR_MIN`]) loops are two parts (the team's halves).
+pub(crate) const TEAM_MIN: usize = if cfg!(test) { 64 } else { 2048 };
+
+/// Where a loop of `n` < [`PAR_MIN`] entries is cut in two (None: one part): at the first
+/// multiple of 8 from n/2 (whole cache lines of f64 to each part).
+#[inline]
+pub(crate) fn half(n: usize) -> Option<usize> {
+    (n >= TEAM_MIN).then(|| n.div_ceil(2).next_multiple_of(8).min(n))
+}
 
 /// A reduction partial: `f64` (one sum), `[f64; 2]` (two fused sums) or `()` (no reduction).
 pub(crate) trait Acc: Copy + Send + Sync + Default {
@@ -92,6 +108,10 @@ where
     let nc = n.div_ceil(CHUNK);
     let range = |c: usize| (c * CHUNK, ((c + 1) * CHUNK).min(n));
     if n < PAR_MIN {
+        if let Some(h) = half(n) {
+            let [a, b] = team::map2(|i| if i == 0 { f(0, h) } else { f(h, n) });
+            return P::default().add(a).add(b);
+        }
         (0..nc).fold(P::default(), |s, c| {
             let (a, b) = range(c);
             s.add(f(a, b))
@@ -117,6 +137,15 @@ where
     F: Fn(usize, &mut [f64]) -> P + Sync + Send,
 {
     if a.len() < PAR_MIN {
+        if let Some(h) = half(a.len()) {
+            let ha = Halves::new(a, h);
+            let [p, q] = team::map2(|i| {
+                // SAFETY: map2 calls each part once
+                let (s, ac) = unsafe { ha.part(i) };
+                f(s, ac)
+            });
+            return P::default().add(p).add(q);
+        }
         a.chunks_mut(CHUNK)
             .enumerate()
             .fold(P::default(), |s, (c, ac)| s.add(f(c * CHUNK, ac)))
@@ -139,6 +168,15 @@ where
 {
     debug_assert_eq!(a.len(), b.len());
     if a.len() < PAR_MIN {
+        if let Some(h) = half(a.len()) {
+            let (ha, hb) = (Halves::new(a, h), Halves::new(b, h));
+            let [p, q] = team::map2(|i| {
+                // SAFETY: map2 calls each part once
+                let ((s, ac), (_, bc)) = unsafe { (ha.part(i), hb.part(i)) };
+                f(s, ac, bc)
+            });
+            return P::default().add(p).add(q);
+        }
         a.chunks_mut(CHUNK)
             .zip(b.chunks_mut(CHUNK))
             .enumerate()
@@ -161,14 +199,40 @@ where
     F: Fn(usize, &mut [f64]) + Sync + Send,
 {
     let block = block.max(1);
-    if a.len() < PAR_MIN || a.len() <= block {
-        a.chunks_mut(block)
-            .enumerate()
-            .for_each(|(k, c)| f(k * block, c));
+    if a.len() <= block {
+        if !a.is_empty() {
+            f(0, a);
+        }
+    } else if a.len() < PAR_MIN {
+        // blocks 0, 2, 4, … on one thread of the team, 1, 3, … on the other
+        let nb = a.len().div_ceil(block);
+        let len = a.len();
+        let ptr = SendPtr(a.as_mut_ptr());
+        team::run2(|i| {
+            for k in (i..nb).step_by(2) {
+                let s = k * block;
+                let e = (s + block).min(len);
+                // SAFETY: the blocks are disjoint and each is visited by one part only
+                let c = unsafe { std::slice::from_raw_parts_mut(ptr.get().add(s), e - s) };
+                f(s, c);
+            }
+        });
     } else {
         a.par_chunks_mut(block)
             .enumerate()
             .for_each(|(k, c)| f(k * block, c));
+    }
+}
+
+/// A pointer the two parts of a team job share (each writes its own blocks).
+#[derive(Clone, Copy)]
+struct SendPtr(*mut f64);
+// SAFETY: used only to hand disjoint blocks to the two parts of one job
+unsafe impl Sync for SendPtr {}
+unsafe impl Send for SendPtr {}
+impl SendPtr {
+    fn get(self) -> *mut f64 {
+        self.0
     }
 }
 
@@ -231,13 +295,23 @@ mod tests {
         assert_eq!(a.0.to_bits(), b.0.to_bits());
         assert_eq!(a.1.to_bits(), b.1.to_bits());
         assert_eq!(a.2.to_bits(), b.2.to_bits());
-        // the sequential path (short vectors) uses the same chunking
-        let short = &x[..PAR_MIN - 1];
-        let mut p = Partials::default();
-        let s: f64 = short
-            .chunks(CHUNK)
-            .map(|c| c.iter().sum::<f64>())
-            .fold(0.0, |a, b| a + b);
-        assert_eq!(sum(short, &mut p).to_bits(), s.to_bits());
+        // short vectors: two halves from TEAM_MIN on, one part below, on any pool
+        for n in [PAR_MIN - 1, TEAM_MIN, TEAM_MIN - 1, 7] {
+            let short = &x[..n];
+            let want: f64 = match half(n) {
+                Some(h) => 0.0 + short[..h].iter().sum::<f64>() + short[h..].iter().sum::<f64>(),
+                None => 0.0 + short.iter().sum::<f64>(),
+            };
+            for t in [1, 2] {
+                let got = rayon::ThreadPoolBuilder::new()
+                    .num_threads(t)
+                    .build()
+                    .unwrap()
+                    .install(|| sum(short, &mut Partials::default()));
+                assert_eq!(got.to_bits(), want.to_bits(), "n = {n}, {t} threads");
+            }
+        }
+        assert_eq!(half(TEAM_MIN - 1), None);
+        assert!(half(PAR_MIN - 1).is_some_and(|h| h % 8 == 0 && h < PAR_MIN - 1));
     }
 }

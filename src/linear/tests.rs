@@ -139,9 +139,12 @@ fn every_solver_from_fvsolution_converges_to_the_reference() {
 #[test]
 fn results_do_not_depend_on_the_thread_count() {
     // large enough for several smoother blocks and parallel chunks (test sizes are small)
+    // and small enough for the two-thread team (TEAM_MIN..PAR_MIN rows: two halves)
     for (m, sym) in [
         (poisson_box(20, 18, 16).0, true),
         (convection_diffusion(20, 18, 16, 10.0).0, false),
+        (poisson_box(8, 8, 6).0, true),
+        (convection_diffusion(8, 8, 6, 10.0).0, false),
     ] {
         let b = rhs_of(&m, &reference_field(m.n()));
         for (label, entry) in all_solvers(sym) {

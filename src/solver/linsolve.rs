@@ -112,16 +112,19 @@ pub fn solve_components(
     use rayon::prelude::*;
     let ks: Vec<usize> = (0..3).filter(|&k| directions[k]).collect();
     let internal = &u.internal;
-    let solved: Vec<Result<(Vec<f64>, String), FoamError>> = ks
-        .par_iter()
-        .map(|&k| {
-            let (mk, bk) = m.component_system(k, mesh);
-            let mut x: Vec<f64> = internal.iter().map(|v| v[k]).collect();
-            let cname = format!("{name}{}", ["x", "y", "z"][k]);
-            let perf = cache.solve(&mk, &mut x, &bk, controls, &cname, entry)?;
-            Ok((x, perf.to_string()))
-        })
-        .collect();
+    // the components side by side (rayon): the team is held, so their kernels run on one
+    // thread each
+    let solved: Vec<Result<(Vec<f64>, String), FoamError>> = crate::linear::team::reserve(|| {
+        ks.par_iter()
+            .map(|&k| {
+                let (mk, bk) = m.component_system(k, mesh);
+                let mut x: Vec<f64> = internal.iter().map(|v| v[k]).collect();
+                let cname = format!("{name}{}", ["x", "y", "z"][k]);
+                let perf = cache.solve(&mk, &mut x, &bk, controls, &cname, entry)?;
+                Ok((x, perf.to_string()))
+            })
+            .collect()
+    });
     for (&k, r) in ks.iter().zip(solved) {
         let (x, line) = r?;
         log.line(&line);

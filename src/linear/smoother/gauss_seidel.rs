@@ -15,7 +15,10 @@
 //! sweep (like a processor neighbour in a decomposed OpenFOAM run). The new values go to a
 //! second buffer, so reading start-of-sweep values while other blocks write is race-free; the
 //! buffers swap roles from sweep to sweep, and only an odd number of half-sweeps costs one
-//! final copy.
+//! final copy. A matrix of [`crate::linear::par::TEAM_MIN`] rows up to one block is cut into
+//! two blocks where [`crate::linear::par::half`] cuts it (the length alone decides, so the
+//! result does not depend on the thread count), which the two-thread team sweeps side by side
+//! ([`crate::linear::team`]); below that it is one block, OpenFOAM's sequential sweep.
 
 use crate::linear::csr::{Csr, Op};
 use crate::linear::par::{self, Partials};
@@ -24,17 +27,39 @@ use crate::linear::par::{self, Partials};
 #[derive(Debug, Clone)]
 pub(crate) struct GaussSeidel {
     block: usize,
+    /// Matrices of TEAM_MIN..=block rows in two halves (false: one block up to `block`).
+    halve: bool,
     other: Vec<f64>,
     bprime: Vec<f64>,
 }
 
 impl GaussSeidel {
-    /// With `block` cells per block.
+    /// With `block` cells per block; a matrix of at most `block` rows (and at least
+    /// TEAM_MIN) in two halves.
     pub fn new(block: usize) -> Self {
         GaussSeidel {
             block,
+            halve: true,
             other: Vec::new(),
             bprime: Vec::new(),
+        }
+    }
+
+    /// One block whatever the size: OpenFOAM's sequential sweeps.
+    #[cfg(test)]
+    pub fn sequential() -> Self {
+        GaussSeidel {
+            halve: false,
+            ..GaussSeidel::new(usize::MAX)
+        }
+    }
+
+    /// The block length for a matrix of `n` rows.
+    fn block_len(&self, n: usize) -> usize {
+        if n > self.block || !self.halve {
+            self.block
+        } else {
+            crate::linear::par::half(n).unwrap_or(n)
         }
     }
 
@@ -53,6 +78,7 @@ impl GaussSeidel {
             self.other.resize(n, 0.0);
         }
         let halves = if symmetric { 2 * sweeps } else { sweeps };
+        let block = self.block_len(n);
         let mut in_x = true;
         for h in 0..halves {
             let backward = symmetric && h % 2 == 1;
@@ -75,9 +101,9 @@ impl GaussSeidel {
                 &self.bprime
             };
             if backward {
-                sweep_backward(op.a, src, old, new, self.block);
+                sweep_backward(op.a, src, old, new, block);
             } else {
-                sweep_forward(op.a, src, old, new, self.block);
+                sweep_forward(op.a, src, old, new, block);
             }
             in_x = !in_x;
         }
@@ -97,39 +123,51 @@ pub(crate) fn sweep_forward(a: &Csr, b: &[f64], old: &[f64], new: &mut [f64], bl
     if new.len() <= block {
         return sweep_forward_whole(a, b, old, new);
     }
-    let pat = &*a.pat;
-    let (off, lo_end, cols, vals, rd) = (&pat.offsets, &pat.lo_end, &pat.cols, &a.vals, &a.rdiag);
+    let (n, off, lo_end, cols, vals, rd) = whole_parts(a, b, old, new);
     par::for_blocks(new, block, |s, nb| {
+        let e = s + nb.len();
+        assert!(e <= n);
         let mut prev = 0.0;
-        for c in s..s + nb.len() {
-            let (k0, k1, k2) = (off[c] as usize, lo_end[c] as usize, off[c + 1] as usize);
-            // start-of-sweep values (upper part), a separate accumulator for a short chain
-            let mut tu = 0.0;
-            for (&j, &v) in cols[k1..k2].iter().zip(&vals[k1..k2]) {
-                tu += v * old[j as usize];
-            }
-            let mut t = b[c];
-            if k1 > k0 {
-                let (lc, lv) = (&cols[k0..k1 - 1], &vals[k0..k1 - 1]);
-                for (&j, &v) in lc.iter().zip(lv) {
-                    let j = j as usize;
-                    t -= v * if j >= s { nb[j - s] } else { old[j] };
+        for c in s..e {
+            // SAFETY: as in sweep_forward_whole; a lower column j < c < e taken from the
+            // block (j >= s) indexes nb at j - s < e - s = nb.len()
+            unsafe {
+                let k0 = *off.get_unchecked(c) as usize;
+                let k1 = *lo_end.get_unchecked(c) as usize;
+                let k2 = *off.get_unchecked(c + 1) as usize;
+                // start-of-sweep values (upper part), a separate accumulator for a short chain
+                let mut tu = 0.0;
+                for k in k1..k2 {
+                    tu +=
+                        vals.get_unchecked(k) * old.get_unchecked(*cols.get_unchecked(k) as usize);
                 }
-                let j = cols[k1 - 1] as usize;
-                let xj = if j + 1 == c && j >= s {
-                    prev
-                } else if j >= s {
-                    nb[j - s]
+                let mut t = *b.get_unchecked(c);
+                if k1 > k0 {
+                    for k in k0..k1 - 1 {
+                        let j = *cols.get_unchecked(k) as usize;
+                        let xj = if j >= s {
+                            *nb.get_unchecked(j - s)
+                        } else {
+                            *old.get_unchecked(j)
+                        };
+                        t -= vals.get_unchecked(k) * xj;
+                    }
+                    let j = *cols.get_unchecked(k1 - 1) as usize;
+                    let xj = if j + 1 == c && j >= s {
+                        prev
+                    } else if j >= s {
+                        *nb.get_unchecked(j - s)
+                    } else {
+                        *old.get_unchecked(j)
+                    };
+                    t -= tu;
+                    t -= vals.get_unchecked(k1 - 1) * xj;
                 } else {
-                    old[j]
-                };
-                t -= tu;
-                t -= vals[k1 - 1] * xj;
-            } else {
-                t -= tu;
+                    t -= tu;
+                }
+                prev = t * rd.get_unchecked(c);
+                *nb.get_unchecked_mut(c - s) = prev;
             }
-            prev = t * rd[c];
-            nb[c - s] = prev;
         }
     });
 }
@@ -236,39 +274,50 @@ pub(crate) fn sweep_backward(a: &Csr, b: &[f64], old: &[f64], new: &mut [f64], b
     if new.len() <= block {
         return sweep_backward_whole(a, b, old, new);
     }
-    let pat = &*a.pat;
-    let (off, lo_end, cols, vals, rd) = (&pat.offsets, &pat.lo_end, &pat.cols, &a.vals, &a.rdiag);
+    let (n, off, lo_end, cols, vals, rd) = whole_parts(a, b, old, new);
     par::for_blocks(new, block, |s, nb| {
         let e = s + nb.len();
+        assert!(e <= n);
         let mut prev = 0.0;
         for c in (s..e).rev() {
-            let (k0, k1, k2) = (off[c] as usize, lo_end[c] as usize, off[c + 1] as usize);
-            let mut tl = 0.0;
-            for (&j, &v) in cols[k0..k1].iter().zip(&vals[k0..k1]) {
-                tl += v * old[j as usize];
-            }
-            let mut t = b[c];
-            if k2 > k1 {
-                let (uc, uv) = (&cols[k1 + 1..k2], &vals[k1 + 1..k2]);
-                for (&j, &v) in uc.iter().zip(uv) {
-                    let j = j as usize;
-                    t -= v * if j < e { nb[j - s] } else { old[j] };
+            // SAFETY: as in sweep_forward_whole; an upper column s <= c < j taken from the
+            // block (j < e) indexes nb at j - s < nb.len()
+            unsafe {
+                let k0 = *off.get_unchecked(c) as usize;
+                let k1 = *lo_end.get_unchecked(c) as usize;
+                let k2 = *off.get_unchecked(c + 1) as usize;
+                let mut tl = 0.0;
+                for k in k0..k1 {
+                    tl +=
+                        vals.get_unchecked(k) * old.get_unchecked(*cols.get_unchecked(k) as usize);
                 }
-                let j = cols[k1] as usize;
-                let xj = if j == c + 1 && j < e {
-                    prev
-                } else if j < e {
-                    nb[j - s]
+                let mut t = *b.get_unchecked(c);
+                if k2 > k1 {
+                    for k in k1 + 1..k2 {
+                        let j = *cols.get_unchecked(k) as usize;
+                        let xj = if j < e {
+                            *nb.get_unchecked(j - s)
+                        } else {
+                            *old.get_unchecked(j)
+                        };
+                        t -= vals.get_unchecked(k) * xj;
+                    }
+                    let j = *cols.get_unchecked(k1) as usize;
+                    let xj = if j == c + 1 && j < e {
+                        prev
+                    } else if j < e {
+                        *nb.get_unchecked(j - s)
+                    } else {
+                        *old.get_unchecked(j)
+                    };
+                    t -= tl;
+                    t -= vals.get_unchecked(k1) * xj;
                 } else {
-                    old[j]
-                };
-                t -= tl;
-                t -= vals[k1] * xj;
-            } else {
-                t -= tl;
+                    t -= tl;
+                }
+                prev = t * rd.get_unchecked(c);
+                *nb.get_unchecked_mut(c - s) = prev;
             }
-            prev = t * rd[c];
-            nb[c - s] = prev;
         }
     });
 }
@@ -307,13 +356,48 @@ mod tests {
     }
 
     #[test]
+    fn mid_size_matrices_are_swept_in_two_halves_on_any_pool() {
+        use crate::linear::par::{half, PAR_MIN, TEAM_MIN};
+        use crate::linear::test_util::with_threads;
+        // 384 rows: from TEAM_MIN to PAR_MIN (the test sizes), the team's range
+        let (m, b) = convection_diffusion(8, 8, 6, 4.0);
+        let n = m.n();
+        assert!((TEAM_MIN..PAR_MIN).contains(&n));
+        let h = half(n).unwrap();
+        let sweep = |threads: usize, mut gs: GaussSeidel| {
+            with_threads(threads, || {
+                let mut p = Partials::default();
+                let mut l = Loaded::default();
+                l.load(&m, &mut p);
+                let a = l.csr.as_ref().unwrap();
+                let mut x = vec![0.5; n];
+                for symmetric in [false, true] {
+                    gs.smooth(&Op::new(a), &mut x, &b, 3, symmetric, &mut p);
+                }
+                x
+            })
+        };
+        let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        let one = bits(&sweep(1, GaussSeidel::new(1 << 20)));
+        // the same two blocks on two threads, and as fixed blocks of h rows
+        assert_eq!(one, bits(&sweep(2, GaussSeidel::new(1 << 20))));
+        let fixed = GaussSeidel {
+            halve: false,
+            ..GaussSeidel::new(h)
+        };
+        assert_eq!(one, bits(&sweep(1, fixed)));
+        // and not the one-block sweep
+        assert_ne!(one, bits(&sweep(1, GaussSeidel::sequential())));
+    }
+
+    #[test]
     fn one_block_is_openfoams_gauss_seidel() {
         let (m, b) = convection_diffusion(6, 5, 4, 4.0);
         let mut p = Partials::default();
         let mut l = Loaded::default();
         l.load(&m, &mut p);
         let a = l.csr.as_ref().unwrap();
-        let mut gs = GaussSeidel::new(usize::MAX);
+        let mut gs = GaussSeidel::sequential();
         let mut x = vec![0.5; m.n()];
         let mut x0 = x.clone();
         gs.smooth(&Op::new(a), &mut x, &b, 3, false, &mut p);

@@ -1,0 +1,310 @@
+//! A two-thread team for the kernels of mid-size matrices (2 048 to 16 383 rows).
+//!
+//! rayon hands work to a sleeping worker through the operating system (a futex wake-up,
+//! 5-50 µs on this project's machines), longer than a Gauss-Seidel sweep of a 5 120-cell
+//! matrix (~15 µs), so below [`crate::linear::par::PAR_MIN`] rows the kernels ran on one
+//! thread. The team is one helper thread that spins on a job counter between jobs: the
+//! caller posts a job (one atomic store), runs part 0 while the helper runs part 1, and waits
+//! for the helper's done counter, ~0.1-0.2 µs of hand-over in all. After
+//! [`SPIN_TIME`] without a job the helper parks (and the next job unparks it), so a long serial
+//! stretch or a rayon section does not keep a core spinning.
+//!
+//! The team is only a way of running two parts at once: which entries make up part 0 and
+//! part 1 is fixed by the callers from the length alone ([`crate::linear::par`]), so results
+//! are the same with the team, without it (one thread) and for any thread count.
+//!
+//! It is used when the calling rayon pool has at least two threads, nobody else holds it
+//! (a second caller runs both parts itself), and no [`reserve`]d section is running: the
+//! two-fluid solver's `rayon::join`s of the phases, whose two branches already keep both
+//! cores busy, hold it for their duration. `GRANFOAM_TEAM=0` switches it off.
+
+use std::cell::UnsafeCell;
+use std::panic::{catch_unwind, resume_unwind, AssertUnwindSafe};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::OnceLock;
+use std::thread::{self, Thread};
+
+/// How long the helper polls the job counter before it parks.
+const SPIN_TIME: std::time::Duration = std::time::Duration::from_micros(200);
+
+/// A job: part index → work; borrowed from the caller's stack for the job's duration.
+type Job = *const (dyn Fn(usize) + Sync);
+
+struct Team {
+    /// Held by a caller of [`run2`] for its job, or by a [`reserve`]d section.
+    busy: AtomicBool,
+    /// Set while a reserved section runs: the helper parks at once.
+    hold: AtomicBool,
+    /// Number of the last job posted.
+    posted: AtomicU64,
+    /// Number of the last job the helper finished.
+    done: AtomicU64,
+    /// The helper is parked (or about to park).
+    sleeping: AtomicBool,
+    /// Part 1 panicked on the helper.
+    panicked: AtomicBool,
+    /// The job of `posted` (written by the holder of `busy` before it posts).
+    job: UnsafeCell<Option<Job>>,
+    helper: OnceLock<Thread>,
+}
+
+// SAFETY: `job` is written only by the holder of `busy` before the Release store of
+// `posted` and read by the helper after its Acquire load of `posted`; the holder waits for
+// `done` (Acquire) before it releases `busy` or returns, so the job outlives its use.
+unsafe impl Sync for Team {}
+unsafe impl Send for Team {}
+
+static TEAM: OnceLock<Option<&'static Team>> = OnceLock::new();
+
+fn team() -> Option<&'static Team> {
+    *TEAM.get_or_init(|| {
+        if std::env::var("GRANFOAM_TEAM").is_ok_and(|v| v == "0") {
+            return None;
+        }
+        let t: &'static Team = Box::leak(Box::new(Team {
+            busy: AtomicBool::new(false),
+            hold: AtomicBool::new(false),
+            posted: AtomicU64::new(0),
+            done: AtomicU64::new(0),
+            sleeping: AtomicBool::new(false),
+            panicked: AtomicBool::new(false),
+            job: UnsafeCell::new(None),
+            helper: OnceLock::new(),
+        }));
+        let h = thread::Builder::new()
+            .name("granfoam-team".into())
+            .spawn(move || helper_loop(t))
+            .ok()?;
+        let _ = t.helper.set(h.thread().clone());
+        Some(t)
+    })
+}
+
+fn helper_loop(t: &'static Team) {
+    let mut seen = 0u64;
+    loop {
+        let mut spins = 0u32;
+        let mut since = std::time::Instant::now();
+        let e = loop {
+            let e = t.posted.load(Ordering::Acquire);
+            if e != seen {
+                break e;
+            }
+            spins = spins.wrapping_add(1);
+            if !t.hold.load(Ordering::Relaxed)
+                && (!spins.is_multiple_of(64) || since.elapsed() < SPIN_TIME)
+            {
+                std::hint::spin_loop();
+                continue;
+            }
+            t.sleeping.store(true, Ordering::SeqCst);
+            if t.posted.load(Ordering::SeqCst) == seen {
+                thread::park();
+            }
+            t.sleeping.store(false, Ordering::SeqCst);
+            since = std::time::Instant::now();
+        };
+        seen = e;
+        // SAFETY: see `unsafe impl Sync for Team`
+        let job = unsafe { (*t.job.get()).expect("a posted job") };
+        if catch_unwind(AssertUnwindSafe(|| unsafe { (*job)(1) })).is_err() {
+            t.panicked.store(true, Ordering::Relaxed);
+        }
+        t.done.store(e, Ordering::Release);
+    }
+}
+
+/// The team, when this call may use it: two or more threads in the calling pool, the team
+/// free (taken: `busy` set; the caller must release it).
+fn acquire() -> Option<&'static Team> {
+    if rayon::current_num_threads() < 2 {
+        return None;
+    }
+    let t = team()?;
+    t.busy
+        .compare_exchange(false, true, Ordering::Acquire, Ordering::Relaxed)
+        .ok()
+        .map(|_| t)
+}
+
+/// `f(0)` and `f(1)`, on two threads when the team is free (`f(0)` on the caller's).
+pub(crate) fn run2<F: Fn(usize) + Sync>(f: F) {
+    let Some(t) = acquire() else {
+        f(0);
+        f(1);
+        return;
+    };
+    let job: &(dyn Fn(usize) + Sync) = &f;
+    // SAFETY: the lifetime is erased for the helper; this function does not return (or
+    // unwind) before the helper has finished with it (the wait below)
+    let job: Job = unsafe { std::mem::transmute::<&(dyn Fn(usize) + Sync), Job>(job) };
+    unsafe { *t.job.get() = Some(job) };
+    let e = t.posted.load(Ordering::Relaxed) + 1;
+    t.posted.store(e, Ordering::SeqCst);
+    if t.sleeping.load(Ordering::SeqCst) {
+        if let Some(h) = t.helper.get() {
+            h.unpark();
+        }
+    }
+    let mine = catch_unwind(AssertUnwindSafe(|| f(0)));
+    let mut polls = 0u32;
+    while t.done.load(Ordering::Acquire) != e {
+        polls += 1;
+        if polls < 1 << 16 {
+            std::hint::spin_loop();
+        } else {
+            thread::yield_now();
+        }
+    }
+    let theirs = t.panicked.swap(false, Ordering::Relaxed);
+    t.busy.store(false, Ordering::Release);
+    if let Err(p) = mine {
+        resume_unwind(p);
+    }
+    assert!(!theirs, "a kernel panicked on the team's helper thread");
+}
+
+/// `[f(0), f(1)]`, on two threads when the team is free.
+pub(crate) fn map2<P: Send + Default, F: Fn(usize) -> P + Sync>(f: F) -> [P; 2] {
+    let out = Slots([UnsafeCell::new(P::default()), UnsafeCell::new(P::default())]);
+    let slots = &out;
+    run2(|i| {
+        let v = f(i);
+        // SAFETY: run2 calls each index once; slot i is written only by that call
+        unsafe { slots.set(i, v) };
+    });
+    let [a, b] = out.0;
+    [a.into_inner(), b.into_inner()]
+}
+
+struct Slots<P>([UnsafeCell<P>; 2]);
+// SAFETY: each slot is written by one call of `run2`'s job and read after run2 returns
+unsafe impl<P: Send> Sync for Slots<P> {}
+
+impl<P> Slots<P> {
+    /// # Safety
+    /// One writer per slot, no reader until the job is over.
+    unsafe fn set(&self, i: usize, v: P) {
+        *self.0[i].get() = v;
+    }
+}
+
+/// A slice split at `h` whose two parts the two calls of a [`run2`] job take, one each.
+pub(crate) struct Halves {
+    ptr: *mut f64,
+    len: usize,
+    h: usize,
+}
+
+// SAFETY: the parts are disjoint and each is handed out once (see `part`)
+unsafe impl Sync for Halves {}
+
+impl Halves {
+    /// `a` split at `h` (clamped to its length).
+    pub fn new(a: &mut [f64], h: usize) -> Self {
+        Halves {
+            ptr: a.as_mut_ptr(),
+            len: a.len(),
+            h: h.min(a.len()),
+        }
+    }
+
+    /// Part `i` (0: `..h`, 1: `h..`) and its start.
+    ///
+    /// # Safety
+    /// Each part is taken at most once while the split slice is borrowed (one call of a
+    /// [`run2`] job per index).
+    #[allow(clippy::mut_from_ref)]
+    pub unsafe fn part(&self, i: usize) -> (usize, &mut [f64]) {
+        let (s, e) = if i == 0 {
+            (0, self.h)
+        } else {
+            (self.h, self.len)
+        };
+        (s, std::slice::from_raw_parts_mut(self.ptr.add(s), e - s))
+    }
+}
+
+/// `f()` with the team held: kernels called inside (on any thread) run on one thread. For
+/// sections that keep both cores busy by themselves (`rayon::join` of the two phases).
+pub(crate) fn reserve<R>(f: impl FnOnce() -> R) -> R {
+    let t = acquire();
+    if let Some(t) = t {
+        t.hold.store(true, Ordering::Relaxed);
+    }
+    let r = catch_unwind(AssertUnwindSafe(f));
+    if let Some(t) = t {
+        t.hold.store(false, Ordering::Relaxed);
+        t.busy.store(false, Ordering::Release);
+    }
+    r.unwrap_or_else(|p| resume_unwind(p))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::atomic::AtomicUsize;
+
+    #[test]
+    fn both_parts_run_once_on_any_pool() {
+        for threads in [1, 2] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| {
+                for _ in 0..1000 {
+                    let hits = [AtomicUsize::new(0), AtomicUsize::new(0)];
+                    run2(|i| {
+                        hits[i].fetch_add(1, Ordering::Relaxed);
+                    });
+                    assert_eq!(hits[0].load(Ordering::Relaxed), 1);
+                    assert_eq!(hits[1].load(Ordering::Relaxed), 1);
+                    let [a, b] = map2(|i| 10 * i + 1);
+                    assert_eq!((a, b), (1, 11));
+                }
+            });
+        }
+    }
+
+    #[test]
+    fn halves_cover_the_slice() {
+        let mut a = vec![0.0; 11];
+        let hv = Halves::new(&mut a, 8);
+        run2(|i| {
+            // SAFETY: one call per index
+            let (s, p) = unsafe { hv.part(i) };
+            for (k, v) in p.iter_mut().enumerate() {
+                *v = (s + k) as f64;
+            }
+        });
+        assert!(a.iter().enumerate().all(|(k, &v)| v == k as f64));
+    }
+
+    #[test]
+    fn a_panic_in_either_part_reaches_the_caller_and_frees_the_team() {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            for bad in [0, 1] {
+                let r = catch_unwind(|| run2(|i| assert_ne!(i, bad, "part {bad}")));
+                assert!(r.is_err());
+            }
+            let hits = AtomicUsize::new(0);
+            run2(|_| {
+                hits.fetch_add(1, Ordering::Relaxed);
+            });
+            assert_eq!(hits.load(Ordering::Relaxed), 2);
+            let inside = reserve(|| {
+                let n = AtomicUsize::new(0);
+                run2(|_| {
+                    n.fetch_add(1, Ordering::Relaxed);
+                });
+                n.load(Ordering::Relaxed)
+            });
+            assert_eq!(inside, 2);
+        });
+    }
+}
