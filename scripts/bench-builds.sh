@@ -19,7 +19,9 @@
 #                  commit: git stash / git checkout, cargo build --release, cp)
 #
 # Prints, per variant and build, the wall seconds of each round, their minimum and median,
-# each build's minimum and median against the first build's, the median CPU use (cores busy,
+# each build's minimum and median against the first build's, the median of its round-by-round
+# ratios to the first build (each round's runs follow one another within seconds, so the
+# drift falls mostly on both alike: the steadiest of the three figures), the median CPU use (cores busy,
 # from /usr/bin/time: what a build's threads add), and whether the fields it wrote are
 # byte-identical to the first build's (every file of every time directory it wrote).
 set -euo pipefail
@@ -84,9 +86,12 @@ for v in $variants; do
         diff -rq "$work/$v-0/$t" "$work/$v-$i/$t" > /dev/null 2>&1 || same="NO (time $t)"
       done
     fi
-    printf '%s %s: min %s s, median %s s (against the first: %s / %s; rounds:%s); %s cores busy; fields byte-identical: %s\n' \
+    # shellcheck disable=SC2086
+    read -r _ pair <<< "$(stats $(paste <(printf '%s\n' ${times[$i]}) <(printf '%s\n' ${times[0]}) \
+      | awk '{ print $1 / $2 }'))"
+    printf '%s %s: min %s s, median %s s (against the first: %s / %s, round by round %s; rounds:%s); %s cores busy; fields byte-identical: %s\n' \
       "$v" "${builds[$i]}" "$mn" "$md" "$(echo "scale=3; $mn / $min0" | bc)" \
-      "$(echo "scale=3; $md / $med0" | bc)" "${times[$i]}" "$cpu" "$same"
+      "$(echo "scale=3; $md / $med0" | bc)" "$pair" "${times[$i]}" "$cpu" "$same"
   done
   unset times cpus
 done

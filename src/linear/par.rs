@@ -224,14 +224,66 @@ where
     }
 }
 
-/// A pointer the two parts of a team job share (each writes its own blocks).
-#[derive(Clone, Copy)]
-struct SendPtr(*mut f64);
-// SAFETY: used only to hand disjoint blocks to the two parts of one job
-unsafe impl Sync for SendPtr {}
-unsafe impl Send for SendPtr {}
-impl SendPtr {
-    fn get(self) -> *mut f64 {
+/// `f(start, parts)` over the same entries of the `K` equal-length slices `outs`, each entry
+/// written once from its own index (no reduction, so the split cannot change a result):
+/// rayon over chunks of [`CHUNK`] from [`PAR_MIN`] entries on, the team's two halves from
+/// [`TEAM_MIN`], one part below.
+pub(crate) fn for_cells<T: Send, const K: usize, F>(outs: [&mut [T]; K], f: F)
+where
+    F: Fn(usize, [&mut [T]; K]) + Sync + Send,
+{
+    let n = outs.first().map_or(0, |s| s.len());
+    assert!(
+        outs.iter().all(|s| s.len() == n),
+        "for_cells: slices of unequal length"
+    );
+    let ptrs: [SendPtr<T>; K] = outs.map(|s| SendPtr(s.as_mut_ptr()));
+    let part = |a: usize, b: usize| {
+        // SAFETY: the parts are disjoint ranges of slices borrowed mutably for this call,
+        // each range handed to one call only
+        let sl: [&mut [T]; K] = std::array::from_fn(|k| unsafe {
+            std::slice::from_raw_parts_mut(ptrs[k].get().add(a), b - a)
+        });
+        f(a, sl);
+    };
+    if n >= PAR_MIN {
+        (0..n.div_ceil(CHUNK))
+            .into_par_iter()
+            .for_each(|c| part(c * CHUNK, ((c + 1) * CHUNK).min(n)));
+    } else if let Some(h) = half(n) {
+        team::run2(|i| if i == 0 { part(0, h) } else { part(h, n) });
+    } else if n > 0 {
+        part(0, n);
+    }
+}
+
+/// `(0..n).map(f).collect()` by [`for_cells`].
+pub(crate) fn map_cells<F>(n: usize, f: F) -> Vec<f64>
+where
+    F: Fn(usize) -> f64 + Sync + Send,
+{
+    let mut v = vec![0.0; n];
+    for_cells([&mut v[..]], |s, [p]| {
+        for (i, x) in p.iter_mut().enumerate() {
+            *x = f(s + i);
+        }
+    });
+    v
+}
+
+/// A pointer the parts of a parallel loop share (each writes its own entries).
+struct SendPtr<T>(*mut T);
+impl<T> Clone for SendPtr<T> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<T> Copy for SendPtr<T> {}
+// SAFETY: used only to hand disjoint parts of one slice to the parts of one loop
+unsafe impl<T: Send> Sync for SendPtr<T> {}
+unsafe impl<T: Send> Send for SendPtr<T> {}
+impl<T> SendPtr<T> {
+    fn get(self) -> *mut T {
         self.0
     }
 }
@@ -274,6 +326,42 @@ pub(crate) fn fill(y: &mut [f64], v: f64, p: &mut Partials) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn for_cells_writes_every_entry_once_on_any_pool() {
+        // one part, the team's halves, rayon's chunks
+        for n in [TEAM_MIN - 1, TEAM_MIN, PAR_MIN - 1, PAR_MIN + 3 * CHUNK + 5] {
+            for t in [1, 2] {
+                let (a, b) = rayon::ThreadPoolBuilder::new()
+                    .num_threads(t)
+                    .build()
+                    .unwrap()
+                    .install(|| {
+                        let mut a = vec![-1.0; n];
+                        let mut b = vec![[0u32; 2]; n];
+                        for_cells([&mut a[..]], |s, [p]| {
+                            for (i, x) in p.iter_mut().enumerate() {
+                                *x += 1.0 + (s + i) as f64;
+                            }
+                        });
+                        let c = map_cells(n, |i| 2.0 * i as f64);
+                        assert!(c.iter().enumerate().all(|(i, &v)| v == 2.0 * i as f64));
+                        for_cells([&mut b[..]], |s, [p]| {
+                            for (i, x) in p.iter_mut().enumerate() {
+                                x[0] += (s + i) as u32;
+                                x[1] += 1;
+                            }
+                        });
+                        (a, b)
+                    });
+                assert!(a.iter().enumerate().all(|(i, &v)| v == i as f64), "n = {n}");
+                assert!(
+                    b.iter().enumerate().all(|(i, v)| *v == [i as u32, 1]),
+                    "n = {n}"
+                );
+            }
+        }
+    }
 
     #[test]
     fn sums_do_not_depend_on_threads() {

@@ -166,10 +166,13 @@ impl<T: FieldValue> FvMatrix<T> {
             for (x, p) in xk.iter_mut().zip(psi) {
                 *x = p.cmpt(k);
             }
-            for (c, hc) in h.iter_mut().enumerate() {
-                let off = self.ldu.row_off_diag(c, &xk);
-                hc.set_cmpt(k, hc.cmpt(k) - off);
-            }
+            let xk = &xk;
+            crate::linear::par::for_cells([&mut h[..]], |s, [hp]| {
+                for (i, hc) in hp.iter_mut().enumerate() {
+                    let off = self.ldu.row_off_diag(s + i, xk);
+                    hc.set_cmpt(k, hc.cmpt(k) - off);
+                }
+            });
         }
         for (pi, p) in mesh.patches.iter().enumerate() {
             for (j, f) in p.range().enumerate() {

@@ -276,12 +276,12 @@ impl LduMatrix {
 
     /// y = A x (deterministic, rayon-parallel over cells).
     pub fn amul(&self, x: &[f64], y: &mut [f64]) {
-        let row = |(c, yc): (usize, &mut f64)| *yc = self.diag[c] * x[c] + self.row_off_diag(c, x);
-        if self.n() >= PAR_MIN {
-            y.par_iter_mut().enumerate().for_each(row);
-        } else {
-            y.iter_mut().enumerate().for_each(row);
-        }
+        crate::linear::par::for_cells([y], |s, [yc]| {
+            for (i, v) in yc.iter_mut().enumerate() {
+                let c = s + i;
+                *v = self.diag[c] * x[c] + self.row_off_diag(c, x);
+            }
+        });
         for i in &self.interfaces {
             i.add_product(x, y);
         }

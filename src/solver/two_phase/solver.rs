@@ -684,14 +684,10 @@ impl TwoPhaseCase {
         match &ph.turbulence {
             PhaseTurbulence::Particles(ParticleStress::KineticTheory(kt)) => {
                 let th = st.theta.as_ref().map(|t| &t.internal[..]);
-                Some(
-                    (0..a.len())
-                        .map(|c| {
-                            let theta = th.map(|t| t[c].max(0.0)).unwrap_or(0.0);
-                            kt.p_prime(a[c], theta, ph.rho).max(0.0)
-                        })
-                        .collect(),
-                )
+                Some(crate::linear::par::map_cells(a.len(), |c| {
+                    let theta = th.map(|t| t[c].max(0.0)).unwrap_or(0.0);
+                    kt.p_prime(a[c], theta, ph.rho).max(0.0)
+                }))
             }
             PhaseTurbulence::Particles(ParticleStress::PhasePressure(pp)) => {
                 Some(a.iter().map(|&x| pp.pressure_prime(x)).collect())
@@ -714,15 +710,22 @@ impl TwoPhaseCase {
         match &ph.turbulence {
             PhaseTurbulence::Particles(ParticleStress::KineticTheory(kt)) => {
                 let th = st.theta.as_ref().map(|t| &t.internal[..]);
-                for c in 0..n {
-                    let a = st.alpha.internal[c];
-                    let theta = th.map(|t| t[c].max(0.0)).unwrap_or(0.0);
-                    let dd = dev_strain_sq(&grad_ud[c]);
-                    let ct = kt.at(a);
-                    pr.ps[c] = kt.pressure_at(&ct, theta, ph.rho);
-                    pr.mu[c] = kt.mu_at(&ct, theta, dd, ph.rho, ph.diameter);
-                    pr.lambda[c] = kt.lambda_at(&ct, theta, ph.rho, ph.diameter);
-                }
+                let alpha = &st.alpha.internal;
+                // cell by cell, the two halves side by side where there is a team
+                crate::linear::par::for_cells(
+                    [&mut pr.ps[..], &mut pr.mu[..], &mut pr.lambda[..]],
+                    |s, [ps, mu, lambda]| {
+                        for i in 0..ps.len() {
+                            let c = s + i;
+                            let theta = th.map(|t| t[c].max(0.0)).unwrap_or(0.0);
+                            let dd = dev_strain_sq(&grad_ud[c]);
+                            let ct = kt.at(alpha[c]);
+                            ps[i] = kt.pressure_at(&ct, theta, ph.rho);
+                            mu[i] = kt.mu_at(&ct, theta, dd, ph.rho, ph.diameter);
+                            lambda[i] = kt.lambda_at(&ct, theta, ph.rho, ph.diameter);
+                        }
+                    },
+                );
             }
             PhaseTurbulence::Particles(ParticleStress::PhasePressure(pp)) => {
                 for c in 0..n {
