@@ -257,6 +257,23 @@ where
     }
 }
 
+/// `(a(), b())` side by side for work on `n` cells: on the team below [`PAR_MIN`] (a
+/// hand-over of ~0.1 µs instead of waking a rayon worker), by `rayon::join` from there on
+/// (the team held, so that the branches' smaller loops do not start a third thread).
+pub(crate) fn join<A, B, RA, RB>(n: usize, a: A, b: B) -> (RA, RB)
+where
+    A: FnOnce() -> RA + Send,
+    B: FnOnce() -> RB + Send,
+    RA: Send,
+    RB: Send,
+{
+    if n < PAR_MIN {
+        team::join(a, b)
+    } else {
+        team::reserve(|| rayon::join(a, b))
+    }
+}
+
 /// `(0..n).map(f).collect()` by [`for_cells`].
 pub(crate) fn map_cells<F>(n: usize, f: F) -> Vec<f64>
 where

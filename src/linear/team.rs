@@ -225,6 +225,44 @@ impl Halves {
     }
 }
 
+/// `(a(), b())`, on two threads when the team is free (`a` on the caller's thread); the team
+/// is held meanwhile, so kernels inside run on their own thread.
+pub(crate) fn join<A, B, RA, RB>(a: A, b: B) -> (RA, RB)
+where
+    A: FnOnce() -> RA + Send,
+    B: FnOnce() -> RB + Send,
+    RA: Send,
+    RB: Send,
+{
+    use std::sync::Mutex;
+    let (fa, fb) = (Mutex::new(Some(a)), Mutex::new(Some(b)));
+    let (ra, rb) = (Mutex::new(None), Mutex::new(None));
+    run2(|i| {
+        if i == 0 {
+            if let Some(f) = take(&fa) {
+                *ra.lock().unwrap_or_else(|e| e.into_inner()) = Some(f());
+            }
+        } else if let Some(f) = take(&fb) {
+            *rb.lock().unwrap_or_else(|e| e.into_inner()) = Some(f());
+        }
+    });
+    (
+        ra.into_inner()
+            .ok()
+            .flatten()
+            .expect("join: first part ran"),
+        rb.into_inner()
+            .ok()
+            .flatten()
+            .expect("join: second part ran"),
+    )
+}
+
+/// The value out of a mutex-held option (a poisoned lock still gives it).
+fn take<T>(m: &std::sync::Mutex<Option<T>>) -> Option<T> {
+    m.lock().unwrap_or_else(|e| e.into_inner()).take()
+}
+
 /// `f()` with the team held: kernels called inside (on any thread) run on one thread. For
 /// sections that keep both cores busy by themselves (`rayon::join` of the two phases).
 pub(crate) fn reserve<R>(f: impl FnOnce() -> R) -> R {
@@ -262,6 +300,15 @@ mod tests {
                     assert_eq!(hits[1].load(Ordering::Relaxed), 1);
                     let [a, b] = map2(|i| 10 * i + 1);
                     assert_eq!((a, b), (1, 11));
+                    // join: each closure once, a kernel inside runs both of its parts
+                    let (x, y) = join(
+                        || 7,
+                        || {
+                            let [p, q] = map2(|i| i + 1);
+                            format!("{p}{q}")
+                        },
+                    );
+                    assert_eq!((x, y.as_str()), (7, "12"));
                 }
             });
         }

@@ -460,14 +460,14 @@ fn move_mesh(
     let iv = |mm: &MovingMesh, phi: &[f64]| mm.stitched.interface_values(|f| phi[f]);
     let iv_phi = [iv(mm, &st.phi[0]), iv(mm, &st.phi[1])];
     // the old-time flux defect φ − S·U_f of each phase in the configuration it belongs to
-    let mut defect: Vec<Vec<f64>> = (0..2)
-        .map(|k| {
-            let fixed = super::solver::fixed_faces(&tc.mesh, &st.u[k]);
-            let fu =
-                super::solver::flux_cells(&tc.mesh, &tc.geo, &st.u[k].internal, &st.u[k], &fixed);
-            st.phi[k].iter().zip(&fu).map(|(a, b)| a - b).collect()
-        })
-        .collect();
+    let defect_of = |k: usize| -> Vec<f64> {
+        let fixed = super::solver::fixed_faces(&tc.mesh, &st.u[k]);
+        let fu = super::solver::flux_cells(&tc.mesh, &tc.geo, &st.u[k].internal, &st.u[k], &fixed);
+        st.phi[k].iter().zip(&fu).map(|(a, b)| a - b).collect()
+    };
+    // the two phases side by side where there are threads
+    let (d0, d1) = crate::linear::par::join(tc.mesh.n_cells, || defect_of(0), || defect_of(1));
+    let mut defect: Vec<Vec<f64>> = vec![d0, d1];
     let iv_defect = [iv(mm, &defect[0]), iv(mm, &defect[1])];
     // the last step's defect (backward momentum: the old-old level), carried once more
     let mut defect_old = st.ddt_defect.take();
@@ -528,19 +528,24 @@ fn move_mesh(
     let old_geo = std::mem::replace(&mut tc.geo, std::mem::take(&mut mm.stitched.geo));
     // the flux reconstruction's geometry: the turned cells' and the interface cells' anew,
     // the other static cells' kept
-    let rec = tc
+    // (the refit and the matrix addressing side by side where there are threads)
+    let old_rec = tc
         .reconstruction
         .get_mut()
-        .unwrap_or_else(|e| e.into_inner());
-    if let Some(old) = rec.take() {
-        *rec = Some(Arc::new(old.refit(
-            &tc.mesh,
-            &tc.geo,
-            &mm.restitched_cells(&tc.mesh),
-        )));
-    }
+        .unwrap_or_else(|e| e.into_inner())
+        .take();
+    let cells = mm.restitched_cells(&tc.mesh);
+    let (mesh, geo, mmr) = (&tc.mesh, &tc.geo, &*mm);
+    let (new_rec, addr) = crate::linear::par::join(
+        mesh.n_cells,
+        || old_rec.map(|old| Arc::new(old.refit(mesh, geo, &cells))),
+        || mmr.addressing(mesh),
+    );
+    *tc.reconstruction
+        .get_mut()
+        .unwrap_or_else(|e| e.into_inner()) = new_rec;
     mm.recycle_geometry(old_geo);
-    tc.addr = Arc::new(mm.addressing(&tc.mesh));
+    tc.addr = Arc::new(addr);
     tc.mesh_phi = Some(mm.mesh_phi.clone());
     tc.wall_velocity = Some(mm.face_velocity.clone());
     tc.update_gh();

@@ -1472,12 +1472,11 @@ impl TwoPhaseCase {
             // both phases' velocity gradients, side by side where there are threads (the
             // gas's velocity and its boundary values do not change before its momentum
             // matrix: the wall conditions below are the particles')
-            let ((g_d, gb_d), (g_c, gb_c)) = crate::linear::team::reserve(|| {
-                rayon::join(
-                    || velocity_gradient(mesh, geo, &st.u[d]),
-                    || velocity_gradient(mesh, geo, &st.u[c]),
-                )
-            });
+            let ((g_d, gb_d), (g_c, gb_c)) = crate::linear::par::join(
+                mesh.n_cells,
+                || velocity_gradient(mesh, geo, &st.u[d]),
+                || velocity_gradient(mesh, geo, &st.u[c]),
+            );
             let mut props = self.particle_props(st, &g_d);
             // relaxationFactors fields mu.<particles>: the viscosity's Picard iteration
             // damped (see PimpleControls::mu_relaxation)
@@ -1657,7 +1656,7 @@ impl TwoPhaseCase {
                 }
                 m
             };
-            let (m0, m1) = crate::linear::team::reserve(|| rayon::join(|| build(0), || build(1)));
+            let (m0, m1) = crate::linear::par::join(mesh.n_cells, || build(0), || build(1));
             let eqns: Vec<FvMatrix<Vec3>> = vec![m0, m1];
             // momentum predictor
             // the hydrostatic density ρ_h (ρ_m, or ρ_c with `hydrostaticDensity continuous`)
@@ -2424,7 +2423,7 @@ impl TwoPhaseCase {
             *hbya_k = hb_full;
             pf
         };
-        let (p0, p1) = crate::linear::team::reserve(|| rayon::join(|| phase(0), || phase(1)));
+        let (p0, p1) = crate::linear::par::join(mesh.n_cells, || phase(0), || phase(1));
         let mut a: [Vec<f64>; 2] = [vec![], vec![]];
         let mut bb: [Vec<f64>; 2] = [vec![], vec![]];
         let mut big_b: [Vec<f64>; 2] = [vec![], vec![]];
