@@ -5,24 +5,41 @@
 //! matrix (~15 µs), so below [`crate::linear::par::PAR_MIN`] rows the kernels ran on one
 //! thread. The team is one helper thread that spins on a job counter between jobs: the
 //! caller posts a job (one atomic store), runs part 0 while the helper runs part 1, and waits
-//! for the helper's done counter, ~0.1-0.2 µs of hand-over in all. After
-//! [`SPIN_TIME`] without a job the helper parks (and the next job unparks it), so a long serial
-//! stretch or a rayon section does not keep a core spinning.
+//! for the helper's done counter, ~0.1-0.2 µs of hand-over in all. When the helper has not
+//! claimed part 1 by the time part 0 is done (parked, or descheduled on a busy machine), the
+//! caller runs part 1 itself, so a job never waits for a helper that is not running. Both
+//! spinning threads yield their core every 64 polls (a thread of another run waiting for the
+//! core gets it), and when the helper keeps missing jobs while awake the next
+//! [`BACKOFF_JOBS`] jobs run on the caller alone: two 2-thread V1 runs at once on 2 cores
+//! took 1.7x the time of the same runs without the team before these three measures, about
+//! the same time after them (README, session 27). After [`SPIN_TIME`] without a job the
+//! helper parks (and the next job unparks it), so a long serial stretch or a rayon section
+//! does not keep a core busy.
 //!
 //! The team is only a way of running two parts at once: which entries make up part 0 and
 //! part 1 is fixed by the callers from the length alone ([`crate::linear::par`]), so results
 //! are the same with the team, without it (one thread) and for any thread count.
 //!
 //! It is used when the calling rayon pool has at least two threads, nobody else holds it
-//! (a second caller runs both parts itself), and no [`reserve`]d section is running: the
-//! two-fluid solver's `rayon::join`s of the phases, whose two branches already keep both
-//! cores busy, hold it for their duration. `GRANFOAM_TEAM=0` switches it off.
+//! (a second caller runs both parts itself), and no [`reserve`]d or [`join`]ed section is
+//! running (sections that keep both cores busy by themselves hold it for their duration).
+//! `GRANFOAM_TEAM=0` switches it off.
 
 use std::cell::UnsafeCell;
 use std::panic::{catch_unwind, resume_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::OnceLock;
 use std::thread::{self, Thread};
+
+/// Jobs run on the caller alone once the helper keeps missing jobs while awake (its core
+/// taken: another process wants the cores, so the team's spinning only slows both down).
+const BACKOFF_JOBS: u32 = 2000;
+
+/// A miss while awake adds [`MISS_STRIKES`] strikes, a job the helper took removes one;
+/// [`STRIKES_OUT`] strikes start a back-off (a miss now and then, a preemption by the
+/// system, does not; misses in a tenth of the jobs or more do).
+const MISS_STRIKES: u32 = 8;
+const STRIKES_OUT: u32 = 64;
 
 /// How long the helper polls the job counter before it parks.
 const SPIN_TIME: std::time::Duration = std::time::Duration::from_micros(200);
@@ -37,20 +54,29 @@ struct Team {
     hold: AtomicBool,
     /// Number of the last job posted.
     posted: AtomicU64,
+    /// Number of the last job whose part 1 was claimed (by the helper, or by the caller when
+    /// the helper had not started it by the time part 0 was done).
+    claimed: AtomicU64,
     /// Number of the last job the helper finished.
     done: AtomicU64,
     /// The helper is parked (or about to park).
     sleeping: AtomicBool,
     /// Part 1 panicked on the helper.
     panicked: AtomicBool,
+    /// Jobs still to run without the team (see [`BACKOFF_JOBS`]).
+    backoff: std::sync::atomic::AtomicU32,
+    /// Misses while awake, weighted (see [`MISS_STRIKES`]); touched by the busy holder only.
+    strikes: std::sync::atomic::AtomicU32,
     /// The job of `posted` (written by the holder of `busy` before it posts).
     job: UnsafeCell<Option<Job>>,
     helper: OnceLock<Thread>,
 }
 
 // SAFETY: `job` is written only by the holder of `busy` before the Release store of
-// `posted` and read by the helper after its Acquire load of `posted`; the holder waits for
-// `done` (Acquire) before it releases `busy` or returns, so the job outlives its use.
+// `posted` and read by the helper only after it has claimed the job (`claimed` e - 1 -> e,
+// after its Acquire load of `posted`); a holder whose job the helper claimed waits for
+// `done` (Acquire) before it releases `busy` or returns, so the job outlives its use, and a
+// holder that claimed part 1 itself leaves the helper nothing to read.
 unsafe impl Sync for Team {}
 unsafe impl Send for Team {}
 
@@ -65,9 +91,12 @@ fn team() -> Option<&'static Team> {
             busy: AtomicBool::new(false),
             hold: AtomicBool::new(false),
             posted: AtomicU64::new(0),
+            claimed: AtomicU64::new(0),
             done: AtomicU64::new(0),
             sleeping: AtomicBool::new(false),
             panicked: AtomicBool::new(false),
+            backoff: std::sync::atomic::AtomicU32::new(0),
+            strikes: std::sync::atomic::AtomicU32::new(0),
             job: UnsafeCell::new(None),
             helper: OnceLock::new(),
         }));
@@ -91,11 +120,16 @@ fn helper_loop(t: &'static Team) {
                 break e;
             }
             spins = spins.wrapping_add(1);
-            if !t.hold.load(Ordering::Relaxed)
-                && (!spins.is_multiple_of(64) || since.elapsed() < SPIN_TIME)
-            {
-                std::hint::spin_loop();
-                continue;
+            if !t.hold.load(Ordering::Relaxed) {
+                if !spins.is_multiple_of(64) {
+                    std::hint::spin_loop();
+                    continue;
+                }
+                if since.elapsed() < SPIN_TIME {
+                    // a thread waiting for this core (another process's) gets it
+                    thread::yield_now();
+                    continue;
+                }
             }
             t.sleeping.store(true, Ordering::SeqCst);
             if t.posted.load(Ordering::SeqCst) == seen {
@@ -105,7 +139,18 @@ fn helper_loop(t: &'static Team) {
             since = std::time::Instant::now();
         };
         seen = e;
-        // SAFETY: see `unsafe impl Sync for Team`
+        #[cfg(test)]
+        if tests::HELPER_DECLINES.load(Ordering::Relaxed) {
+            continue;
+        }
+        if t.claimed
+            .compare_exchange(e - 1, e, Ordering::AcqRel, Ordering::Relaxed)
+            .is_err()
+        {
+            // the caller ran part 1 itself (this thread came too late); the job may be gone
+            continue;
+        }
+        // SAFETY: see `unsafe impl Sync for Team`; claimed, so the caller waits for `done`
         let job = unsafe { (*t.job.get()).expect("a posted job") };
         if catch_unwind(AssertUnwindSafe(|| unsafe { (*job)(1) })).is_err() {
             t.panicked.store(true, Ordering::Relaxed);
@@ -121,6 +166,12 @@ fn acquire() -> Option<&'static Team> {
         return None;
     }
     let t = team()?;
+    if t.backoff.load(Ordering::Relaxed) > 0 {
+        let _ = t
+            .backoff
+            .fetch_update(Ordering::Relaxed, Ordering::Relaxed, |b| b.checked_sub(1));
+        return None;
+    }
     t.busy
         .compare_exchange(false, true, Ordering::Acquire, Ordering::Relaxed)
         .ok()
@@ -141,24 +192,51 @@ pub(crate) fn run2<F: Fn(usize) + Sync>(f: F) {
     unsafe { *t.job.get() = Some(job) };
     let e = t.posted.load(Ordering::Relaxed) + 1;
     t.posted.store(e, Ordering::SeqCst);
-    if t.sleeping.load(Ordering::SeqCst) {
+    let asleep = t.sleeping.load(Ordering::SeqCst);
+    if asleep {
         if let Some(h) = t.helper.get() {
             h.unpark();
         }
     }
     let mine = catch_unwind(AssertUnwindSafe(|| f(0)));
-    let mut polls = 0u32;
-    while t.done.load(Ordering::Acquire) != e {
-        polls += 1;
-        if polls < 1 << 16 {
-            std::hint::spin_loop();
-        } else {
-            thread::yield_now();
+    // a helper that has not started part 1 yet (parked, or its core taken by another
+    // process) is not waited for: the caller runs part 1 itself
+    let stolen = t
+        .claimed
+        .compare_exchange(e - 1, e, Ordering::AcqRel, Ordering::Relaxed)
+        .is_ok();
+    let mut theirs = false;
+    let mut second = Ok(());
+    if stolen {
+        // a parked helper is late by its wake-up; one that was awake lost its core
+        if !asleep {
+            let s = t.strikes.load(Ordering::Relaxed) + MISS_STRIKES;
+            if s >= STRIKES_OUT {
+                t.strikes.store(0, Ordering::Relaxed);
+                t.backoff.store(BACKOFF_JOBS, Ordering::Relaxed);
+            } else {
+                t.strikes.store(s, Ordering::Relaxed);
+            }
         }
+        second = catch_unwind(AssertUnwindSafe(|| f(1)));
+    } else {
+        let s = t.strikes.load(Ordering::Relaxed);
+        if s > 0 {
+            t.strikes.store(s - 1, Ordering::Relaxed);
+        }
+        let mut polls = 0u32;
+        while t.done.load(Ordering::Acquire) != e {
+            polls += 1;
+            if !polls.is_multiple_of(64) {
+                std::hint::spin_loop();
+            } else {
+                thread::yield_now();
+            }
+        }
+        theirs = t.panicked.swap(false, Ordering::Relaxed);
     }
-    let theirs = t.panicked.swap(false, Ordering::Relaxed);
     t.busy.store(false, Ordering::Release);
-    if let Err(p) = mine {
+    if let Err(p) = mine.and(second) {
         resume_unwind(p);
     }
     assert!(!theirs, "a kernel panicked on the team's helper thread");
@@ -282,6 +360,35 @@ pub(crate) fn reserve<R>(f: impl FnOnce() -> R) -> R {
 mod tests {
     use super::*;
     use std::sync::atomic::AtomicUsize;
+
+    /// Test hook: the helper leaves every job to its caller (a helper that never runs).
+    pub(super) static HELPER_DECLINES: AtomicBool = AtomicBool::new(false);
+
+    #[test]
+    fn the_caller_runs_part_1_when_the_helper_does_not_come() {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .unwrap();
+        HELPER_DECLINES.store(true, Ordering::Relaxed);
+        let on_caller = pool.install(|| {
+            let caller = thread::current().id();
+            (0..200)
+                .map(|_| {
+                    let ids = std::sync::Mutex::new(Vec::new());
+                    run2(|_| ids.lock().unwrap().push(thread::current().id()));
+                    let ids = ids.into_inner().unwrap();
+                    assert_eq!(ids.len(), 2);
+                    ids.iter().all(|&i| i == caller)
+                })
+                .filter(|&b| b)
+                .count()
+        });
+        HELPER_DECLINES.store(false, Ordering::Relaxed);
+        // every job ran both parts on the caller, without waiting for the helper (before
+        // the caller could take part 1 itself, this test hung)
+        assert_eq!(on_caller, 200);
+    }
 
     #[test]
     fn both_parts_run_once_on_any_pool() {
