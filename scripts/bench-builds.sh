@@ -50,20 +50,15 @@ done
 [ -x /usr/bin/time ] || bash "$(cd "$(dirname "$0")" && pwd)/install-system-deps.sh" time
 end=$(echo "$start + $length" | bc)
 rm -rf "$work"; mkdir -p "$work"
-stats() { # seconds... -> "min median"
-  printf '%s\n' "$@" | sort -g | awk '{ v[NR] = $1 } END {
-    m = (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2; printf "%.3f %.3f", v[1], m }'
-}
+# shellcheck source=scripts/bench-lib.sh
+. "$(cd "$(dirname "$0")" && pwd)/bench-lib.sh"
 for v in $variants; do
   [ -d "$src/$v/$start" ] || { echo "bench-builds: no $src/$v/$start" >&2; exit 2; }
   declare -A times=() cpus=()
   for r in $(seq "$rounds"); do
     for i in "${!builds[@]}"; do
       d="$work/$v-$i"
-      rm -rf "$d"; mkdir -p "$d"
-      cp -r "$src/$v/system" "$src/$v/constant" "$src/$v/$start" "$d/"
-      sed -i -E "s/^endTime .*/endTime $end;/; s/^startFrom .*/startFrom latestTime;/" \
-        "$d/system/controlDict"
+      prepare_window "$src/$v" "$start" "$end" "$d"
       s=$(date +%s.%N)
       (cd "$d" && RAYON_NUM_THREADS=$threads /usr/bin/time -f "%P" -o cpu \
         "${builds[$i]}" run -case . > log 2>&1) \
@@ -86,9 +81,7 @@ for v in $variants; do
         diff -rq "$work/$v-0/$t" "$work/$v-$i/$t" > /dev/null 2>&1 || same="NO (time $t)"
       done
     fi
-    # shellcheck disable=SC2086
-    read -r _ pair <<< "$(stats $(paste <(printf '%s\n' ${times[$i]}) <(printf '%s\n' ${times[0]}) \
-      | awk '{ print $1 / $2 }'))"
+    pair=$(round_ratio "${times[$i]}" "${times[0]}")
     printf '%s %s: min %s s, median %s s (against the first: %s / %s, round by round %s; rounds:%s); %s cores busy; fields byte-identical: %s\n' \
       "$v" "${builds[$i]}" "$mn" "$md" "$(echo "scale=3; $mn / $min0" | bc)" \
       "$(echo "scale=3; $md / $med0" | bc)" "$pair" "${times[$i]}" "$cpu" "$same"

@@ -42,19 +42,13 @@ for b in "${builds[@]}"; do
 done
 end=$(echo "$start + $length" | bc)
 rm -rf "$work"; mkdir -p "$work"
-stats() { # values... -> "min median"
-  printf '%s\n' "$@" | sort -g | awk '{ v[NR] = $1 } END {
-    m = (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2; printf "%.3f %.3f", v[1], m }'
-}
+# shellcheck source=scripts/bench-lib.sh
+. "$(cd "$(dirname "$0")" && pwd)/bench-lib.sh"
 declare -A times=()
 for r in $(seq "$rounds"); do
   for i in "${!builds[@]}"; do
     for k in 0 1; do
-      d="$work/run-$k"
-      rm -rf "$d"; mkdir -p "$d"
-      cp -r "$src/$variant/system" "$src/$variant/constant" "$src/$variant/$start" "$d/"
-      sed -i -E "s/^endTime .*/endTime $end;/; s/^startFrom .*/startFrom latestTime;/" \
-        "$d/system/controlDict"
+      prepare_window "$src/$variant" "$start" "$end" "$work/run-$k"
     done
     s=$(date +%s.%N)
     pids=()
@@ -71,9 +65,7 @@ for r in $(seq "$rounds"); do
 done
 for i in "${!builds[@]}"; do
   read -r mn md <<< "$(stats ${times[$i]})"
-  # shellcheck disable=SC2086
-  read -r _ pair <<< "$(stats $(paste <(printf '%s\n' ${times[$i]}) <(printf '%s\n' ${times[0]}) \
-    | awk '{ print $1 / $2 }'))"
+  pair=$(round_ratio "${times[$i]}" "${times[0]}")
   printf '%s %s, two runs at once of %s thread(s) each: min %s s, median %s s, round by round %s of the first build (pairs:%s)\n' \
     "$variant" "${builds[$i]}" "$threads" "$mn" "$md" "$pair" "${times[$i]}"
 done

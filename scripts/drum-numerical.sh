@@ -139,6 +139,15 @@ for v in $variants; do
   ref=730; [ "$v" = slidingWall ] || [ "$v" = staticRotor ] && ref=590
   echo "$v: $end s physical in $w s wall; seed table 3 ($ref s) / granfoam = $(echo "scale=2; $ref * $end / 40 / $w" | bc)"
   grep 'alpha.particles min' "$d/log.granfoam" | tail -1
+  # the linear solvers' work over the run, from the log
+  awk -v v="$v" '
+    function it(l) { sub(/.*No Iterations /, "", l); return l + 0 }
+    /Solving for p_rgh/ { np++; ip += it($0) }
+    /Solving for alpha\./ { na++; ia += it($0) }
+    /Solving for Theta\./ { nt++; ith += it($0) }
+    /Solving for U\./ { nu++; iu += it($0) }
+    END { printf "%s: iterations a solve: p_rgh %.2f, alpha %.2f, Theta %.2f, U %.2f\n", v,
+          np ? ip / np : 0, na ? ia / na : 0, nt ? ith / nt : 0, nu ? iu / nu : 0 }' "$d/log.granfoam"
   "$gf" sample --case "$d" --time "$ts" -f alpha.particles -f U.particles \
     --start "0 0 0.005" --end "0.1199 0 0.005" --points 121 -o "$d/profile.csv"
   # one second earlier: how fast the profile still changes at the sampling time

@@ -120,67 +120,39 @@ impl GaussSeidel {
 /// register, and the division is a multiplication by the stored 1/a_PP, which keeps the
 /// loop-carried dependency short.
 pub(crate) fn sweep_forward(a: &Csr, b: &[f64], old: &[f64], new: &mut [f64], block: usize) {
-    if new.len() <= block {
-        return sweep_forward_whole(a, b, old, new);
+    let (n, rows) = whole_parts(a, b, old, new);
+    if n <= block {
+        // SAFETY: the whole matrix, lengths asserted by whole_parts
+        return unsafe { forward_rows::<true>(rows, b, old, 0, new) };
     }
-    let (n, off, lo_end, cols, vals, rd) = whole_parts(a, b, old, new);
     par::for_blocks(new, block, |s, nb| {
-        let e = s + nb.len();
-        assert!(e <= n);
-        let mut prev = 0.0;
-        for c in s..e {
-            // SAFETY: as in sweep_forward_whole; a lower column j < c < e taken from the
-            // block (j >= s) indexes nb at j - s < e - s = nb.len()
-            unsafe {
-                let k0 = *off.get_unchecked(c) as usize;
-                let k1 = *lo_end.get_unchecked(c) as usize;
-                let k2 = *off.get_unchecked(c + 1) as usize;
-                // start-of-sweep values (upper part), a separate accumulator for a short chain
-                let mut tu = 0.0;
-                for k in k1..k2 {
-                    tu +=
-                        vals.get_unchecked(k) * old.get_unchecked(*cols.get_unchecked(k) as usize);
-                }
-                let mut t = *b.get_unchecked(c);
-                if k1 > k0 {
-                    for k in k0..k1 - 1 {
-                        let j = *cols.get_unchecked(k) as usize;
-                        let xj = if j >= s {
-                            *nb.get_unchecked(j - s)
-                        } else {
-                            *old.get_unchecked(j)
-                        };
-                        t -= vals.get_unchecked(k) * xj;
-                    }
-                    let j = *cols.get_unchecked(k1 - 1) as usize;
-                    let xj = if j + 1 == c && j >= s {
-                        prev
-                    } else if j >= s {
-                        *nb.get_unchecked(j - s)
-                    } else {
-                        *old.get_unchecked(j)
-                    };
-                    t -= tu;
-                    t -= vals.get_unchecked(k1 - 1) * xj;
-                } else {
-                    t -= tu;
-                }
-                prev = t * rd.get_unchecked(c);
-                *nb.get_unchecked_mut(c - s) = prev;
-            }
-        }
+        assert!(s + nb.len() <= n);
+        // SAFETY: lengths asserted by whole_parts, the block inside the matrix
+        unsafe { forward_rows::<false>(rows, b, old, s, nb) }
     });
 }
 
-/// The arrays the one-block sweeps index without bounds checks (n, offsets, lo_end, columns,
-/// values, 1/diagonal), with the lengths their SAFETY comments rely on asserted once.
-#[allow(clippy::type_complexity)]
-fn whole_parts<'a>(
-    a: &'a Csr,
-    b: &[f64],
-    old: &[f64],
-    new: &[f64],
-) -> (usize, &'a [u32], &'a [u32], &'a [u32], &'a [f64], &'a [f64]) {
+/// Backward sweep: `new` ← GS(old) per block, cells descending (the mirror image of
+/// [`sweep_forward`]).
+pub(crate) fn sweep_backward(a: &Csr, b: &[f64], old: &[f64], new: &mut [f64], block: usize) {
+    let (n, rows) = whole_parts(a, b, old, new);
+    if n <= block {
+        // SAFETY: the whole matrix, lengths asserted by whole_parts
+        return unsafe { backward_rows::<true>(rows, b, old, 0, new) };
+    }
+    par::for_blocks(new, block, |s, nb| {
+        assert!(s + nb.len() <= n);
+        // SAFETY: lengths asserted by whole_parts, the block inside the matrix
+        unsafe { backward_rows::<false>(rows, b, old, s, nb) }
+    });
+}
+
+/// A matrix's rows as the sweeps index them: offsets, lo_end, columns, values, 1/diagonal.
+type Rows<'a> = (&'a [u32], &'a [u32], &'a [u32], &'a [f64], &'a [f64]);
+
+/// The arrays the sweeps index without bounds checks, with the lengths their SAFETY
+/// comments rely on asserted once: (n, rows).
+fn whole_parts<'a>(a: &'a Csr, b: &[f64], old: &[f64], new: &[f64]) -> (usize, Rows<'a>) {
     let pat = &*a.pat;
     let n = new.len();
     assert!(pat.n == n && b.len() == n && old.len() == n && a.rdiag.len() == n);
@@ -189,137 +161,118 @@ fn whole_parts<'a>(
         pat.cols.len(),
         "Gauss-Seidel: values off the pattern"
     );
-    (n, &pat.offsets, &pat.lo_end, &pat.cols, &a.vals, &a.rdiag)
+    (n, (&pat.offsets, &pat.lo_end, &pat.cols, &a.vals, &a.rdiag))
 }
 
-/// [`sweep_forward`] of a matrix that is one block: every lower neighbour's value is new.
-/// The same operations in the same order (bit-identical), indexed without bounds checks.
-fn sweep_forward_whole(a: &Csr, b: &[f64], old: &[f64], new: &mut [f64]) {
-    let (n, off, lo_end, cols, vals, rd) = whole_parts(a, b, old, new);
+/// Forward Gauss-Seidel over the rows s..s + nb.len() into `nb`: a lower neighbour in the
+/// block takes its new value, one before it its start-of-sweep value from `old`. `WHOLE`:
+/// the block is the whole matrix (s = 0), every lower neighbour's value is new and the test
+/// is compiled away; the same operations in the same order either way.
+///
+/// # Safety
+/// `rows` and the vectors as [`whole_parts`] asserts them, s + nb.len() <= n. A checked
+/// pattern (CsrPattern::checked) has ascending offsets to nnz = vals.len(), off[c] <=
+/// lo_end[c] <= off[c + 1] and every column below n; a lower column j < c < s + nb.len()
+/// taken from the block (j >= s) indexes nb at j - s < nb.len().
+#[inline(always)]
+unsafe fn forward_rows<const WHOLE: bool>(
+    (off, lo_end, cols, vals, rd): Rows,
+    b: &[f64],
+    old: &[f64],
+    s: usize,
+    nb: &mut [f64],
+) {
+    let e = s + nb.len();
     let mut prev = 0.0;
-    for c in 0..n {
-        // SAFETY: a checked pattern (CsrPattern::checked): offsets ascending to nnz =
-        // vals.len(), off[c] <= lo_end[c] <= off[c + 1], every column below n; the
-        // vectors have n entries (asserted above)
-        unsafe {
-            let k0 = *off.get_unchecked(c) as usize;
-            let k1 = *lo_end.get_unchecked(c) as usize;
-            let k2 = *off.get_unchecked(c + 1) as usize;
-            let mut tu = 0.0;
-            for k in k1..k2 {
-                tu += vals.get_unchecked(k) * old.get_unchecked(*cols.get_unchecked(k) as usize);
-            }
-            let mut t = *b.get_unchecked(c);
-            if k1 > k0 {
-                for k in k0..k1 - 1 {
-                    t -= vals.get_unchecked(k) * new.get_unchecked(*cols.get_unchecked(k) as usize);
-                }
-                let j = *cols.get_unchecked(k1 - 1) as usize;
-                let xj = if j + 1 == c {
-                    prev
-                } else {
-                    *new.get_unchecked(j)
-                };
-                t -= tu;
-                t -= vals.get_unchecked(k1 - 1) * xj;
-            } else {
-                t -= tu;
-            }
-            prev = t * rd.get_unchecked(c);
-            *new.get_unchecked_mut(c) = prev;
+    for c in s..e {
+        let k0 = *off.get_unchecked(c) as usize;
+        let k1 = *lo_end.get_unchecked(c) as usize;
+        let k2 = *off.get_unchecked(c + 1) as usize;
+        // start-of-sweep values (upper part), a separate accumulator for a short chain
+        let mut tu = 0.0;
+        for k in k1..k2 {
+            tu += vals.get_unchecked(k) * old.get_unchecked(*cols.get_unchecked(k) as usize);
         }
+        let mut t = *b.get_unchecked(c);
+        if k1 > k0 {
+            for k in k0..k1 - 1 {
+                let j = *cols.get_unchecked(k) as usize;
+                let xj = if WHOLE || j >= s {
+                    *nb.get_unchecked(j - s)
+                } else {
+                    *old.get_unchecked(j)
+                };
+                t -= vals.get_unchecked(k) * xj;
+            }
+            let j = *cols.get_unchecked(k1 - 1) as usize;
+            let xj = if j + 1 == c && (WHOLE || j >= s) {
+                prev
+            } else if WHOLE || j >= s {
+                *nb.get_unchecked(j - s)
+            } else {
+                *old.get_unchecked(j)
+            };
+            t -= tu;
+            t -= vals.get_unchecked(k1 - 1) * xj;
+        } else {
+            t -= tu;
+        }
+        prev = t * rd.get_unchecked(c);
+        *nb.get_unchecked_mut(c - s) = prev;
     }
 }
 
-/// [`sweep_backward`] of a matrix that is one block: every upper neighbour's value is new.
-/// The same operations in the same order (bit-identical), indexed without bounds checks.
-fn sweep_backward_whole(a: &Csr, b: &[f64], old: &[f64], new: &mut [f64]) {
-    let (n, off, lo_end, cols, vals, rd) = whole_parts(a, b, old, new);
+/// Backward Gauss-Seidel over the rows s..s + nb.len() into `nb`, cells descending (the
+/// mirror image of [`forward_rows`]: an upper neighbour in the block takes its new value).
+///
+/// # Safety
+/// As [`forward_rows`]; an upper column s <= c < j taken from the block (j < s + nb.len())
+/// indexes nb at j - s < nb.len().
+#[inline(always)]
+unsafe fn backward_rows<const WHOLE: bool>(
+    (off, lo_end, cols, vals, rd): Rows,
+    b: &[f64],
+    old: &[f64],
+    s: usize,
+    nb: &mut [f64],
+) {
+    let e = s + nb.len();
     let mut prev = 0.0;
-    for c in (0..n).rev() {
-        // SAFETY: as in sweep_forward_whole
-        unsafe {
-            let k0 = *off.get_unchecked(c) as usize;
-            let k1 = *lo_end.get_unchecked(c) as usize;
-            let k2 = *off.get_unchecked(c + 1) as usize;
-            let mut tl = 0.0;
-            for k in k0..k1 {
-                tl += vals.get_unchecked(k) * old.get_unchecked(*cols.get_unchecked(k) as usize);
-            }
-            let mut t = *b.get_unchecked(c);
-            if k2 > k1 {
-                for k in k1 + 1..k2 {
-                    t -= vals.get_unchecked(k) * new.get_unchecked(*cols.get_unchecked(k) as usize);
-                }
-                let j = *cols.get_unchecked(k1) as usize;
-                let xj = if j == c + 1 {
-                    prev
+    for c in (s..e).rev() {
+        let k0 = *off.get_unchecked(c) as usize;
+        let k1 = *lo_end.get_unchecked(c) as usize;
+        let k2 = *off.get_unchecked(c + 1) as usize;
+        let mut tl = 0.0;
+        for k in k0..k1 {
+            tl += vals.get_unchecked(k) * old.get_unchecked(*cols.get_unchecked(k) as usize);
+        }
+        let mut t = *b.get_unchecked(c);
+        if k2 > k1 {
+            for k in k1 + 1..k2 {
+                let j = *cols.get_unchecked(k) as usize;
+                let xj = if WHOLE || j < e {
+                    *nb.get_unchecked(j - s)
                 } else {
-                    *new.get_unchecked(j)
+                    *old.get_unchecked(j)
                 };
-                t -= tl;
-                t -= vals.get_unchecked(k1) * xj;
+                t -= vals.get_unchecked(k) * xj;
+            }
+            let j = *cols.get_unchecked(k1) as usize;
+            let xj = if j == c + 1 && (WHOLE || j < e) {
+                prev
+            } else if WHOLE || j < e {
+                *nb.get_unchecked(j - s)
             } else {
-                t -= tl;
-            }
-            prev = t * rd.get_unchecked(c);
-            *new.get_unchecked_mut(c) = prev;
+                *old.get_unchecked(j)
+            };
+            t -= tl;
+            t -= vals.get_unchecked(k1) * xj;
+        } else {
+            t -= tl;
         }
+        prev = t * rd.get_unchecked(c);
+        *nb.get_unchecked_mut(c - s) = prev;
     }
-}
-
-/// Backward sweep: `new` ← GS(old) per block, cells descending (the mirror image of
-/// [`sweep_forward`]).
-pub(crate) fn sweep_backward(a: &Csr, b: &[f64], old: &[f64], new: &mut [f64], block: usize) {
-    if new.len() <= block {
-        return sweep_backward_whole(a, b, old, new);
-    }
-    let (n, off, lo_end, cols, vals, rd) = whole_parts(a, b, old, new);
-    par::for_blocks(new, block, |s, nb| {
-        let e = s + nb.len();
-        assert!(e <= n);
-        let mut prev = 0.0;
-        for c in (s..e).rev() {
-            // SAFETY: as in sweep_forward_whole; an upper column s <= c < j taken from the
-            // block (j < e) indexes nb at j - s < nb.len()
-            unsafe {
-                let k0 = *off.get_unchecked(c) as usize;
-                let k1 = *lo_end.get_unchecked(c) as usize;
-                let k2 = *off.get_unchecked(c + 1) as usize;
-                let mut tl = 0.0;
-                for k in k0..k1 {
-                    tl +=
-                        vals.get_unchecked(k) * old.get_unchecked(*cols.get_unchecked(k) as usize);
-                }
-                let mut t = *b.get_unchecked(c);
-                if k2 > k1 {
-                    for k in k1 + 1..k2 {
-                        let j = *cols.get_unchecked(k) as usize;
-                        let xj = if j < e {
-                            *nb.get_unchecked(j - s)
-                        } else {
-                            *old.get_unchecked(j)
-                        };
-                        t -= vals.get_unchecked(k) * xj;
-                    }
-                    let j = *cols.get_unchecked(k1) as usize;
-                    let xj = if j == c + 1 && j < e {
-                        prev
-                    } else if j < e {
-                        *nb.get_unchecked(j - s)
-                    } else {
-                        *old.get_unchecked(j)
-                    };
-                    t -= tl;
-                    t -= vals.get_unchecked(k1) * xj;
-                } else {
-                    t -= tl;
-                }
-                prev = t * rd.get_unchecked(c);
-                *nb.get_unchecked_mut(c - s) = prev;
-            }
-        }
-    });
 }
 
 #[cfg(test)]

@@ -534,11 +534,10 @@ fn move_mesh(
         .get_mut()
         .unwrap_or_else(|e| e.into_inner())
         .take();
-    let cells = mm.restitched_cells(&tc.mesh);
     let (mesh, geo, mmr) = (&tc.mesh, &tc.geo, &*mm);
     let (new_rec, addr) = crate::linear::par::join(
         mesh.n_cells,
-        || old_rec.map(|old| Arc::new(old.refit(mesh, geo, &cells))),
+        || old_rec.map(|old| Arc::new(old.refit(mesh, geo, &mmr.restitched_cells(mesh)))),
         || mmr.addressing(mesh),
     );
     *tc.reconstruction
