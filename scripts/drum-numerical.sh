@@ -148,6 +148,19 @@ for v in $variants; do
     /Solving for U\./ { nu++; iu += it($0) }
     END { printf "%s: iterations a solve: p_rgh %.2f, alpha %.2f, Theta %.2f, U %.2f\n", v,
           np ? ip / np : 0, na ? ia / na : 0, nt ? ith / nt : 0, nu ? iu / nu : 0 }' "$d/log.granfoam"
+  # p_rgh by quarter of the run: V-cycles a solve and the step-start residual (geometric
+  # mean), where a moving interface's pattern noise shows against the static meshes
+  awk -v v="$v" -v end="$end" '
+    /^Time = / { q = int(4 * $3 / end); if (q > 3) q = 3 }
+    /Solving for p_rgh/ {
+      l = $0; sub(/.*Initial residual = /, "", l); r = l + 0
+      l = $0; sub(/.*No Iterations /, "", l)
+      n[q]++; it[q] += l + 0; if (r > 0) { lr[q] += log(r); nr[q]++ } }
+    END { printf "%s: p_rgh by quarter of the run: V-cycles a solve", v
+          for (q = 0; q < 4; q++) printf " %.2f", n[q] ? it[q] / n[q] : 0
+          printf "; step-start residual"
+          for (q = 0; q < 4; q++) printf " %.2g", nr[q] ? exp(lr[q] / nr[q]) : 0
+          printf "\n" }' "$d/log.granfoam"
   "$gf" sample --case "$d" --time "$ts" -f alpha.particles -f U.particles \
     --start "0 0 0.005" --end "0.1199 0 0.005" --points 121 -o "$d/profile.csv"
   # one second earlier: how fast the profile still changes at the sampling time
