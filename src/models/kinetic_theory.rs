@@ -78,7 +78,7 @@ pub struct KineticTheory {
 }
 
 /// α at a point with g0(α), built once by [`KineticTheory::at`] for all the closures there.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 pub struct Contact {
     /// α as given (the frictional closures take it unclipped).
     pub alpha: f64,
@@ -86,6 +86,10 @@ pub struct Contact {
     pub a: f64,
     /// g0(max(α, 0)).
     pub g0: f64,
+    /// The frictional pressure p_f(α) \[Pa\].
+    pub pf: f64,
+    /// dp_f/dα \[Pa\].
+    pub pf_prime: f64,
 }
 
 /// Effective restitution of frictional spheres, e − (3/2) μ_c exp(−3 μ_c) (module docs).
@@ -165,15 +169,19 @@ impl KineticTheory {
         self.radial.g0(alpha.max(0.0))
     }
 
-    /// The state at one point that every closure starts from: α and g0(α), g0 evaluated
-    /// once (its cube root is the costliest part of the closures). The `*_at` methods take
-    /// it; the methods without the suffix build it themselves.
+    /// The state at one point that every closure starts from: α, g0(α) and the frictional
+    /// p_f(α), dp_f/dα, each evaluated once (g0's cube root and the friction's powers are the
+    /// costliest part of the closures). The `*_at` methods take it; the methods without the
+    /// suffix build it themselves.
     pub fn at(&self, alpha: f64) -> Contact {
         let a = alpha.max(0.0);
+        let (pf, pf_prime) = self.frictional_stress.pressure_and_prime(alpha);
         Contact {
             alpha,
             a,
             g0: self.radial.g0(a),
+            pf,
+            pf_prime,
         }
     }
 
@@ -195,7 +203,7 @@ impl KineticTheory {
 
     /// [`Self::pressure`] at a [`Contact`].
     pub fn pressure_at(&self, c: &Contact, theta: f64, rho: f64) -> f64 {
-        self.kinetic_pressure_at(c, theta, rho) + self.frictional_stress.pressure(c.alpha)
+        self.kinetic_pressure_at(c, theta, rho) + c.pf
     }
 
     /// ∂(p_s + p_f)/∂α at fixed Θ \[Pa\]: OpenFOAM's `pPrime` (Θ C'(α) + dp_f/dα), with
@@ -210,7 +218,7 @@ impl KineticTheory {
         let g0p = self.radial.g0_prime_with(c.a, c.g0);
         self.granular_pressure
             .pressure_prime(c.a, theta, c.g0, g0p, rho, self.e)
-            + self.frictional_stress.pressure_prime(c.alpha)
+            + c.pf_prime
     }
 
     /// Kinetic–collisional shear viscosity μ_s \[Pa s\] (before the `maxNut` limit).
@@ -246,7 +254,7 @@ impl KineticTheory {
     pub fn mu_at(&self, c: &Contact, theta: f64, dd: f64, rho: f64, d: f64) -> f64 {
         let (k, f) = self.limit_viscosity(
             self.mu_kinetic_at(c, theta, rho, d),
-            self.mu_frictional(c.alpha, theta, dd, d),
+            self.frictional_stress.mu(c.alpha, c.pf, dd, theta, d),
             rho,
         );
         k + f

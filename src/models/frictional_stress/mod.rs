@@ -43,6 +43,11 @@ pub trait FrictionalStressModel: Debug + Send + Sync {
     /// μ_f \[Pa s\] from α, p_f (normally [`Self::pressure`]`(α)`), dd = D_dev:D_dev \[1/s²\],
     /// Θ \[m²/s²\] and the particle diameter d \[m\].
     fn mu(&self, alpha: f64, pf: f64, dd: f64, theta: f64, d: f64) -> f64;
+    /// (p_f, dp_f/dα) at one α: [`Self::pressure`] and [`Self::pressure_prime`], the same
+    /// values (a model may share their work).
+    fn pressure_and_prime(&self, alpha: f64) -> (f64, f64) {
+        (self.pressure(alpha), self.pressure_prime(alpha))
+    }
     /// p_f and dp_f/dα over a field.
     fn pressure_field(&self, alpha: &[f64], pf: &mut [f64], pf_prime: &mut [f64]) {
         assert!(alpha.len() == pf.len() && alpha.len() == pf_prime.len());

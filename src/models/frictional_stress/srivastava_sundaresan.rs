@@ -158,6 +158,20 @@ impl FrictionalStressModel for SrivastavaSundaresan {
         }
         self.published(alpha.min(self.alpha_star())).1
     }
+    /// One evaluation of the published pair where α lies between alphaMin and α* (the
+    /// linear extension above α* takes both from α*): the values of the two separate calls.
+    fn pressure_and_prime(&self, alpha: f64) -> (f64, f64) {
+        if alpha <= self.alpha_min {
+            return (0.0, self.pressure_prime(alpha));
+        }
+        let a_star = self.alpha_star();
+        if alpha <= a_star {
+            self.published(alpha)
+        } else {
+            let (p, dp) = self.published(a_star);
+            (p + dp * (alpha - a_star), dp)
+        }
+    }
     fn mu(&self, alpha: f64, pc: f64, dd: f64, theta: f64, d: f64) -> f64 {
         if alpha <= self.alpha_min {
             return 0.0;
@@ -204,6 +218,31 @@ mod tests {
         );
         assert_eq!(m.pressure(0.5), 0.0);
         assert_eq!(m.mu(0.45, 0.0, dd, 1e-4, 3e-3), 0.0);
+    }
+
+    /// The shared evaluation gives the two separate calls' values bit for bit, below
+    /// alphaMin, between alphaMin and α*, and on the linear extension above α*.
+    #[test]
+    fn pressure_and_prime_are_the_separate_calls() {
+        let m = SrivastavaSundaresan::seed();
+        let a_star = m.alpha_star();
+        for a in [
+            -0.1,
+            0.0,
+            0.3,
+            0.5,
+            0.5 + 1e-9,
+            0.55,
+            0.6,
+            a_star,
+            a_star + 1e-3,
+            0.65,
+            0.7,
+        ] {
+            let (p, dp) = m.pressure_and_prime(a);
+            assert_eq!(p.to_bits(), m.pressure(a).to_bits(), "p_f at {a}");
+            assert_eq!(dp.to_bits(), m.pressure_prime(a).to_bits(), "dp_f at {a}");
+        }
     }
 
     #[test]

@@ -235,6 +235,9 @@ pub struct TwoPhaseCase {
     /// [`Reconstruction`] of the current geometry, built on first use; cleared where the
     /// geometry changes (a rotor's step).
     pub reconstruction: std::sync::Mutex<Option<Arc<Reconstruction>>>,
+    /// The kinetic-theory state of each cell at the α of the last [`TwoPhaseCase::contacts`]
+    /// call.
+    contacts: std::sync::Mutex<Option<Arc<Vec<crate::models::kinetic_theory::Contact>>>>,
     /// Mesh.
     pub mesh: PolyMesh,
     /// Geometry.
@@ -417,6 +420,7 @@ impl TwoPhaseCase {
         solvers.set_face_weights(&geo.face_areas, mesh.n_internal_faces());
         Ok(TwoPhaseCase {
             reconstruction: std::sync::Mutex::new(None),
+            contacts: std::sync::Mutex::new(None),
             setup,
             mesh,
             geo,
@@ -678,15 +682,53 @@ impl TwoPhaseCase {
 
     /// P′ = ∂P_s/∂α per cell at the current α (and Θ), as [`Self::particle_props`] has it;
     /// `None` without a particle pressure.
+    /// The kinetic-theory state ([`KineticTheory::at`]: α, g0, p_f, dp_f/dα) of every cell
+    /// at `alpha`, kept from call to call: a cell whose α is bit for bit the one of the last
+    /// call keeps its entry, so the cube root and the powers are evaluated once for each α a
+    /// cell takes, not once for each closure that needs them (the properties, P′ in the α
+    /// equation, the Θ equation); the values are those of a fresh evaluation.
+    ///
+    /// [`KineticTheory::at`]: crate::models::kinetic_theory::KineticTheory::at
+    pub(super) fn contacts(
+        &self,
+        kt: &crate::models::kinetic_theory::KineticTheory,
+        alpha: &[f64],
+    ) -> Arc<Vec<crate::models::kinetic_theory::Contact>> {
+        let same =
+            |c: &crate::models::kinetic_theory::Contact, a: f64| c.alpha.to_bits() == a.to_bits();
+        let mut memo = self.contacts.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(m) = memo.as_ref() {
+            if m.len() == alpha.len() && m.iter().zip(alpha).all(|(c, &a)| same(c, a)) {
+                return m.clone();
+            }
+        }
+        let prev_arc = memo.take();
+        let prev = prev_arc.as_deref().filter(|p| p.len() == alpha.len());
+        let mut out = vec![crate::models::kinetic_theory::Contact::default(); alpha.len()];
+        crate::linear::par::for_cells([&mut out[..]], |s, [o]| {
+            for (i, c) in o.iter_mut().enumerate() {
+                let a = alpha[s + i];
+                *c = match prev.map(|p| p[s + i]) {
+                    Some(q) if same(&q, a) => q,
+                    _ => kt.at(a),
+                };
+            }
+        });
+        let out = Arc::new(out);
+        *memo = Some(out.clone());
+        out
+    }
+
     pub(super) fn p_prime_cells(&self, st: &TwoPhaseState) -> Option<Vec<f64>> {
         let ph = &self.setup.phases[self.d()];
         let a = &st.alpha.internal;
         match &ph.turbulence {
             PhaseTurbulence::Particles(ParticleStress::KineticTheory(kt)) => {
                 let th = st.theta.as_ref().map(|t| &t.internal[..]);
+                let contacts = self.contacts(kt, a);
                 Some(crate::linear::par::map_cells(a.len(), |c| {
                     let theta = th.map(|t| t[c].max(0.0)).unwrap_or(0.0);
-                    kt.p_prime(a[c], theta, ph.rho).max(0.0)
+                    kt.p_prime_at(&contacts[c], theta, ph.rho).max(0.0)
                 }))
             }
             PhaseTurbulence::Particles(ParticleStress::PhasePressure(pp)) => {
@@ -710,7 +752,7 @@ impl TwoPhaseCase {
         match &ph.turbulence {
             PhaseTurbulence::Particles(ParticleStress::KineticTheory(kt)) => {
                 let th = st.theta.as_ref().map(|t| &t.internal[..]);
-                let alpha = &st.alpha.internal;
+                let contacts = self.contacts(kt, &st.alpha.internal);
                 // cell by cell, the two halves side by side where there is a team
                 crate::linear::par::for_cells(
                     [&mut pr.ps[..], &mut pr.mu[..], &mut pr.lambda[..]],
@@ -719,7 +761,7 @@ impl TwoPhaseCase {
                             let c = s + i;
                             let theta = th.map(|t| t[c].max(0.0)).unwrap_or(0.0);
                             let dd = dev_strain_sq(&grad_ud[c]);
-                            let ct = kt.at(alpha[c]);
+                            let ct = contacts[c];
                             ps[i] = kt.pressure_at(&ct, theta, ph.rho);
                             mu[i] = kt.mu_at(&ct, theta, dd, ph.rho, ph.diameter);
                             lambda[i] = kt.lambda_at(&ct, theta, ph.rho, ph.diameter);

@@ -68,8 +68,7 @@ pub fn solve_theta(
     let neg: Vec<f64> = dv.iter().map(|x| -x).collect();
     m.add_sp(&neg, geo);
     // α and g0 per cell, once for κ and the source terms
-    let contacts: Vec<crate::models::kinetic_theory::Contact> =
-        st.alpha.internal.iter().map(|&a| kt.at(a)).collect();
+    let contacts = case.contacts(kt, &st.alpha.internal);
     let kappa: Vec<f64> = (0..n)
         .map(|cell| kt.kappa_at(&contacts[cell], theta.internal[cell].max(0.0), rho, dp))
         .collect();
