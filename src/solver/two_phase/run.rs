@@ -537,7 +537,13 @@ fn move_mesh(
     let (mesh, geo, mmr) = (&tc.mesh, &tc.geo, &*mm);
     let (new_rec, addr) = crate::linear::par::join(
         mesh.n_cells,
-        || old_rec.map(|old| Arc::new(old.refit(mesh, geo, &mmr.restitched_cells(mesh)))),
+        || {
+            // the old one's arrays reused where no one else holds it
+            old_rec.map(|old| {
+                let old = Arc::try_unwrap(old).unwrap_or_else(|a| (*a).clone());
+                Arc::new(old.refit(mesh, geo, &mmr.restitched_cells(mesh)))
+            })
+        },
         || mmr.addressing(mesh),
     );
     *tc.reconstruction

@@ -1006,7 +1006,7 @@ pub struct Reconstruction {
 impl Reconstruction {
     /// The tensors and unit normals of `geo`.
     pub fn new(mesh: &PolyMesh, geo: &Geometry) -> Self {
-        Self::fit(mesh, geo, None)
+        Self::fit(mesh, geo)
     }
 
     /// The same on a re-stitched mesh `mesh`/`geo` whose cells outside `changed` kept their
@@ -1014,20 +1014,65 @@ impl Reconstruction {
     /// [`crate::motion::MovingMesh::restitched_cells`]: their base faces keep their order):
     /// their tensors are taken over, the others' and every unit normal recomputed. Equal, bit
     /// for bit, to [`Reconstruction::new`] of the new mesh.
-    pub fn refit(&self, mesh: &PolyMesh, geo: &Geometry, changed: &[bool]) -> Self {
-        debug_assert_eq!(changed.len(), mesh.n_cells);
-        Self::fit(mesh, geo, Some((changed, &self.inv)))
+    /// The old reconstruction's arrays are reused (no zeroed tensor for every cell, no
+    /// fresh array of unit normals): only the changed cells' tensors are summed, in the face
+    /// order of [`Reconstruction::new`].
+    pub fn refit(self, mesh: &PolyMesh, geo: &Geometry, changed: &[bool]) -> Self {
+        use nalgebra::Matrix3;
+        assert_eq!(changed.len(), mesh.n_cells, "refit: one flag a cell");
+        assert_eq!(
+            self.inv.len(),
+            mesh.n_cells,
+            "refit: a reconstruction of these cells"
+        );
+        let Reconstruction { mut inv, mut unit } = self;
+        let nf = mesh.n_faces();
+        unit.resize(nf, Vec3::zeros());
+        // the changed cells' slots in a compact array of sums
+        let mut slot = vec![u32::MAX; mesh.n_cells];
+        let mut n_changed = 0u32;
+        for (c, _) in changed.iter().enumerate().filter(|(_, &x)| x) {
+            slot[c] = n_changed;
+            n_changed += 1;
+        }
+        let mut t = vec![Matrix3::<f64>::zeros(); n_changed as usize];
+        let ni = mesh.n_internal_faces();
+        for f in 0..nf {
+            let s = &geo.face_areas[f];
+            let m = s.norm();
+            if m == 0.0 {
+                unit[f] = Vec3::zeros();
+                continue;
+            }
+            unit[f] = s / m;
+            let so = slot[mesh.owner[f] as usize];
+            let sn = if f < ni {
+                slot[mesh.neighbour[f] as usize]
+            } else {
+                u32::MAX
+            };
+            if so == u32::MAX && sn == u32::MAX {
+                continue;
+            }
+            let ss = s * s.transpose() / m;
+            if so != u32::MAX {
+                t[so as usize] += ss;
+            }
+            if sn != u32::MAX {
+                t[sn as usize] += ss;
+            }
+        }
+        for (c, &k) in slot.iter().enumerate() {
+            if k != u32::MAX {
+                inv[c] = t[k as usize].try_inverse().unwrap_or_else(Matrix3::zeros);
+            }
+        }
+        Reconstruction { inv, unit }
     }
 
-    /// Every unit normal; the tensor of every cell, or (`keep`: the changed cells and the
-    /// tensors to keep elsewhere) of the changed ones.
-    fn fit(
-        mesh: &PolyMesh,
-        geo: &Geometry,
-        keep: Option<(&[bool], &[nalgebra::Matrix3<f64>])>,
-    ) -> Self {
+    /// Every unit normal and the tensor of every cell.
+    fn fit(mesh: &PolyMesh, geo: &Geometry) -> Self {
         use nalgebra::Matrix3;
-        let changed = |c: usize| keep.is_none_or(|(ch, _)| ch[c]);
         let mut t = vec![Matrix3::<f64>::zeros(); mesh.n_cells];
         let mut unit = vec![Vec3::zeros(); mesh.n_faces()];
         let ni = mesh.n_internal_faces();
@@ -1038,26 +1083,15 @@ impl Reconstruction {
                 continue;
             }
             unit[f] = s / m;
-            let o = mesh.owner[f] as usize;
-            let n = (f < ni)
-                .then(|| mesh.neighbour[f] as usize)
-                .filter(|&n| changed(n));
-            if !changed(o) && n.is_none() {
-                continue;
-            }
             let ss = s * s.transpose() / m;
-            if changed(o) {
-                t[o] += ss;
-            }
-            if let Some(n) = n {
-                t[n] += ss;
+            t[mesh.owner[f] as usize] += ss;
+            if f < ni {
+                t[mesh.neighbour[f] as usize] += ss;
             }
         }
-        let inv = (0..mesh.n_cells)
-            .map(|c| match keep {
-                Some((ch, old)) if !ch[c] => old[c],
-                _ => t[c].try_inverse().unwrap_or_else(Matrix3::zeros),
-            })
+        let inv = t
+            .iter()
+            .map(|x| x.try_inverse().unwrap_or_else(Matrix3::zeros))
             .collect();
         Reconstruction { inv, unit }
     }
