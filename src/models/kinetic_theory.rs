@@ -231,12 +231,6 @@ impl KineticTheory {
         self.viscosity.mu(c.a, theta, c.g0, rho, d, self.e)
     }
 
-    /// Frictional viscosity μ_f \[Pa s\] (before the `maxNut` limit); `dd` = D_dev:D_dev.
-    pub fn mu_frictional(&self, alpha: f64, theta: f64, dd: f64, d: f64) -> f64 {
-        let pf = self.frictional_stress.pressure(alpha);
-        self.frictional_stress.mu(alpha, pf, dd, theta, d)
-    }
-
     /// OpenFOAM's limit of the viscosities: ν_kin ≤ maxNut, then ν_fric ≤ maxNut − ν_kin
     /// (ν = μ/ρ); returns the limited (μ_kin, μ_fric), whose sum is the shear viscosity.
     pub fn limit_viscosity(&self, mu_kin: f64, mu_fric: f64, rho: f64) -> (f64, f64) {

@@ -237,7 +237,7 @@ pub struct TwoPhaseCase {
     pub reconstruction: std::sync::Mutex<Option<Arc<Reconstruction>>>,
     /// The kinetic-theory state of each cell at the α of the last [`TwoPhaseCase::contacts`]
     /// call.
-    contacts: std::sync::Mutex<Option<Arc<Vec<crate::models::kinetic_theory::Contact>>>>,
+    contact_memo: std::sync::Mutex<Option<Arc<Vec<crate::models::kinetic_theory::Contact>>>>,
     /// Mesh.
     pub mesh: PolyMesh,
     /// Geometry.
@@ -420,7 +420,7 @@ impl TwoPhaseCase {
         solvers.set_face_weights(&geo.face_areas, mesh.n_internal_faces());
         Ok(TwoPhaseCase {
             reconstruction: std::sync::Mutex::new(None),
-            contacts: std::sync::Mutex::new(None),
+            contact_memo: std::sync::Mutex::new(None),
             setup,
             mesh,
             geo,
@@ -680,8 +680,6 @@ impl TwoPhaseCase {
         )))
     }
 
-    /// P′ = ∂P_s/∂α per cell at the current α (and Θ), as [`Self::particle_props`] has it;
-    /// `None` without a particle pressure.
     /// The kinetic-theory state ([`KineticTheory::at`]: α, g0, p_f, dp_f/dα) of every cell
     /// at `alpha`, kept from call to call: a cell whose α is bit for bit the one of the last
     /// call keeps its entry, so the cube root and the powers are evaluated once for each α a
@@ -696,7 +694,7 @@ impl TwoPhaseCase {
     ) -> Arc<Vec<crate::models::kinetic_theory::Contact>> {
         let same =
             |c: &crate::models::kinetic_theory::Contact, a: f64| c.alpha.to_bits() == a.to_bits();
-        let mut memo = self.contacts.lock().unwrap_or_else(|e| e.into_inner());
+        let mut memo = self.contact_memo.lock().unwrap_or_else(|e| e.into_inner());
         if let Some(m) = memo.as_ref() {
             if m.len() == alpha.len() && m.iter().zip(alpha).all(|(c, &a)| same(c, a)) {
                 return m.clone();
@@ -719,6 +717,8 @@ impl TwoPhaseCase {
         out
     }
 
+    /// P′ = ∂P_s/∂α per cell at the current α (and Θ), as [`Self::particle_props`] has it;
+    /// `None` without a particle pressure.
     pub(super) fn p_prime_cells(&self, st: &TwoPhaseState) -> Option<Vec<f64>> {
         let ph = &self.setup.phases[self.d()];
         let a = &st.alpha.internal;
@@ -1004,19 +1004,23 @@ pub struct Reconstruction {
 }
 
 impl Reconstruction {
-    /// The tensors and unit normals of `geo`.
+    /// The tensors and unit normals of `geo`: [`Reconstruction::refit`] with every cell
+    /// changed.
     pub fn new(mesh: &PolyMesh, geo: &Geometry) -> Self {
-        Self::fit(mesh, geo)
+        let none = Reconstruction {
+            inv: vec![nalgebra::Matrix3::zeros(); mesh.n_cells],
+            unit: Vec::new(),
+        };
+        none.refit(mesh, geo, &vec![true; mesh.n_cells])
     }
 
     /// The same on a re-stitched mesh `mesh`/`geo` whose cells outside `changed` kept their
     /// faces (the static cells away from the interface, see
     /// [`crate::motion::MovingMesh::restitched_cells`]: their base faces keep their order):
     /// their tensors are taken over, the others' and every unit normal recomputed. Equal, bit
-    /// for bit, to [`Reconstruction::new`] of the new mesh.
-    /// The old reconstruction's arrays are reused (no zeroed tensor for every cell, no
-    /// fresh array of unit normals): only the changed cells' tensors are summed, in the face
-    /// order of [`Reconstruction::new`].
+    /// for bit, to [`Reconstruction::new`] of the new mesh. The old reconstruction's arrays
+    /// are reused (no zeroed tensor for every cell, no fresh array of unit normals): only the
+    /// changed cells' tensors are summed, in face order.
     pub fn refit(self, mesh: &PolyMesh, geo: &Geometry, changed: &[bool]) -> Self {
         use nalgebra::Matrix3;
         assert_eq!(changed.len(), mesh.n_cells, "refit: one flag a cell");
@@ -1067,32 +1071,6 @@ impl Reconstruction {
                 inv[c] = t[k as usize].try_inverse().unwrap_or_else(Matrix3::zeros);
             }
         }
-        Reconstruction { inv, unit }
-    }
-
-    /// Every unit normal and the tensor of every cell.
-    fn fit(mesh: &PolyMesh, geo: &Geometry) -> Self {
-        use nalgebra::Matrix3;
-        let mut t = vec![Matrix3::<f64>::zeros(); mesh.n_cells];
-        let mut unit = vec![Vec3::zeros(); mesh.n_faces()];
-        let ni = mesh.n_internal_faces();
-        for f in 0..mesh.n_faces() {
-            let s = &geo.face_areas[f];
-            let m = s.norm();
-            if m == 0.0 {
-                continue;
-            }
-            unit[f] = s / m;
-            let ss = s * s.transpose() / m;
-            t[mesh.owner[f] as usize] += ss;
-            if f < ni {
-                t[mesh.neighbour[f] as usize] += ss;
-            }
-        }
-        let inv = t
-            .iter()
-            .map(|x| x.try_inverse().unwrap_or_else(Matrix3::zeros))
-            .collect();
         Reconstruction { inv, unit }
     }
 
