@@ -266,7 +266,9 @@ fn restitching_in_place_equals_a_fresh_stitch() {
         let base = annulus_mesh(&p).unwrap();
         let omega = if name == "aligned" { 1.0 } else { 3.0 };
         let mut mm = MovingMesh::new(base, &spec(omega), 0.0).unwrap().unwrap();
-        let mut held = granfoam::mesh::Geometry::default();
+        // the solvers hold the current stitched mesh and geometry
+        let mut held_mesh = std::mem::take(&mut mm.stitched.mesh);
+        let mut held = std::mem::take(&mut mm.stitched.geo);
         let mut counts = std::collections::BTreeSet::new();
         for step in 1..=40 {
             // uneven steps: the swept volumes and the sub-faces change every time
@@ -279,13 +281,8 @@ fn restitching_in_place_equals_a_fresh_stitch() {
             // a face field of the last stitching, carried over both ways
             let (prev_subs, phi) = {
                 let s = &mm.stitched;
-                // the solvers hold the current geometry (`held`) after the first step
-                let g = if s.geo.face_areas.is_empty() {
-                    &held
-                } else {
-                    &s.geo
-                };
-                let phi: Vec<f64> = (0..s.mesh.n_faces())
+                let g = &held;
+                let phi: Vec<f64> = (0..held_mesh.n_faces())
                     .map(|f| {
                         let c = g.face_centres[f];
                         g.face_areas[f].dot(&Vec3::new(-c.y + 0.1, c.x, 0.3))
@@ -297,6 +294,13 @@ fn restitching_in_place_equals_a_fresh_stitch() {
             mm.stitched.flux_to_base(&phi, &mut base);
             let iv = mm.stitched.interface_values(|f| phi[f]);
             mm.move_to(t).unwrap();
+            // the stitching the fields were on is kept until the hand-over
+            assert_eq!(mm.previous().subs.len(), prev_subs, "{name}, step {step}");
+            assert_eq!(
+                mm.previous().interface_values(|f| phi[f]),
+                iv,
+                "{name}, step {step}"
+            );
             for conservative in [false, true] {
                 let mut via_base = vec![];
                 if conservative {
@@ -349,9 +353,10 @@ fn restitching_in_place_equals_a_fresh_stitch() {
                 );
                 assert_eq!((a.w_rotor, a.w_stator), (b.w_rotor, b.w_stator), "{ctx}");
             }
-            // as the solvers do: the new geometry is taken, the one before handed back
-            let new = std::mem::take(&mut mm.stitched.geo);
-            mm.recycle_geometry(std::mem::replace(&mut held, new));
+            // as the solvers do: the new mesh and geometry taken, the ones before handed back
+            mm.hand_over(&mut held_mesh, &mut held);
+            assert!(mm.stitched.mesh.owner.is_empty() && mm.stitched.geo.face_areas.is_empty());
+            assert_eq!(held_mesh.owner, fresh.mesh.owner, "{ctx}");
         }
         println!("{name}: sub-face counts over the steps {counts:?}");
         if name == "aligned" {

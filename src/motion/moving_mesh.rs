@@ -41,9 +41,13 @@ pub struct MovingMesh {
     pub geo: Geometry,
     /// Current stitched mesh.
     pub stitched: Stitched,
-    /// A stitched geometry the solver no longer needs (its arrays are reused by the next
-    /// re-stitching; see [`MovingMesh::recycle_geometry`]).
-    spare_geo: Geometry,
+    /// The stitching the solver's fields are on between a [`MovingMesh::move_to`] and the
+    /// [`MovingMesh::hand_over`] that gives the solver the new one (its mesh and geometry
+    /// stay with the solver meanwhile): what the fields are carried over from.
+    previous: Stitched,
+    /// A stitching nobody uses any more, its mesh and geometry handed back by the solver:
+    /// the next re-stitching reuses its arrays.
+    spare: Stitched,
     /// The base mesh's internal faces as matrix addressing, its compressed-row pattern
     /// built: every stitched addressing is this one plus the sub-faces.
     base_addr: crate::matrix::LduAddressing,
@@ -294,7 +298,8 @@ impl MovingMesh {
             },
             pairs,
             stitched: Stitched::default(),
-            spare_geo: Geometry::default(),
+            previous: Stitched::default(),
+            spare: Stitched::default(),
             base_mesh_phi: vec![0.0; nf],
             mesh_phi: vec![],
             face_velocity: vec![Vec3::zeros(); nf],
@@ -347,12 +352,9 @@ impl MovingMesh {
     fn restitch(&mut self) -> Result<(), crate::nonconformal::stitch::StitchError> {
         // the stitching reads the base mesh's points: give it the current ones
         std::mem::swap(&mut self.base.points, &mut self.points);
-        // the last stitched mesh (handed back by the solver for the flux maps) and geometry
-        // lend their arrays to the new one
-        let mut rec = std::mem::take(&mut self.stitched);
-        if rec.geo.face_centres.is_empty() {
-            rec.geo = std::mem::take(&mut self.spare_geo);
-        }
+        // a stitching the solver has handed back lends its arrays to the new one; the
+        // current one stays as it is (the solver's fields are on it until hand_over)
+        let mut rec = std::mem::take(&mut self.spare);
         // every stitched mesh here is of this base, and the positions differ only in the
         // rotor's entries
         let moved = Moved {
@@ -362,8 +364,29 @@ impl MovingMesh {
         };
         let r = stitch_into(&self.base, &self.geo, &self.pairs, &mut rec, Some(&moved));
         std::mem::swap(&mut self.base.points, &mut self.points);
-        self.stitched = r?;
+        self.previous = std::mem::replace(&mut self.stitched, r?);
         Ok(())
+    }
+
+    /// The stitching the solver's fields are on after a [`MovingMesh::move_to`] that
+    /// re-matched the interface, until [`MovingMesh::hand_over`] (its mesh and geometry are
+    /// the solver's): [`Stitched::interface_values`] of the fields come from it.
+    pub fn previous(&self) -> &Stitched {
+        &self.previous
+    }
+
+    /// Give the solver the stitched mesh and geometry of the last [`MovingMesh::move_to`]
+    /// in place of its `mesh` and `geo` (those of [`MovingMesh::previous`]), which the next
+    /// re-stitching reuses. Nothing happens when the last move re-matched nothing (the
+    /// stitched mesh is then the solver's already).
+    pub fn hand_over(&mut self, mesh: &mut PolyMesh, geo: &mut Geometry) {
+        if self.stitched.mesh.owner.is_empty() {
+            return;
+        }
+        let mut prev = std::mem::take(&mut self.previous);
+        prev.mesh = std::mem::replace(mesh, std::mem::take(&mut self.stitched.mesh));
+        prev.geo = std::mem::replace(geo, std::mem::take(&mut self.stitched.geo));
+        self.spare = prev;
     }
 
     /// Move from the current time to `t` (Δt = t − current): rotate, compute mesh fluxes
@@ -489,12 +512,6 @@ impl MovingMesh {
     /// |S| of the base mesh's faces (rotation leaves them unchanged).
     pub fn base_face_areas(&self) -> Vec<f64> {
         self.base_geo.face_areas.iter().map(|s| s.norm()).collect()
-    }
-
-    /// Give back the stitched geometry of an earlier step, once the solver has replaced it:
-    /// the next re-stitching reuses its arrays instead of allocating new ones.
-    pub fn recycle_geometry(&mut self, g: Geometry) {
-        self.spare_geo = g;
     }
 
     /// Set the base faces' mesh fluxes of the last step (`meshPhi` read on a restart) and

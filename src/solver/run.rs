@@ -258,7 +258,6 @@ fn move_mesh(
         *d = p - *d;
     }
     let iv_defect = iv(&defect);
-    mm.stitched.mesh = std::mem::take(&mut setup.mesh);
     mm.move_to(t)?;
     let s = &mm.stitched;
     s.carry_in_place(prev_subs, &iv_phi, &mut st.phi, true);
@@ -272,9 +271,7 @@ fn move_mesh(
     for r in &mm.stitched.reports {
         log.line(&r.to_string());
     }
-    setup.mesh = std::mem::take(&mut mm.stitched.mesh);
-    let old_geo = std::mem::replace(&mut setup.geo, std::mem::take(&mut mm.stitched.geo));
-    mm.recycle_geometry(old_geo);
+    mm.hand_over(&mut setup.mesh, &mut setup.geo);
     setup.addr = std::sync::Arc::new(mm.addressing(&setup.mesh));
     let mut mp = setup.mesh_phi.take().unwrap_or_default();
     mp.clone_from(&mm.mesh_phi);

@@ -456,100 +456,112 @@ fn move_mesh(
     }
     // every face field is carried over in place: base faces keep their values, the sub-faces
     // are rebuilt from their interface faces' (Stitched::carry_in_place)
-    let prev_subs = mm.stitched.subs.len();
-    let iv = |mm: &MovingMesh, phi: &[f64]| mm.stitched.interface_values(|f| phi[f]);
-    let iv_phi = [iv(mm, &st.phi[0]), iv(mm, &st.phi[1])];
-    // the old-time flux defect φ − S·U_f of each phase in the configuration it belongs to
-    let defect_of = |k: usize| -> Vec<f64> {
-        let fixed = super::solver::fixed_faces(&tc.mesh, &st.u[k]);
-        let fu = super::solver::flux_cells(&tc.mesh, &tc.geo, &st.u[k].internal, &st.u[k], &fixed);
-        st.phi[k].iter().zip(&fu).map(|(a, b)| a - b).collect()
-    };
-    // the two phases side by side where there are threads
-    let (d0, d1) = crate::linear::par::join(tc.mesh.n_cells, || defect_of(0), || defect_of(1));
-    let mut defect: Vec<Vec<f64>> = vec![d0, d1];
-    let iv_defect = [iv(mm, &defect[0]), iv(mm, &defect[1])];
-    // the last step's defect (backward momentum: the old-old level), carried once more
-    let mut defect_old = st.ddt_defect.take();
-    let iv_defect_old = defect_old.as_ref().map(|d| [iv(mm, &d[0]), iv(mm, &d[1])]);
-    let iv_star = iv(mm, &st.phi_star);
-    // face coefficients (per unit area) travel as fluxes on the sub-faces: times |S| there,
-    // divided back by the new |S| (a base face's |S| does not change)
-    let per_area_iv = |mm: &MovingMesh, x: &[f64]| {
-        mm.stitched
-            .interface_values(|f| x[f] * tc.geo.face_areas[f].norm())
-    };
-    let iv_dps = per_area_iv(mm, &st.dps);
-    let iv_mob = per_area_iv(mm, &st.mob_d);
-    mm.stitched.mesh = std::mem::take(&mut tc.mesh);
     tc.rotor_turn = mm.zone().map(|z| {
         (
             crate::motion::rigid::rotation_matrix(&z.axis, z.angle(t) - z.angle(mm.time)),
             mm.cell_regions(),
         )
     });
-    mm.move_to(t)?;
-    let s = &mm.stitched;
-    for k in 0..2 {
-        s.carry_in_place(prev_subs, &iv_phi[k], &mut st.phi[k], true);
-    }
-    // the defect is carried on every face, the re-matched sub-faces included: there it is
-    // interpolated from the two sides' base faces as the fluxes are (per area, averaged),
-    // so the sub-faces' old fluxes keep their pressure-consistent part like every other
-    // face's (with the defect dropped there, the V1 rotor/stator alpha_p profile at t = 3 s
-    // was 2.2 % from the sliding wall's, with it 1.6 %)
-    for k in 0..2 {
-        s.carry_in_place(prev_subs, &iv_defect[k], &mut defect[k], false);
-    }
-    let [d0, d1] = <[Vec<f64>; 2]>::try_from(defect).expect("two phases");
-    st.ddt_defect = Some([d0, d1]);
-    if let (Some(d), Some(iv)) = (defect_old.as_mut(), iv_defect_old.as_ref()) {
-        for k in 0..2 {
-            s.carry_in_place(prev_subs, &iv[k], &mut d[k], false);
-        }
-    }
-    st.ddt_defect_old = defect_old;
-    s.carry_in_place(prev_subs, &iv_star, &mut st.phi_star, true);
-    let per_area = |x: &mut Vec<f64>, v: &[f64]| {
-        s.carry_in_place(prev_subs, v, x, false);
-        for sf in &s.subs {
-            let f = sf.face as usize;
-            let m = s.geo.face_areas[f].norm();
-            x[f] = if m > 0.0 { x[f] / m } else { 0.0 };
-        }
+    // the old-time flux defect φ − S·U_f of each phase in the configuration it belongs to
+    let defect_of = |k: usize| -> Vec<f64> {
+        let fixed = super::solver::fixed_faces(&tc.mesh, &st.u[k]);
+        let fu = super::solver::flux_cells(&tc.mesh, &tc.geo, &st.u[k].internal, &st.u[k], &fixed);
+        st.phi[k].iter().zip(&fu).map(|(a, b)| a - b).collect()
     };
-    per_area(&mut st.dps, &iv_dps);
-    per_area(&mut st.mob_d, &iv_mob);
-    st.alpha_phi.resize(st.phi[0].len(), 0.0);
+    // the rotation and re-matching (the mesh's own arrays) beside the defects (the
+    // solver's fields on the old configuration): nothing is shared
+    let (moved, (d0, d1)) = crate::linear::par::join(
+        tc.mesh.n_cells,
+        || mm.move_to(t),
+        || (defect_of(0), defect_of(1)),
+    );
+    moved?;
+    let mut defect: Vec<Vec<f64>> = vec![d0, d1];
+    // the fields' interface values on the stitching they are on
+    let old = mm.previous();
+    let prev_subs = old.subs.len();
+    let iv = |phi: &[f64]| old.interface_values(|f| phi[f]);
+    let iv_phi = [iv(&st.phi[0]), iv(&st.phi[1])];
+    let iv_defect = [iv(&defect[0]), iv(&defect[1])];
+    // the last step's defect (backward momentum: the old-old level), carried once more
+    let mut defect_old = st.ddt_defect.take();
+    let iv_defect_old = defect_old.as_ref().map(|d| [iv(&d[0]), iv(&d[1])]);
+    let iv_star = iv(&st.phi_star);
+    // face coefficients (per unit area) travel as fluxes on the sub-faces: times |S| there,
+    // divided back by the new |S| (a base face's |S| does not change)
+    let per_area_iv = |x: &[f64]| old.interface_values(|f| x[f] * tc.geo.face_areas[f].norm());
+    let iv_dps = per_area_iv(&st.dps);
+    let iv_mob = per_area_iv(&st.mob_d);
     for r in &mm.stitched.reports {
         log.line(&r.to_string());
     }
-    tc.mesh = std::mem::take(&mut mm.stitched.mesh);
-    let old_geo = std::mem::replace(&mut tc.geo, std::mem::take(&mut mm.stitched.geo));
-    // the flux reconstruction's geometry: the turned cells' and the interface cells' anew,
-    // the other static cells' kept
-    // (the refit and the matrix addressing side by side where there are threads)
+    mm.hand_over(&mut tc.mesh, &mut tc.geo);
+    // the flux reconstruction's geometry refitted (the turned cells' and the interface
+    // cells' anew, the other static cells' kept) and the matrix addressing built, beside
+    // the carrying over of the face fields
     let old_rec = tc
         .reconstruction
         .get_mut()
         .unwrap_or_else(|e| e.into_inner())
         .take();
     let (mesh, geo, mmr) = (&tc.mesh, &tc.geo, &*mm);
-    let (new_rec, addr) = crate::linear::par::join(
+    let s = &mmr.stitched;
+    let TwoPhaseState {
+        phi,
+        phi_star,
+        dps,
+        mob_d,
+        alpha_phi,
+        ..
+    } = &mut *st;
+    let ((new_rec, ()), addr) = crate::linear::par::join(
         mesh.n_cells,
         || {
             // the old one's arrays reused where no one else holds it
-            old_rec.map(|old| {
+            let rec = old_rec.map(|old| {
                 let old = Arc::try_unwrap(old).unwrap_or_else(|a| (*a).clone());
                 Arc::new(old.refit(mesh, geo, &mmr.restitched_cells(mesh)))
-            })
+            });
+            for k in 0..2 {
+                s.carry_in_place(prev_subs, &iv_phi[k], &mut phi[k], true);
+            }
+            (rec, ())
         },
-        || mmr.addressing(mesh),
+        || {
+            // the defect is carried on every face, the re-matched sub-faces included: there
+            // it is interpolated from the two sides' base faces as the fluxes are (per area,
+            // averaged), so the sub-faces' old fluxes keep their pressure-consistent part
+            // like every other face's (with the defect dropped there, the V1 rotor/stator
+            // alpha_p profile at t = 3 s was 2.2 % from the sliding wall's, with it 1.6 %)
+            for k in 0..2 {
+                s.carry_in_place(prev_subs, &iv_defect[k], &mut defect[k], false);
+            }
+            if let (Some(d), Some(iv)) = (defect_old.as_mut(), iv_defect_old.as_ref()) {
+                for k in 0..2 {
+                    s.carry_in_place(prev_subs, &iv[k], &mut d[k], false);
+                }
+            }
+            s.carry_in_place(prev_subs, &iv_star, phi_star, true);
+            let per_area = |x: &mut Vec<f64>, v: &[f64]| {
+                s.carry_in_place(prev_subs, v, x, false);
+                for sf in &s.subs {
+                    let f = sf.face as usize;
+                    let m = geo.face_areas[f].norm();
+                    x[f] = if m > 0.0 { x[f] / m } else { 0.0 };
+                }
+            };
+            per_area(dps, &iv_dps);
+            per_area(mob_d, &iv_mob);
+            mmr.addressing(mesh)
+        },
     );
+    alpha_phi.resize(phi[0].len(), 0.0);
+    let [d0, d1] = <[Vec<f64>; 2]>::try_from(defect).expect("two phases");
+    st.ddt_defect = Some([d0, d1]);
+    st.ddt_defect_old = defect_old;
     *tc.reconstruction
         .get_mut()
         .unwrap_or_else(|e| e.into_inner()) = new_rec;
-    mm.recycle_geometry(old_geo);
     tc.addr = Arc::new(addr);
     tc.mesh_phi = Some(mm.mesh_phi.clone());
     tc.wall_velocity = Some(mm.face_velocity.clone());
