@@ -1170,3 +1170,83 @@ fn backward_momentum_is_second_order_in_time() {
         }
     }
 }
+
+/// The coarse V1 rotor/stator run to `end` by the granfoam command on 2 threads, with
+/// `extra` added to controlDict; its log.
+fn run_command(dir: &Path, end: &str, extra: &str) -> String {
+    let cd = dir.join("system/controlDict");
+    set_entry(&cd, "endTime", end);
+    set_entry(&cd, "writeInterval", end);
+    set_entry(&cd, "writeFormat", "binary");
+    if !extra.is_empty() {
+        let mut text = std::fs::read_to_string(&cd).unwrap();
+        text.push_str(extra);
+        std::fs::write(&cd, text).unwrap();
+    }
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_granfoam"))
+        .args(["run", "-case"])
+        .arg(dir)
+        .env("RAYON_NUM_THREADS", "2")
+        .output()
+        .unwrap();
+    let log = String::from_utf8_lossy(&out.stdout).to_string();
+    assert!(
+        out.status.success(),
+        "granfoam run failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    log
+}
+
+/// The rotation and re-matching of the next step's mesh run beside the Θ solve (when the
+/// next Δt does not depend on Θ): the fields are those of the run that moves its mesh at
+/// the start of each step (`maxParticlePressureCo` makes the Δt depend on Θ; a limit of
+/// 1e30 never cuts it), byte for byte, and the log says how long the mesh motion took
+/// beside Θ.
+#[test]
+fn mesh_moved_beside_theta_gives_the_same_fields() {
+    let end = "0.03";
+    let beside = drum_v1_case(Variant::RotorStator, "beside-theta");
+    let serial = drum_v1_case(Variant::RotorStator, "beside-theta-serial");
+    let log = run_command(&beside, end, "");
+    let log_serial = run_command(&serial, end, "maxParticlePressureCo 1e30;\n");
+    let seconds = |log: &str| -> f64 {
+        let l = log
+            .lines()
+            .find(|l| l.starts_with("Mesh motion"))
+            .expect("the mesh motion's line");
+        let i = l
+            .find(" s beside the Theta solves")
+            .expect("its time beside Theta");
+        l[..i].rsplit(' ').next().unwrap().parse().unwrap()
+    };
+    assert!(seconds(&log) > 0.0, "no mesh motion beside Theta:\n{log}");
+    assert_eq!(
+        seconds(&log_serial),
+        0.0,
+        "mesh moved beside Theta with maxParticlePressureCo"
+    );
+    let mut n = 0;
+    for e in std::fs::read_dir(beside.join(end)).unwrap().flatten() {
+        if !e.path().is_file() {
+            continue;
+        }
+        let other = serial.join(end).join(e.file_name());
+        assert_eq!(
+            std::fs::read(e.path()).unwrap(),
+            std::fs::read(&other).unwrap(),
+            "{} differs",
+            e.file_name().to_string_lossy()
+        );
+        n += 1;
+    }
+    let points = |d: &Path| std::fs::read(d.join(end).join("polyMesh/points")).unwrap();
+    assert_eq!(
+        points(&beside),
+        points(&serial),
+        "the rotated points differ"
+    );
+    assert!(n >= 8, "{n} fields compared");
+    let _ = std::fs::remove_dir_all(&beside);
+    let _ = std::fs::remove_dir_all(&serial);
+}

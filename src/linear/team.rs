@@ -356,6 +356,29 @@ pub(crate) fn reserve<R>(f: impl FnOnce() -> R) -> R {
     r.unwrap_or_else(|p| resume_unwind(p))
 }
 
+/// The team held until the guard is dropped, on whichever thread: kernels called meanwhile
+/// run on their caller's thread alone and the helper parks. For work on another thread
+/// beside the caller's (the two keep two cores busy by themselves).
+pub(crate) struct Hold(Option<&'static Team>);
+
+impl Drop for Hold {
+    fn drop(&mut self) {
+        if let Some(t) = self.0 {
+            t.hold.store(false, Ordering::Relaxed);
+            t.busy.store(false, Ordering::Release);
+        }
+    }
+}
+
+/// Hold the team (see [`Hold`]); a team someone else holds is left alone.
+pub(crate) fn hold() -> Hold {
+    let t = acquire();
+    if let Some(t) = t {
+        t.hold.store(true, Ordering::Relaxed);
+    }
+    Hold(t)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

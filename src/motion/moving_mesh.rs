@@ -62,6 +62,8 @@ pub struct MovingMesh {
     pub face_velocity: Vec<Vec3>,
     /// Time of the current position.
     pub time: f64,
+    /// Time of the position before the last [`MovingMesh::move_to`].
+    pub prev_time: f64,
     /// Tangential size and radius of each rotor-side interface face (for the Δt limit).
     interface_ds: Vec<(f64, f64)>,
     /// Whether the last [`MovingMesh::move_to`] moved anything (else the stitched mesh,
@@ -304,6 +306,7 @@ impl MovingMesh {
             mesh_phi: vec![],
             face_velocity: vec![Vec3::zeros(); nf],
             time: t0,
+            prev_time: t0,
             interface_ds,
             base,
             moved: true,
@@ -393,6 +396,7 @@ impl MovingMesh {
     /// and face velocities, re-match the interfaces.
     pub fn move_to(&mut self, t: f64) -> Result<(), FoamError> {
         let dt = t - self.time;
+        self.prev_time = self.time;
         let turned = self
             .zone
             .as_ref()

@@ -3,10 +3,11 @@
 //! write times (temporary directory, then rename); Ctrl-C writes the current time.
 
 use super::setup::TwoPhaseSetup;
-use super::solver::{TwoPhaseCase, TwoPhaseState};
+use super::solver::{Overlap, TwoPhaseCase, TwoPhaseState};
 use crate::case::control::WriteControl;
 use crate::case::{time_name, ControlDict};
 use crate::io::foam::{FoamError, Item};
+use crate::matrix::LduAddressing;
 use crate::mesh::read_poly_mesh;
 use crate::motion::MovingMesh;
 use crate::solver::log::RunLog;
@@ -163,12 +164,20 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
         let al = courant(&tc.mesh, &tc.geo, &st.alpha_phi, dt).1;
         (a.max(b), al)
     };
-    while t < cd.end_time - 1e-9 * dt {
+    // the step size after a step from its fields (`t` its end, `dt` its size, `next_write`
+    // the next write time after it): what the next step takes
+    let choose_dt = |tc: &TwoPhaseCase,
+                     st: &TwoPhaseState,
+                     mm: Option<&MovingMesh>,
+                     t: f64,
+                     mut dt: f64,
+                     next_write: f64|
+     -> DtChoice {
         // the particle-pressure Courant number per second of Δt (it is linear in Δt):
         // evaluated once a step, for the Δt choice and the log
-        let pp_co_rate = max_pp_co.map(|_| particle_pressure_courant(&tc, &st, 1.0));
+        let pp_co_rate = max_pp_co.map(|_| particle_pressure_courant(tc, st, 1.0));
         // the Courant numbers are linear in Δt: evaluated once a step, per second of Δt
-        let co_rate = co_of(&tc, &st, 1.0);
+        let co_rate = co_of(tc, st, 1.0);
         if cd.adjust_time_step {
             let (co, aco) = (co_rate.0 * dt, co_rate.1 * dt);
             let small = 1e-15;
@@ -194,20 +203,49 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
                 }
             }
         }
-        if let Some(mm) = &moving {
+        let mut limited = None;
+        if let Some(mm) = mm {
             // the seed's restriction: the rotor may not move more than one interface cell
             let lim = mm.max_dt(t);
             if dt > lim {
-                log.line(&format!(
-                    "deltaT {} reduced to {} by the interface restriction omega R dt <= ds",
-                    g6(dt),
-                    g6(lim)
-                ));
+                limited = Some((dt, lim));
                 dt = lim;
             }
         }
         if t + dt > cd.end_time {
             dt = cd.end_time - t;
+        }
+        DtChoice {
+            dt,
+            co_rate,
+            pp_co_rate,
+            limited,
+        }
+    };
+    // the next step's Δt and mesh motion when they were done beside the last Θ solve
+    let mut ahead: Option<(DtChoice, Result<LduAddressing, FoamError>)> = None;
+    let mut beside_seconds = 0.0f64;
+    while t < cd.end_time - 1e-9 * dt {
+        let (choice, moved_ahead) = match ahead.take() {
+            Some((c, addr)) => (c, Some(addr?)),
+            None => (
+                choose_dt(&tc, &st, moving.as_ref(), t, dt, next_write),
+                None,
+            ),
+        };
+        let DtChoice {
+            co_rate,
+            pp_co_rate,
+            limited,
+            ..
+        } = choice;
+        dt = choice.dt;
+        if let Some((want, lim)) = limited {
+            log.line(&format!(
+                "deltaT {} reduced to {} by the interface restriction omega R dt <= ds",
+                g6(want),
+                g6(lim)
+            ));
         }
         t += dt;
         step += 1;
@@ -225,11 +263,10 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
         ));
         if let Some(mm) = &mut moving {
             let t_mesh = std::time::Instant::now();
-            move_mesh(mm, &mut tc, &mut st, t, &mut log)?;
+            move_mesh(mm, &mut tc, &mut st, t, &mut log, moved_ahead)?;
             mesh_seconds += t_mesh.elapsed().as_secs_f64();
         }
         tc.update_mrf_frame_flux(t);
-        tc.step(&mut st, t, dt, &mut log)?;
         let eps = 1e-9 * dt.max(cd.delta_t);
         let write = match cd.write_control {
             WriteControl::TimeStep => {
@@ -243,7 +280,41 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
                 w
             }
         } || t >= cd.end_time - eps;
-        let interrupted = stop.load(Ordering::SeqCst);
+        // the next step's Δt and rotation beside this step's Θ solve, where neither depends
+        // on Θ (no particle-pressure Courant limit) and this step writes nothing (the
+        // written mesh is this step's): the rotation, re-matching and matrix addressing of
+        // the next step's mesh need nothing of the fields
+        let overlap: Option<Overlap> = match &mut moving {
+            Some(mm)
+                if mm.rotating()
+                    && max_pp_co.is_none()
+                    && !write
+                    && !stop.load(Ordering::SeqCst)
+                    && t < cd.end_time - eps =>
+            {
+                let slot = &mut ahead;
+                let beside = &mut beside_seconds;
+                let nw = next_write;
+                Some(Box::new(move |tc: &TwoPhaseCase, st: &TwoPhaseState| {
+                    let c = choose_dt(tc, st, Some(&*mm), t, dt, nw);
+                    let t1 = t + c.dt;
+                    if !mm.zone().is_some_and(|z| z.angle(t1) != z.angle(t)) {
+                        return None;
+                    }
+                    Some(Box::new(move || {
+                        let t0 = std::time::Instant::now();
+                        let r = mm.move_to(t1).map(|()| mm.addressing(&mm.stitched.mesh));
+                        *beside += t0.elapsed().as_secs_f64();
+                        *slot = Some((c, r));
+                    }) as Box<dyn FnOnce() + Send>)
+                }))
+            }
+            _ => None,
+        };
+        tc.step_with(&mut st, t, dt, &mut log, overlap)?;
+        // an interrupt while the mesh is a step ahead is taken at the end of the next step
+        // (the mesh written is the fields')
+        let interrupted = stop.load(Ordering::SeqCst) && ahead.is_none();
         if write || interrupted {
             write_state(case, &tn, t, &tc, &st, &cd, moving.as_ref())?;
         }
@@ -256,7 +327,7 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
     if moving.as_ref().is_some_and(|m| m.rotating()) {
         let total = run_start.elapsed().as_secs_f64();
         log.line(&format!(
-            "Mesh motion (rotation, re-matching, flux maps): {mesh_seconds:.3} s of {total:.3} s ({:.1} %)",
+            "Mesh motion (rotation, re-matching, flux maps): {mesh_seconds:.3} s of {total:.3} s ({:.1} %) on the time loop's thread, {beside_seconds:.3} s beside the Theta solves",
             100.0 * mesh_seconds / total.max(1e-300)
         ));
     }
@@ -435,21 +506,39 @@ pub fn write_state(
     Ok(())
 }
 
+/// A step size and what it was chosen from (the Courant numbers per second of Δt, the
+/// interface restriction's cut when it applied: (wanted, allowed)).
+struct DtChoice {
+    dt: f64,
+    co_rate: (f64, f64),
+    pp_co_rate: Option<f64>,
+    limited: Option<(f64, f64)>,
+}
+
 /// Rotate the rotor to `t`, re-stitch the interface, and carry the fluxes over through the
 /// base faces (the phase fluxes with the conservative re-matching that keeps each cell's
 /// net flux; the particle-pressure coefficient as a per-area value).
+///
+/// `ahead`: the mesh was moved to `t` already (beside the last step's Θ solve), this is its
+/// matrix addressing.
 fn move_mesh(
     mm: &mut MovingMesh,
     tc: &mut TwoPhaseCase,
     st: &mut TwoPhaseState,
     t: f64,
     log: &mut RunLog,
+    ahead: Option<LduAddressing>,
 ) -> Result<(), FoamError> {
     tc.rotor_turn = None;
     if !mm.rotating() {
         return Ok(());
     }
-    if mm.zone().is_some_and(|z| z.angle(t) == z.angle(mm.time)) {
+    let from = if ahead.is_some() {
+        mm.prev_time
+    } else {
+        mm.time
+    };
+    if ahead.is_none() && mm.zone().is_some_and(|z| z.angle(t) == z.angle(mm.time)) {
         mm.move_to(t)?;
         tc.mesh_phi = None;
         return Ok(());
@@ -458,7 +547,7 @@ fn move_mesh(
     // are rebuilt from their interface faces' (Stitched::carry_in_place)
     tc.rotor_turn = mm.zone().map(|z| {
         (
-            crate::motion::rigid::rotation_matrix(&z.axis, z.angle(t) - z.angle(mm.time)),
+            crate::motion::rigid::rotation_matrix(&z.axis, z.angle(t) - z.angle(from)),
             mm.cell_regions(),
         )
     });
@@ -470,12 +559,17 @@ fn move_mesh(
     };
     // the rotation and re-matching (the mesh's own arrays) beside the defects (the
     // solver's fields on the old configuration): nothing is shared
-    let (moved, (d0, d1)) = crate::linear::par::join(
-        tc.mesh.n_cells,
-        || mm.move_to(t),
-        || (defect_of(0), defect_of(1)),
-    );
-    moved?;
+    let (d0, d1) = if ahead.is_some() {
+        crate::linear::par::join(tc.mesh.n_cells, || defect_of(0), || defect_of(1))
+    } else {
+        let (moved, d) = crate::linear::par::join(
+            tc.mesh.n_cells,
+            || mm.move_to(t),
+            || (defect_of(0), defect_of(1)),
+        );
+        moved?;
+        d
+    };
     let mut defect: Vec<Vec<f64>> = vec![d0, d1];
     // the fields' interface values on the stitching they are on
     let old = mm.previous();
@@ -552,7 +646,7 @@ fn move_mesh(
             };
             per_area(dps, &iv_dps);
             per_area(mob_d, &iv_mob);
-            mmr.addressing(mesh)
+            ahead.unwrap_or_else(|| mmr.addressing(mesh))
         },
     );
     alpha_phi.resize(phi[0].len(), 0.0);

@@ -228,6 +228,11 @@ struct PhaseFaces {
     ra_d_f: Vec<f64>,
 }
 
+/// Work a caller runs beside the Θ solve of [`TwoPhaseCase::step_with`]: given the case and
+/// its fields once the fluxes of the step are final, the job to run (None: nothing).
+pub type Overlap<'a> =
+    Box<dyn FnOnce(&TwoPhaseCase, &TwoPhaseState) -> Option<Box<dyn FnOnce() + Send + 'a>> + 'a>;
+
 /// Mesh, schemes and the per-step constants.
 pub struct TwoPhaseCase {
     /// The dictionaries.
@@ -1428,6 +1433,23 @@ impl TwoPhaseCase {
         dt: f64,
         log: &mut RunLog,
     ) -> Result<StepReport, FoamError> {
+        self.step_with(st, t, dt, log, None)
+    }
+
+    /// [`TwoPhaseCase::step`], with work that does not touch the case or its fields run
+    /// beside the last Θ solve: `overlap` is called once the final outer iteration's
+    /// pressure correctors are done (the fluxes final) and may return a job, which runs on
+    /// another thread of the pool while Θ is solved on this one (the team held meanwhile, so
+    /// the two keep two cores busy; one thread runs it after Θ). The step's results do not
+    /// depend on it.
+    pub fn step_with(
+        &self,
+        st: &mut TwoPhaseState,
+        t: f64,
+        dt: f64,
+        log: &mut RunLog,
+        mut overlap: Option<Overlap<'_>>,
+    ) -> Result<StepReport, FoamError> {
         let mesh = &self.mesh;
         let geo = &self.geo;
         let (d, c) = (self.d(), self.c());
@@ -1807,8 +1829,25 @@ impl TwoPhaseCase {
                     self.update_gas_density(st);
                 }
             }
-            // 5. Θ
-            self.correct_theta(st, dt, &props, final_outer, log)?;
+            // 5. Θ (and beside it the caller's job, on the final outer iteration)
+            let job = if final_outer {
+                overlap.take().and_then(|f| f(self, st))
+            } else {
+                None
+            };
+            match job {
+                Some(job) => {
+                    let hold = crate::linear::team::hold();
+                    rayon::in_place_scope(|s| {
+                        s.spawn(move |_| {
+                            job();
+                            drop(hold);
+                        });
+                        self.correct_theta(st, dt, &props, final_outer, log)
+                    })?;
+                }
+                None => self.correct_theta(st, dt, &props, final_outer, log)?,
+            }
             // 6. the gas's k–ε, on the final outer iteration (OpenFOAM's turbOnFinalIterOnly)
             if final_outer && st.k_eps.is_some() {
                 let (rho_cells, rho_faces) = self.densities(st);
