@@ -223,7 +223,7 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
         }
     };
     // the next step's Δt and mesh motion when they were done beside the last Θ solve
-    let mut ahead: Option<(DtChoice, Result<LduAddressing, FoamError>)> = None;
+    let mut ahead: Option<(DtChoice, Result<Ahead, FoamError>)> = None;
     let mut beside_seconds = 0.0f64;
     while t < cd.end_time - 1e-9 * dt {
         let (choice, moved_ahead) = match ahead.take() {
@@ -301,9 +301,28 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
                     if !mm.zone().is_some_and(|z| z.angle(t1) != z.angle(t)) {
                         return None;
                     }
+                    // the flux reconstruction is refitted from a copy of this step's (the
+                    // solver keeps using its own)
+                    let rec = tc
+                        .reconstruction
+                        .lock()
+                        .unwrap_or_else(|e| e.into_inner())
+                        .clone();
                     Some(Box::new(move || {
                         let t0 = std::time::Instant::now();
-                        let r = mm.move_to(t1).map(|()| mm.addressing(&mm.stitched.mesh));
+                        let r = mm.move_to(t1).map(|()| {
+                            let (mesh, geo) = (&mm.stitched.mesh, &mm.stitched.geo);
+                            Ahead {
+                                addressing: mm.addressing(mesh),
+                                reconstruction: rec.map(|a| {
+                                    Arc::new((*a).clone().refit(
+                                        mesh,
+                                        geo,
+                                        &mm.restitched_cells(mesh),
+                                    ))
+                                }),
+                            }
+                        });
                         *beside += t0.elapsed().as_secs_f64();
                         *slot = Some((c, r));
                     }) as Box<dyn FnOnce() + Send>)
@@ -506,6 +525,13 @@ pub fn write_state(
     Ok(())
 }
 
+/// What a move of the mesh beside the last step's Θ solve prepared for the solver besides
+/// the mesh: the matrix addressing and the flux reconstruction (None: none built yet).
+struct Ahead {
+    addressing: LduAddressing,
+    reconstruction: Option<Arc<super::solver::Reconstruction>>,
+}
+
 /// A step size and what it was chosen from (the Courant numbers per second of Δt, the
 /// interface restriction's cut when it applied: (wanted, allowed)).
 struct DtChoice {
@@ -519,15 +545,15 @@ struct DtChoice {
 /// base faces (the phase fluxes with the conservative re-matching that keeps each cell's
 /// net flux; the particle-pressure coefficient as a per-area value).
 ///
-/// `ahead`: the mesh was moved to `t` already (beside the last step's Θ solve), this is its
-/// matrix addressing.
+/// `ahead`: the mesh was moved to `t` already (beside the last step's Θ solve), with this
+/// matrix addressing and flux reconstruction.
 fn move_mesh(
     mm: &mut MovingMesh,
     tc: &mut TwoPhaseCase,
     st: &mut TwoPhaseState,
     t: f64,
     log: &mut RunLog,
-    ahead: Option<LduAddressing>,
+    ahead: Option<Ahead>,
 ) -> Result<(), FoamError> {
     tc.rotor_turn = None;
     if !mm.rotating() {
@@ -598,6 +624,10 @@ fn move_mesh(
         .get_mut()
         .unwrap_or_else(|e| e.into_inner())
         .take();
+    let (ahead_addr, ahead_rec) = match ahead {
+        Some(a) => (Some(a.addressing), Some(a.reconstruction)),
+        None => (None, None),
+    };
     let (mesh, geo, mmr) = (&tc.mesh, &tc.geo, &*mm);
     let s = &mmr.stitched;
     let TwoPhaseState {
@@ -612,9 +642,11 @@ fn move_mesh(
         mesh.n_cells,
         || {
             // the old one's arrays reused where no one else holds it
-            let rec = old_rec.map(|old| {
-                let old = Arc::try_unwrap(old).unwrap_or_else(|a| (*a).clone());
-                Arc::new(old.refit(mesh, geo, &mmr.restitched_cells(mesh)))
+            let rec = ahead_rec.unwrap_or_else(|| {
+                old_rec.map(|old| {
+                    let old = Arc::try_unwrap(old).unwrap_or_else(|a| (*a).clone());
+                    Arc::new(old.refit(mesh, geo, &mmr.restitched_cells(mesh)))
+                })
             });
             for k in 0..2 {
                 s.carry_in_place(prev_subs, &iv_phi[k], &mut phi[k], true);
@@ -646,7 +678,7 @@ fn move_mesh(
             };
             per_area(dps, &iv_dps);
             per_area(mob_d, &iv_mob);
-            ahead.unwrap_or_else(|| mmr.addressing(mesh))
+            ahead_addr.unwrap_or_else(|| mmr.addressing(mesh))
         },
     );
     alpha_phi.resize(phi[0].len(), 0.0);
