@@ -228,7 +228,7 @@ pub fn solve_k_epsilon(
     let c = case.c();
     let ph = &case.setup.phases[c];
     let n = mesh.n_cells;
-    let (g, _) = super::solver::velocity_gradient(mesh, geo, &st.u[c]);
+    let (g, _) = case.velocity_gradient(&st.u[c]);
     let af = super::solver::face_alpha(case, st);
     let mass: Vec<f64> = case
         .relative(&st.phi[c])

@@ -159,9 +159,7 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
     let max_pp_co = tc.setup.time.max_particle_pressure_co;
     // Courant numbers of the fluxes relative to the mesh
     let co_of = |tc: &TwoPhaseCase, st: &TwoPhaseState, dt: f64| -> (f64, f64) {
-        let a = courant(&tc.mesh, &tc.geo, &tc.relative(&st.phi[0]), dt).1;
-        let b = courant(&tc.mesh, &tc.geo, &tc.relative(&st.phi[1]), dt).1;
-        let al = courant(&tc.mesh, &tc.geo, &st.alpha_phi, dt).1;
+        let [a, b, al] = max_courants(tc, [&st.phi[0], &st.phi[1], &st.alpha_phi], dt);
         (a.max(b), al)
     };
     // the step size after a step from its fields (`t` its end, `dt` its size, `next_write`
@@ -616,6 +614,7 @@ fn move_mesh(
         log.line(&r.to_string());
     }
     mm.hand_over(&mut tc.mesh, &mut tc.geo);
+    tc.mesh_changed();
     // the flux reconstruction's geometry refitted (the turned cells' and the interface
     // cells' anew, the other static cells' kept) and the matrix addressing built, beside
     // the carrying over of the face fields
@@ -703,6 +702,47 @@ fn move_mesh(
         }
     }
     Ok(())
+}
+
+/// The largest Courant numbers of three face fluxes, ½ Σ_f |φ_f| Δt / V over the cells, of
+/// the phase fluxes relative to the mesh (the first two) and of the third as it is: what
+/// [`courant`] gives each of them (the same sums in the same order), in one pass over the
+/// faces.
+fn max_courants(tc: &TwoPhaseCase, phi: [&[f64]; 3], dt: f64) -> [f64; 3] {
+    let mesh = &tc.mesh;
+    let (ni, nf) = (mesh.n_internal_faces(), mesh.n_faces());
+    let zeros = vec![0.0; nf];
+    let m: &[f64] = tc.mesh_phi.as_deref().unwrap_or(&zeros);
+    let mut sum = vec![[0.0f64; 3]; mesh.n_cells];
+    let at = |f: usize| {
+        [
+            (phi[0][f] - m[f]).abs(),
+            (phi[1][f] - m[f]).abs(),
+            phi[2][f].abs(),
+        ]
+    };
+    for f in 0..ni {
+        let a = at(f);
+        for c in [mesh.owner[f] as usize, mesh.neighbour[f] as usize] {
+            for k in 0..3 {
+                sum[c][k] += a[k];
+            }
+        }
+    }
+    for f in ni..nf {
+        let a = at(f);
+        let c = mesh.owner[f] as usize;
+        for k in 0..3 {
+            sum[c][k] += a[k];
+        }
+    }
+    let mut max = [0.0f64; 3];
+    for (s, v) in sum.iter().zip(&tc.geo.cell_volumes) {
+        for k in 0..3 {
+            max[k] = max[k].max(s[k] / v);
+        }
+    }
+    max.map(|x| x * 0.5 * dt)
 }
 
 /// The Courant number of the particle-pressure wave, max over cells of

@@ -243,6 +243,8 @@ pub struct TwoPhaseCase {
     /// The kinetic-theory state of each cell at the α of the last [`TwoPhaseCase::contacts`]
     /// call.
     contact_memo: std::sync::Mutex<Option<Arc<Vec<crate::models::kinetic_theory::Contact>>>>,
+    /// [`interface_cells`] of `mesh` (see [`TwoPhaseCase::mesh_changed`]).
+    interface_at: Option<Vec<bool>>,
     /// Mesh.
     pub mesh: PolyMesh,
     /// Geometry.
@@ -426,6 +428,7 @@ impl TwoPhaseCase {
         Ok(TwoPhaseCase {
             reconstruction: std::sync::Mutex::new(None),
             contact_memo: std::sync::Mutex::new(None),
+            interface_at: interface_cells(&mesh),
             setup,
             mesh,
             geo,
@@ -454,6 +457,22 @@ impl TwoPhaseCase {
             Some(m) => phi.iter().zip(m).map(|(a, b)| a - b).collect(),
             None => phi.to_vec(),
         }
+    }
+
+    /// What depends on the mesh's connectivity alone brought up to date after `mesh` was
+    /// replaced (a re-stitched rotor/stator interface): the interface cells.
+    pub fn mesh_changed(&mut self) {
+        self.interface_at = interface_cells(&self.mesh);
+    }
+
+    /// [`velocity_gradient`] of `u` on this case's mesh (its interface cells kept).
+    pub fn velocity_gradient(&self, u: &GeoField<Vec3>) -> (Vec<[f64; 9]>, Vec<Vec<[f64; 9]>>) {
+        debug_assert_eq!(
+            self.interface_at,
+            interface_cells(&self.mesh),
+            "mesh_changed not called"
+        );
+        fvc::tensor::grad_vector_with(&self.mesh, &self.geo, u, self.interface_at.as_deref())
     }
 
     /// g·x at cell and face centres (again after the mesh moved).
@@ -1550,8 +1569,8 @@ impl TwoPhaseCase {
             // matrix: the wall conditions below are the particles')
             let ((g_d, gb_d), (g_c, gb_c)) = crate::linear::par::join(
                 mesh.n_cells,
-                || velocity_gradient(mesh, geo, &st.u[d]),
-                || velocity_gradient(mesh, geo, &st.u[c]),
+                || self.velocity_gradient(&st.u[d]),
+                || self.velocity_gradient(&st.u[c]),
             );
             let mut props = self.particle_props(st, &g_d);
             // relaxationFactors fields mu.<particles>: the viscosity's Picard iteration
@@ -2737,7 +2756,7 @@ impl TwoPhaseCase {
         let PhaseTurbulence::Particles(ParticleStress::KineticTheory(kt)) = &ph.turbulence else {
             return Ok(());
         };
-        let (g, _) = velocity_gradient(&self.mesh, &self.geo, &st.u[d]);
+        let (g, _) = self.velocity_gradient(&st.u[d]);
         let Some(theta) = &mut st.theta else {
             return Ok(());
         };
