@@ -221,11 +221,12 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
         }
     };
     // the next step's Δt and mesh motion when they were done beside the last Θ solve
-    let mut ahead: Option<(DtChoice, Result<Ahead, FoamError>)> = None;
+    // (the Δt alone when the rotor does not turn over the next step)
+    let mut ahead: Option<(DtChoice, Option<Result<Ahead, FoamError>>)> = None;
     let mut beside_seconds = 0.0f64;
     while t < cd.end_time - 1e-9 * dt {
         let (choice, moved_ahead) = match ahead.take() {
-            Some((c, addr)) => (c, Some(addr?)),
+            Some((c, moved)) => (c, moved.transpose()?),
             None => (
                 choose_dt(&tc, &st, moving.as_ref(), t, dt, next_write),
                 None,
@@ -297,6 +298,7 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
                     let c = choose_dt(tc, st, Some(&*mm), t, dt, nw);
                     let t1 = t + c.dt;
                     if !mm.zone().is_some_and(|z| z.angle(t1) != z.angle(t)) {
+                        *slot = Some((c, None));
                         return None;
                     }
                     // the flux reconstruction is refitted from a copy of this step's (the
@@ -322,7 +324,7 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
                             }
                         });
                         *beside += t0.elapsed().as_secs_f64();
-                        *slot = Some((c, r));
+                        *slot = Some((c, Some(r)));
                     }) as Box<dyn FnOnce() + Send>)
                 }))
             }
@@ -331,7 +333,8 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
         tc.step_with(&mut st, t, dt, &mut log, overlap)?;
         // an interrupt while the mesh is a step ahead is taken at the end of the next step
         // (the mesh written is the fields')
-        let interrupted = stop.load(Ordering::SeqCst) && ahead.is_none();
+        let interrupted =
+            stop.load(Ordering::SeqCst) && !ahead.as_ref().is_some_and(|(_, m)| m.is_some());
         if write || interrupted {
             write_state(case, &tn, t, &tc, &st, &cd, moving.as_ref())?;
         }
