@@ -224,6 +224,7 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
     // (the Δt alone when the rotor does not turn over the next step)
     let mut ahead: Option<(DtChoice, Option<Result<Ahead, FoamError>>)> = None;
     let mut beside_seconds = 0.0f64;
+    let mut waited_seconds = 0.0f64;
     while t < cd.end_time - 1e-9 * dt {
         let (choice, moved_ahead) = match ahead.take() {
             Some((c, moved)) => (c, moved.transpose()?),
@@ -330,7 +331,9 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
             }
             _ => None,
         };
-        tc.step_with(&mut st, t, dt, &mut log, overlap)?;
+        waited_seconds += tc
+            .step_with(&mut st, t, dt, &mut log, overlap)?
+            .overlap_wait;
         // an interrupt while the mesh is a step ahead is taken at the end of the next step
         // (the mesh written is the fields')
         let interrupted =
@@ -347,7 +350,7 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
     if moving.as_ref().is_some_and(|m| m.rotating()) {
         let total = run_start.elapsed().as_secs_f64();
         log.line(&format!(
-            "Mesh motion (rotation, re-matching, flux maps): {mesh_seconds:.3} s of {total:.3} s ({:.1} %) on the time loop's thread, {beside_seconds:.3} s beside the Theta solves",
+            "Mesh motion (rotation, re-matching, flux maps): {mesh_seconds:.3} s of {total:.3} s ({:.1} %) on the time loop's thread, {beside_seconds:.3} s beside the Theta solves (which then waited {waited_seconds:.3} s for it)",
             100.0 * mesh_seconds / total.max(1e-300)
         ));
     }

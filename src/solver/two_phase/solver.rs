@@ -1247,6 +1247,9 @@ pub struct StepReport {
     pub alpha_max: f64,
     /// Relative change of the particle volume, corrected for what crossed the boundary.
     pub particle_volume_error: f64,
+    /// Seconds the step waited after its last Θ solve for the job run beside it
+    /// ([`TwoPhaseCase::step_with`]; 0 without one).
+    pub overlap_wait: f64,
 }
 
 impl TwoPhaseCase {
@@ -1527,6 +1530,7 @@ impl TwoPhaseCase {
         let n_outer = self.setup.pimple.n_outer.max(1);
         let n_corr = self.setup.pimple.n_correctors.max(1);
         let mut alpha_phi_sum = vec![0.0; nf];
+        let mut overlap_wait = 0.0;
         for outer in 0..n_outer {
             let final_outer = outer + 1 == n_outer;
             if n_outer > 1 {
@@ -1857,13 +1861,17 @@ impl TwoPhaseCase {
             match job {
                 Some(job) => {
                     let hold = crate::linear::team::hold();
+                    let mut theta_done = None;
                     rayon::in_place_scope(|s| {
                         s.spawn(move |_| {
                             job();
                             drop(hold);
                         });
-                        self.correct_theta(st, dt, &props, final_outer, log)
+                        let r = self.correct_theta(st, dt, &props, final_outer, log);
+                        theta_done = Some(std::time::Instant::now());
+                        r
                     })?;
+                    overlap_wait = theta_done.map_or(0.0, |t| t.elapsed().as_secs_f64());
                 }
                 None => self.correct_theta(st, dt, &props, final_outer, log)?,
             }
@@ -1905,6 +1913,7 @@ impl TwoPhaseCase {
             alpha_min: amin,
             alpha_max: amax,
             particle_volume_error: err,
+            overlap_wait,
         })
     }
 
