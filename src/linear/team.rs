@@ -414,6 +414,45 @@ mod tests {
     }
 
     #[test]
+    fn a_held_team_leaves_kernels_to_their_caller_until_released_on_another_thread() {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            for _ in 0..50 {
+                let h = hold();
+                let caller = thread::current().id();
+                for _ in 0..20 {
+                    let ids = std::sync::Mutex::new(Vec::new());
+                    run2(|_| ids.lock().unwrap().push(thread::current().id()));
+                    assert_eq!(*ids.lock().unwrap(), vec![caller, caller]);
+                }
+                // released by the thread that ran the work beside (a job of the pool)
+                rayon::in_place_scope(|s| s.spawn(move |_| drop(h)));
+                // the team is free again: a new hold takes it (other tests of this binary
+                // may hold it a moment: retried)
+                if team().is_some() {
+                    let start = std::time::Instant::now();
+                    loop {
+                        let again = hold();
+                        if again.0.is_some() {
+                            break;
+                        }
+                        assert!(start.elapsed().as_secs() < 10, "the team stayed held");
+                        thread::yield_now();
+                    }
+                }
+                let hits = [AtomicUsize::new(0), AtomicUsize::new(0)];
+                run2(|i| {
+                    hits[i].fetch_add(1, Ordering::Relaxed);
+                });
+                assert_eq!(hits.map(|h| h.load(Ordering::Relaxed)), [1, 1]);
+            }
+        });
+    }
+
+    #[test]
     fn both_parts_run_once_on_any_pool() {
         for threads in [1, 2] {
             let pool = rayon::ThreadPoolBuilder::new()
