@@ -3,7 +3,7 @@
 //! write times (temporary directory, then rename); Ctrl-C writes the current time.
 
 use super::setup::TwoPhaseSetup;
-use super::solver::{Overlap, TwoPhaseCase, TwoPhaseState};
+use super::solver::{Overlap, OverlapJob, TwoPhaseCase, TwoPhaseState};
 use crate::case::control::WriteControl;
 use crate::case::{time_name, ControlDict};
 use crate::io::foam::{FoamError, Item};
@@ -309,10 +309,25 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
                         .lock()
                         .unwrap_or_else(|e| e.into_inner())
                         .clone();
-                    Some(Box::new(move || {
+                    Some(Box::new(move |tc: &TwoPhaseCase, st: &TwoPhaseState| {
                         let t0 = std::time::Instant::now();
+                        // the defects on the fields' configuration, then the new one
+                        let defect = defects(tc, st);
                         let r = mm.move_to(t1).map(|()| {
+                            let ivs = Ivs::of(mm.previous(), &tc.geo, st, &defect);
                             let (mesh, geo) = (&mm.stitched.mesh, &mm.stitched.geo);
+                            // the face fields carried into copies (the solver's stay as they
+                            // are until the next step takes these)
+                            let mut f = CarriedFaces {
+                                phi: st.phi.clone(),
+                                defect,
+                                defect_old: st.ddt_defect.clone(),
+                                phi_star: st.phi_star.clone(),
+                                dps: st.dps.clone(),
+                                mob_d: st.mob_d.clone(),
+                            };
+                            ivs.carry_fluxes(&mm.stitched, &mut f.phi);
+                            ivs.carry_rest(&mm.stitched, &geo.face_areas, &mut f);
                             Ahead {
                                 addressing: mm.addressing(mesh),
                                 reconstruction: rec.map(|a| {
@@ -322,11 +337,12 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
                                         &mm.restitched_cells(mesh),
                                     ))
                                 }),
+                                faces: f,
                             }
                         });
                         *beside += t0.elapsed().as_secs_f64();
                         *slot = Some((c, Some(r)));
-                    }) as Box<dyn FnOnce() + Send>)
+                    }) as OverlapJob)
                 }))
             }
             _ => None,
@@ -530,10 +546,116 @@ pub fn write_state(
 }
 
 /// What a move of the mesh beside the last step's Θ solve prepared for the solver besides
-/// the mesh: the matrix addressing and the flux reconstruction (None: none built yet).
+/// the mesh: the matrix addressing, the flux reconstruction (None: none built yet) and the
+/// face fields' interface values with the fields taken over (to be carried).
 struct Ahead {
     addressing: LduAddressing,
     reconstruction: Option<Arc<super::solver::Reconstruction>>,
+    faces: CarriedFaces,
+}
+
+/// The face fields a re-stitching carries over (the phases' fluxes, the old-time flux
+/// defects of this step and the last, the α equation's convecting flux and its two face
+/// coefficients per unit area).
+struct CarriedFaces {
+    phi: [Vec<f64>; 2],
+    defect: [Vec<f64>; 2],
+    defect_old: Option<[Vec<f64>; 2]>,
+    phi_star: Vec<f64>,
+    dps: Vec<f64>,
+    mob_d: Vec<f64>,
+}
+
+/// The old-time flux defect φ − S·U_f of each phase in the configuration it belongs to (the
+/// phases side by side where there are threads).
+fn defects(tc: &TwoPhaseCase, st: &TwoPhaseState) -> [Vec<f64>; 2] {
+    let defect_of = |k: usize| -> Vec<f64> {
+        let fixed = super::solver::fixed_faces(&tc.mesh, &st.u[k]);
+        let fu = super::solver::flux_cells(&tc.mesh, &tc.geo, &st.u[k].internal, &st.u[k], &fixed);
+        st.phi[k].iter().zip(&fu).map(|(a, b)| a - b).collect()
+    };
+    let (d0, d1) = crate::linear::par::join(tc.mesh.n_cells, || defect_of(0), || defect_of(1));
+    [d0, d1]
+}
+
+/// The face fields' interface values on the stitching they are on
+/// ([`crate::nonconformal::stitch::Stitched::interface_values`]), what the next stitching's
+/// sub-faces are rebuilt from.
+struct Ivs {
+    prev_subs: usize,
+    phi: [Vec<f64>; 2],
+    defect: [Vec<f64>; 2],
+    defect_old: Option<[Vec<f64>; 2]>,
+    star: Vec<f64>,
+    dps: Vec<f64>,
+    mob: Vec<f64>,
+}
+
+impl Ivs {
+    /// Of the fields `st` (and this step's `defect`) on the stitching `old`, whose geometry
+    /// is `old_geo`.
+    fn of(
+        old: &crate::nonconformal::stitch::Stitched,
+        old_geo: &crate::mesh::Geometry,
+        st: &TwoPhaseState,
+        defect: &[Vec<f64>; 2],
+    ) -> Self {
+        let iv = |phi: &[f64]| old.interface_values(|f| phi[f]);
+        // face coefficients (per unit area) travel as fluxes on the sub-faces: times |S|
+        // there, divided back by the new |S| (a base face's |S| does not change)
+        let per_area = |x: &[f64]| old.interface_values(|f| x[f] * old_geo.face_areas[f].norm());
+        Ivs {
+            prev_subs: old.subs.len(),
+            phi: [iv(&st.phi[0]), iv(&st.phi[1])],
+            defect: [iv(&defect[0]), iv(&defect[1])],
+            // the last step's defect (backward momentum: the old-old level), carried once more
+            defect_old: st.ddt_defect.as_ref().map(|d| [iv(&d[0]), iv(&d[1])]),
+            star: iv(&st.phi_star),
+            dps: per_area(&st.dps),
+            mob: per_area(&st.mob_d),
+        }
+    }
+
+    /// The phases' fluxes carried to the stitching `s` (conservatively).
+    fn carry_fluxes(&self, s: &crate::nonconformal::stitch::Stitched, phi: &mut [Vec<f64>; 2]) {
+        for k in 0..2 {
+            s.carry_in_place(self.prev_subs, &self.phi[k], &mut phi[k], true);
+        }
+    }
+
+    /// The other face fields of `f` carried to the stitching `s` (face areas `areas`).
+    fn carry_rest(
+        &self,
+        s: &crate::nonconformal::stitch::Stitched,
+        areas: &[crate::mesh::Vec3],
+        f: &mut CarriedFaces,
+    ) {
+        let n = self.prev_subs;
+        // the defect is carried on every face, the re-matched sub-faces included: there it
+        // is interpolated from the two sides' base faces as the fluxes are (per area,
+        // averaged), so the sub-faces' old fluxes keep their pressure-consistent part like
+        // every other face's (with the defect dropped there, the V1 rotor/stator alpha_p
+        // profile at t = 3 s was 2.2 % from the sliding wall's, with it 1.6 %)
+        for k in 0..2 {
+            s.carry_in_place(n, &self.defect[k], &mut f.defect[k], false);
+        }
+        if let (Some(d), Some(iv)) = (f.defect_old.as_mut(), self.defect_old.as_ref()) {
+            for k in 0..2 {
+                s.carry_in_place(n, &iv[k], &mut d[k], false);
+            }
+        }
+        s.carry_in_place(n, &self.star, &mut f.phi_star, true);
+        let per_area = |x: &mut Vec<f64>, v: &[f64]| {
+            s.carry_in_place(n, v, x, false);
+            for sf in &s.subs {
+                let k = sf.face as usize;
+                let m = areas[k].norm();
+                x[k] = if m > 0.0 { x[k] / m } else { 0.0 };
+            }
+        };
+        per_area(&mut f.dps, &self.dps);
+        per_area(&mut f.mob_d, &self.mob);
+    }
 }
 
 /// A step size and what it was chosen from (the Courant numbers per second of Δt, the
@@ -581,44 +703,38 @@ fn move_mesh(
             mm.cell_regions(),
         )
     });
-    // the old-time flux defect φ − S·U_f of each phase in the configuration it belongs to
-    let defect_of = |k: usize| -> Vec<f64> {
-        let fixed = super::solver::fixed_faces(&tc.mesh, &st.u[k]);
-        let fu = super::solver::flux_cells(&tc.mesh, &tc.geo, &st.u[k].internal, &st.u[k], &fixed);
-        st.phi[k].iter().zip(&fu).map(|(a, b)| a - b).collect()
+    let (ahead_addr, ahead_rec, ahead_faces) = match ahead {
+        Some(a) => (Some(a.addressing), Some(a.reconstruction), Some(a.faces)),
+        None => (None, None, None),
     };
-    // the rotation and re-matching (the mesh's own arrays) beside the defects (the
-    // solver's fields on the old configuration): nothing is shared
-    let (d0, d1) = if ahead.is_some() {
-        crate::linear::par::join(tc.mesh.n_cells, || defect_of(0), || defect_of(1))
-    } else {
-        let (moved, d) = crate::linear::par::join(
-            tc.mesh.n_cells,
-            || mm.move_to(t),
-            || (defect_of(0), defect_of(1)),
-        );
-        moved?;
-        d
+    // (the face fields still to carry, or those carried beside the last Θ solve)
+    let (faces, carried) = match ahead_faces {
+        Some(f) => (None, Some(f)),
+        None => {
+            // the rotation and re-matching (the mesh's own arrays) beside the defects (the
+            // solver's fields on the old configuration): nothing is shared
+            let (moved, defect) =
+                crate::linear::par::join(tc.mesh.n_cells, || mm.move_to(t), || defects(tc, st));
+            moved?;
+            let ivs = Ivs::of(mm.previous(), &tc.geo, st, &defect);
+            // the fields carried in place
+            let defect_old = st.ddt_defect.take();
+            let f = CarriedFaces {
+                phi: std::mem::take(&mut st.phi),
+                defect,
+                defect_old,
+                phi_star: std::mem::take(&mut st.phi_star),
+                dps: std::mem::take(&mut st.dps),
+                mob_d: std::mem::take(&mut st.mob_d),
+            };
+            (Some((ivs, f)), None)
+        }
     };
-    let mut defect: Vec<Vec<f64>> = vec![d0, d1];
-    // the fields' interface values on the stitching they are on
-    let old = mm.previous();
-    let prev_subs = old.subs.len();
-    let iv = |phi: &[f64]| old.interface_values(|f| phi[f]);
-    let iv_phi = [iv(&st.phi[0]), iv(&st.phi[1])];
-    let iv_defect = [iv(&defect[0]), iv(&defect[1])];
-    // the last step's defect (backward momentum: the old-old level), carried once more
-    let mut defect_old = st.ddt_defect.take();
-    let iv_defect_old = defect_old.as_ref().map(|d| [iv(&d[0]), iv(&d[1])]);
-    let iv_star = iv(&st.phi_star);
-    // face coefficients (per unit area) travel as fluxes on the sub-faces: times |S| there,
-    // divided back by the new |S| (a base face's |S| does not change)
-    let per_area_iv = |x: &[f64]| old.interface_values(|f| x[f] * tc.geo.face_areas[f].norm());
-    let iv_dps = per_area_iv(&st.dps);
-    let iv_mob = per_area_iv(&st.mob_d);
     for r in &mm.stitched.reports {
         log.line(&r.to_string());
     }
+    // the new stitched geometry before the hand-over (the per-area coefficients divide by
+    // its |S|)
     mm.hand_over(&mut tc.mesh, &mut tc.geo);
     tc.mesh_changed();
     // the flux reconstruction's geometry refitted (the turned cells' and the interface
@@ -629,20 +745,13 @@ fn move_mesh(
         .get_mut()
         .unwrap_or_else(|e| e.into_inner())
         .take();
-    let (ahead_addr, ahead_rec) = match ahead {
-        Some(a) => (Some(a.addressing), Some(a.reconstruction)),
-        None => (None, None),
-    };
     let (mesh, geo, mmr) = (&tc.mesh, &tc.geo, &*mm);
     let s = &mmr.stitched;
-    let TwoPhaseState {
-        phi,
-        phi_star,
-        dps,
-        mob_d,
-        alpha_phi,
-        ..
-    } = &mut *st;
+    let (ivs, mut faces) = match faces {
+        Some((i, f)) => (Some(i), Some(f)),
+        None => (None, None),
+    };
+    let mut phi = faces.as_mut().map(|f| std::mem::take(&mut f.phi));
     let ((new_rec, ()), addr) = crate::linear::par::join(
         mesh.n_cells,
         || {
@@ -653,43 +762,31 @@ fn move_mesh(
                     Arc::new(old.refit(mesh, geo, &mmr.restitched_cells(mesh)))
                 })
             });
-            for k in 0..2 {
-                s.carry_in_place(prev_subs, &iv_phi[k], &mut phi[k], true);
+            if let (Some(ivs), Some(phi)) = (ivs.as_ref(), phi.as_mut()) {
+                ivs.carry_fluxes(s, phi);
             }
             (rec, ())
         },
         || {
-            // the defect is carried on every face, the re-matched sub-faces included: there
-            // it is interpolated from the two sides' base faces as the fluxes are (per area,
-            // averaged), so the sub-faces' old fluxes keep their pressure-consistent part
-            // like every other face's (with the defect dropped there, the V1 rotor/stator
-            // alpha_p profile at t = 3 s was 2.2 % from the sliding wall's, with it 1.6 %)
-            for k in 0..2 {
-                s.carry_in_place(prev_subs, &iv_defect[k], &mut defect[k], false);
+            if let (Some(ivs), Some(f)) = (ivs.as_ref(), faces.as_mut()) {
+                ivs.carry_rest(s, &geo.face_areas, f);
             }
-            if let (Some(d), Some(iv)) = (defect_old.as_mut(), iv_defect_old.as_ref()) {
-                for k in 0..2 {
-                    s.carry_in_place(prev_subs, &iv[k], &mut d[k], false);
-                }
-            }
-            s.carry_in_place(prev_subs, &iv_star, phi_star, true);
-            let per_area = |x: &mut Vec<f64>, v: &[f64]| {
-                s.carry_in_place(prev_subs, v, x, false);
-                for sf in &s.subs {
-                    let f = sf.face as usize;
-                    let m = geo.face_areas[f].norm();
-                    x[f] = if m > 0.0 { x[f] / m } else { 0.0 };
-                }
-            };
-            per_area(dps, &iv_dps);
-            per_area(mob_d, &iv_mob);
             ahead_addr.unwrap_or_else(|| mmr.addressing(mesh))
         },
     );
-    alpha_phi.resize(phi[0].len(), 0.0);
-    let [d0, d1] = <[Vec<f64>; 2]>::try_from(defect).expect("two phases");
+    let f = carried.unwrap_or_else(|| {
+        let mut f = faces.expect("the carried faces");
+        f.phi = phi.expect("the carried fluxes");
+        f
+    });
+    let [d0, d1] = f.defect;
+    st.phi = f.phi;
     st.ddt_defect = Some([d0, d1]);
-    st.ddt_defect_old = defect_old;
+    st.ddt_defect_old = f.defect_old;
+    st.phi_star = f.phi_star;
+    st.dps = f.dps;
+    st.mob_d = f.mob_d;
+    st.alpha_phi.resize(st.phi[0].len(), 0.0);
     *tc.reconstruction
         .get_mut()
         .unwrap_or_else(|e| e.into_inner()) = new_rec;

@@ -231,7 +231,11 @@ struct PhaseFaces {
 /// Work a caller runs beside the Θ solve of [`TwoPhaseCase::step_with`]: given the case and
 /// its fields once the fluxes of the step are final, the job to run (None: nothing).
 pub type Overlap<'a> =
-    Box<dyn FnOnce(&TwoPhaseCase, &TwoPhaseState) -> Option<Box<dyn FnOnce() + Send + 'a>> + 'a>;
+    Box<dyn FnOnce(&TwoPhaseCase, &TwoPhaseState) -> Option<OverlapJob<'a>> + 'a>;
+
+/// The job of an [`Overlap`]: it may read the case and the fields (all but Θ, which is being
+/// solved meanwhile) while it runs.
+pub type OverlapJob<'a> = Box<dyn FnOnce(&TwoPhaseCase, &TwoPhaseState) + Send + 'a>;
 
 /// Mesh, schemes and the per-step constants.
 pub struct TwoPhaseCase {
@@ -1858,23 +1862,36 @@ impl TwoPhaseCase {
             } else {
                 None
             };
-            match job {
+            // (Θ taken out of the fields, which the job may read meanwhile)
+            let mut theta = st.theta.take();
+            let r = match job {
                 Some(job) => {
                     let hold = crate::linear::team::hold();
                     let mut theta_done = None;
-                    rayon::in_place_scope(|s| {
+                    let fields: &TwoPhaseState = st;
+                    let r = rayon::in_place_scope(|s| {
                         s.spawn(move |_| {
-                            job();
+                            job(self, fields);
                             drop(hold);
                         });
-                        let r = self.correct_theta(st, dt, &props, final_outer, log);
+                        let r = self.correct_theta(
+                            fields,
+                            theta.as_mut(),
+                            dt,
+                            &props,
+                            final_outer,
+                            log,
+                        );
                         theta_done = Some(std::time::Instant::now());
                         r
-                    })?;
+                    });
                     overlap_wait = theta_done.map_or(0.0, |t| t.elapsed().as_secs_f64());
+                    r
                 }
-                None => self.correct_theta(st, dt, &props, final_outer, log)?,
-            }
+                None => self.correct_theta(st, theta.as_mut(), dt, &props, final_outer, log),
+            };
+            st.theta = theta;
+            r?;
             // 6. the gas's k–ε, on the final outer iteration (OpenFOAM's turbOnFinalIterOnly)
             if final_outer && st.k_eps.is_some() {
                 let (rho_cells, rho_faces) = self.densities(st);
@@ -2752,9 +2769,12 @@ impl TwoPhaseCase {
     }
 
     /// Θ: the algebraic equilibrium, or the transport equation.
+    /// Θ of the fields `st` (whose own `theta` is taken out: `theta`), so that `st` can be
+    /// read beside it.
     fn correct_theta(
         &self,
-        st: &mut TwoPhaseState,
+        st: &TwoPhaseState,
+        theta: Option<&mut GeoField<f64>>,
         dt: f64,
         _props: &ParticleProps,
         final_iter: bool,
@@ -2766,7 +2786,7 @@ impl TwoPhaseCase {
             return Ok(());
         };
         let (g, _) = self.velocity_gradient(&st.u[d]);
-        let Some(theta) = &mut st.theta else {
+        let Some(theta) = theta else {
             return Ok(());
         };
         if kt.equilibrium {
@@ -2778,7 +2798,7 @@ impl TwoPhaseCase {
             theta.correct_bcs(&self.mesh, &self.geo);
             return Ok(());
         }
-        super::theta::solve_theta(self, st, kt, &g, dt, final_iter, log)
+        super::theta::solve_theta(self, st, theta, &g, dt, final_iter, log)
     }
 }
 

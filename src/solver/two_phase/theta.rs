@@ -13,13 +13,15 @@
 //! is a sink and explicit where a source, γ and 3KΘ implicit (γ/Θ ∝ Θ^{1/2} lagged), J₂
 //! explicit. Θ is clipped to [0, 100 m²/s²] afterwards as OpenFOAM does.
 
+use super::setup::PhaseTurbulence;
 use super::solver::{TwoPhaseCase, TwoPhaseState};
 use crate::discretisation::{ConvectionScheme, LaplacianScheme};
+use crate::fields::GeoField;
 use crate::fvm;
 use crate::io::foam::FoamError;
 use crate::matrix::FvMatrix;
 use crate::models::granular_temperature as gtm;
-use crate::models::KineticTheory;
+use crate::models::ParticleStress;
 use crate::solver::log::RunLog;
 
 /// OpenFOAM's upper clip of Θ \[m²/s²\].
@@ -28,8 +30,8 @@ pub const THETA_MAX: f64 = 100.0;
 /// Solve the Θ equation once with the current fields; `g` is ∇U of the particles per cell.
 pub fn solve_theta(
     case: &TwoPhaseCase,
-    st: &mut TwoPhaseState,
-    kt: &KineticTheory,
+    st: &TwoPhaseState,
+    theta: &mut GeoField<f64>,
     g: &[[f64; 9]],
     dt: f64,
     final_iter: bool,
@@ -40,11 +42,11 @@ pub fn solve_theta(
     let d = case.d();
     let c = case.c();
     let ph = &case.setup.phases[d];
-    let (rho, dp) = (ph.rho, ph.diameter);
-    let ra = kt.residual_alpha.max(ph.residual_alpha);
-    let Some(theta) = st.theta.as_mut() else {
+    let PhaseTurbulence::Particles(ParticleStress::KineticTheory(kt)) = &ph.turbulence else {
         return Ok(());
     };
+    let (rho, dp) = (ph.rho, ph.diameter);
+    let ra = kt.residual_alpha.max(ph.residual_alpha);
     let n = mesh.n_cells;
     let old = theta.old_values().to_vec();
     let mass: Vec<f64> = st.alpha_phi.iter().map(|x| 1.5 * rho * x).collect();
