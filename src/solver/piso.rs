@@ -273,14 +273,10 @@ impl PisoState {
 
 /// Courant number (mean, max) of the flux for time step `dt`.
 pub fn courant(mesh: &PolyMesh, geo: &Geometry, phi: &[f64], dt: f64) -> (f64, f64) {
-    let mut sum = vec![0.0; mesh.n_cells];
-    for f in 0..mesh.n_internal_faces() {
-        sum[mesh.owner[f] as usize] += phi[f].abs();
-        sum[mesh.neighbour[f] as usize] += phi[f].abs();
-    }
-    for f in mesh.n_internal_faces()..mesh.n_faces() {
-        sum[mesh.owner[f] as usize] += phi[f].abs();
-    }
+    let sum: Vec<f64> = abs_flux_sums(mesh, |f| [phi[f]])
+        .iter()
+        .map(|s| s[0])
+        .collect();
     let max = sum
         .iter()
         .zip(&geo.cell_volumes)
@@ -290,6 +286,30 @@ pub fn courant(mesh: &PolyMesh, geo: &Geometry, phi: &[f64], dt: f64) -> (f64, f
         * dt;
     let mean = 0.5 * sum.iter().sum::<f64>() / geo.cell_volumes.iter().sum::<f64>() * dt;
     (mean, max)
+}
+
+/// Σ_f |φ_f| over each cell's faces for N face fluxes at once (`flux(f)` the N fluxes of
+/// face f), internal faces then boundary faces, in face order: the sums of [`courant`].
+pub fn abs_flux_sums<const N: usize>(
+    mesh: &PolyMesh,
+    flux: impl Fn(usize) -> [f64; N],
+) -> Vec<[f64; N]> {
+    let mut sum = vec![[0.0; N]; mesh.n_cells];
+    let ni = mesh.n_internal_faces();
+    for f in 0..mesh.n_faces() {
+        let a = flux(f).map(f64::abs);
+        let o = mesh.owner[f] as usize;
+        for k in 0..N {
+            sum[o][k] += a[k];
+        }
+        if f < ni {
+            let n = mesh.neighbour[f] as usize;
+            for k in 0..N {
+                sum[n][k] += a[k];
+            }
+        }
+    }
+    sum
 }
 
 /// One time step from `t - dt` to `t`: `nOuterCorrectors` PIMPLE iterations (1 for PISO),

@@ -318,7 +318,7 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
                             let (mesh, geo) = (&mm.stitched.mesh, &mm.stitched.geo);
                             // the face fields carried into copies (the solver's stay as they
                             // are until the next step takes these)
-                            let mut f = CarriedFaces {
+                            let mut f = FaceFields {
                                 phi: st.phi.clone(),
                                 defect,
                                 defect_old: st.ddt_defect.clone(),
@@ -551,13 +551,13 @@ pub fn write_state(
 struct Ahead {
     addressing: LduAddressing,
     reconstruction: Option<Arc<super::solver::Reconstruction>>,
-    faces: CarriedFaces,
+    faces: FaceFields,
 }
 
 /// The face fields a re-stitching carries over (the phases' fluxes, the old-time flux
 /// defects of this step and the last, the α equation's convecting flux and its two face
-/// coefficients per unit area).
-struct CarriedFaces {
+/// coefficients per unit area), or their interface values ([`Ivs`]).
+struct FaceFields {
     phi: [Vec<f64>; 2],
     defect: [Vec<f64>; 2],
     defect_old: Option<[Vec<f64>; 2]>,
@@ -583,12 +583,8 @@ fn defects(tc: &TwoPhaseCase, st: &TwoPhaseState) -> [Vec<f64>; 2] {
 /// sub-faces are rebuilt from.
 struct Ivs {
     prev_subs: usize,
-    phi: [Vec<f64>; 2],
-    defect: [Vec<f64>; 2],
-    defect_old: Option<[Vec<f64>; 2]>,
-    star: Vec<f64>,
-    dps: Vec<f64>,
-    mob: Vec<f64>,
+    /// Each field's interface values (the coefficients' times |S|).
+    v: FaceFields,
 }
 
 impl Ivs {
@@ -606,20 +602,23 @@ impl Ivs {
         let per_area = |x: &[f64]| old.interface_values(|f| x[f] * old_geo.face_areas[f].norm());
         Ivs {
             prev_subs: old.subs.len(),
-            phi: [iv(&st.phi[0]), iv(&st.phi[1])],
-            defect: [iv(&defect[0]), iv(&defect[1])],
-            // the last step's defect (backward momentum: the old-old level), carried once more
-            defect_old: st.ddt_defect.as_ref().map(|d| [iv(&d[0]), iv(&d[1])]),
-            star: iv(&st.phi_star),
-            dps: per_area(&st.dps),
-            mob: per_area(&st.mob_d),
+            v: FaceFields {
+                phi: [iv(&st.phi[0]), iv(&st.phi[1])],
+                defect: [iv(&defect[0]), iv(&defect[1])],
+                // the last step's defect (backward momentum: the old-old level), carried
+                // once more
+                defect_old: st.ddt_defect.as_ref().map(|d| [iv(&d[0]), iv(&d[1])]),
+                phi_star: iv(&st.phi_star),
+                dps: per_area(&st.dps),
+                mob_d: per_area(&st.mob_d),
+            },
         }
     }
 
     /// The phases' fluxes carried to the stitching `s` (conservatively).
     fn carry_fluxes(&self, s: &crate::nonconformal::stitch::Stitched, phi: &mut [Vec<f64>; 2]) {
         for k in 0..2 {
-            s.carry_in_place(self.prev_subs, &self.phi[k], &mut phi[k], true);
+            s.carry_in_place(self.prev_subs, &self.v.phi[k], &mut phi[k], true);
         }
     }
 
@@ -628,7 +627,7 @@ impl Ivs {
         &self,
         s: &crate::nonconformal::stitch::Stitched,
         areas: &[crate::mesh::Vec3],
-        f: &mut CarriedFaces,
+        f: &mut FaceFields,
     ) {
         let n = self.prev_subs;
         // the defect is carried on every face, the re-matched sub-faces included: there it
@@ -637,14 +636,14 @@ impl Ivs {
         // every other face's (with the defect dropped there, the V1 rotor/stator alpha_p
         // profile at t = 3 s was 2.2 % from the sliding wall's, with it 1.6 %)
         for k in 0..2 {
-            s.carry_in_place(n, &self.defect[k], &mut f.defect[k], false);
+            s.carry_in_place(n, &self.v.defect[k], &mut f.defect[k], false);
         }
-        if let (Some(d), Some(iv)) = (f.defect_old.as_mut(), self.defect_old.as_ref()) {
+        if let (Some(d), Some(iv)) = (f.defect_old.as_mut(), self.v.defect_old.as_ref()) {
             for k in 0..2 {
                 s.carry_in_place(n, &iv[k], &mut d[k], false);
             }
         }
-        s.carry_in_place(n, &self.star, &mut f.phi_star, true);
+        s.carry_in_place(n, &self.v.phi_star, &mut f.phi_star, true);
         let per_area = |x: &mut Vec<f64>, v: &[f64]| {
             s.carry_in_place(n, v, x, false);
             for sf in &s.subs {
@@ -653,8 +652,8 @@ impl Ivs {
                 x[k] = if m > 0.0 { x[k] / m } else { 0.0 };
             }
         };
-        per_area(&mut f.dps, &self.dps);
-        per_area(&mut f.mob_d, &self.mob);
+        per_area(&mut f.dps, &self.v.dps);
+        per_area(&mut f.mob_d, &self.v.mob_d);
     }
 }
 
@@ -719,7 +718,7 @@ fn move_mesh(
             let ivs = Ivs::of(mm.previous(), &tc.geo, st, &defect);
             // the fields carried in place
             let defect_old = st.ddt_defect.take();
-            let f = CarriedFaces {
+            let f = FaceFields {
                 phi: std::mem::take(&mut st.phi),
                 defect,
                 defect_old,
@@ -812,33 +811,9 @@ fn move_mesh(
 /// [`courant`] gives each of them (the same sums in the same order), in one pass over the
 /// faces.
 fn max_courants(tc: &TwoPhaseCase, phi: [&[f64]; 3], dt: f64) -> [f64; 3] {
-    let mesh = &tc.mesh;
-    let (ni, nf) = (mesh.n_internal_faces(), mesh.n_faces());
-    let zeros = vec![0.0; nf];
-    let m: &[f64] = tc.mesh_phi.as_deref().unwrap_or(&zeros);
-    let mut sum = vec![[0.0f64; 3]; mesh.n_cells];
-    let at = |f: usize| {
-        [
-            (phi[0][f] - m[f]).abs(),
-            (phi[1][f] - m[f]).abs(),
-            phi[2][f].abs(),
-        ]
-    };
-    for f in 0..ni {
-        let a = at(f);
-        for c in [mesh.owner[f] as usize, mesh.neighbour[f] as usize] {
-            for k in 0..3 {
-                sum[c][k] += a[k];
-            }
-        }
-    }
-    for f in ni..nf {
-        let a = at(f);
-        let c = mesh.owner[f] as usize;
-        for k in 0..3 {
-            sum[c][k] += a[k];
-        }
-    }
+    let m = tc.mesh_phi.as_deref();
+    let rel = |k: usize, f: usize| m.map_or(phi[k][f], |m| phi[k][f] - m[f]);
+    let sum = crate::solver::piso::abs_flux_sums(&tc.mesh, |f| [rel(0, f), rel(1, f), phi[2][f]]);
     let mut max = [0.0f64; 3];
     for (s, v) in sum.iter().zip(&tc.geo.cell_volumes) {
         for k in 0..3 {
