@@ -80,4 +80,12 @@ pub trait LinearSolver: Send {
     /// Solve `m` x = `b`, starting from and overwriting `x`. Non-convergence is reported in
     /// the returned performance. Panics only when `x` or `b` do not have `m.n()` entries.
     fn solve(&mut self, m: &LduMatrix, x: &mut [f64], b: &[f64]) -> SolverPerformance;
+
+    /// Does ahead, for the next matrix on `addr`, the work that depends on its addressing
+    /// alone (GAMG's coarse levels of a re-stitched mesh), so that a solve on it, later and
+    /// maybe on another thread, takes it instead of doing it; the solve's result is the same
+    /// bit for bit. Nothing by default.
+    fn prepare_addressing(&mut self, addr: &crate::matrix::LduAddressing) {
+        let _ = addr;
+    }
 }

@@ -246,6 +246,10 @@ impl GamgPcg {
 }
 
 impl LinearSolver for GamgPcg {
+    fn prepare_addressing(&mut self, addr: &crate::matrix::LduAddressing) {
+        self.gamg.prepare_addressing(addr);
+    }
+
     fn solve(&mut self, m: &LduMatrix, x: &mut [f64], b: &[f64]) -> SolverPerformance {
         assert_eq!(x.len(), m.n(), "PCG: x has the wrong length");
         assert_eq!(b.len(), m.n(), "PCG: b has the wrong length");

@@ -38,6 +38,35 @@ impl SolverCache {
             .clear();
     }
 
+    /// Every cached solver does ahead the work of its next solve that depends on the
+    /// addressing `addr` alone ([`linear::LinearSolver::prepare_addressing`]: GAMG's coarse
+    /// levels of a re-stitched mesh), e.g. beside another field's solve. Each solver is taken
+    /// out of the cache for it, as for a solve, so solves of other fields go on meanwhile.
+    pub fn prepare_addressing(&self, addr: &crate::matrix::LduAddressing) {
+        let keys: Vec<String> = self
+            .solvers
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .keys()
+            .cloned()
+            .collect();
+        for key in keys {
+            let taken = self
+                .solvers
+                .lock()
+                .unwrap_or_else(|e| e.into_inner())
+                .remove(&key);
+            if let Some(mut s) = taken {
+                s.prepare_addressing(addr);
+                self.solvers
+                    .lock()
+                    .unwrap_or_else(|e| e.into_inner())
+                    .entry(key)
+                    .or_insert(s);
+            }
+        }
+    }
+
     /// Solve `m x = b` for `field` with `controls` (entry `entry` of fvSolution's solvers).
     pub fn solve(
         &self,

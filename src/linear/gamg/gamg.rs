@@ -34,7 +34,7 @@ use crate::linear::pcg::VSMALL;
 use crate::linear::performance::{Convergence, Outcome, SolverPerformance};
 use crate::linear::smoother::{Smoother, SmootherKind};
 use crate::linear::LinearSolver;
-use crate::matrix::LduMatrix;
+use crate::matrix::{LduAddressing, LduMatrix};
 use crate::mesh::Vec3;
 use std::sync::Arc;
 
@@ -172,6 +172,11 @@ pub struct Gamg {
     /// The cell regions the agglomeration was built with.
     agg_regions: Option<Arc<Vec<u32>>>,
     statics: Option<Statics>,
+    /// The hierarchy extended ahead for the addressing of that [`LduAddressing::id`]
+    /// ([`LinearSolver::prepare_addressing`]), taken by the first solve on it.
+    ///
+    /// [`LduAddressing::id`]: crate::matrix::LduAddressing
+    ahead: Option<(u64, Agglomeration, Vec<Arc<CsrPattern>>)>,
     levels: Vec<Level>,
     smoothers: Vec<Smoother>,
     coarsest: Coarsest,
@@ -191,6 +196,7 @@ impl Gamg {
             agg: None,
             agg_regions: None,
             statics: None,
+            ahead: None,
             levels: Vec::new(),
             smoothers: Vec::new(),
             coarsest,
@@ -222,20 +228,15 @@ impl Gamg {
 
     fn build_hierarchy(&mut self, m: &LduMatrix, keep_cells: bool) {
         let nf = m.addr.n_faces();
-        // (kept only if built with the same regions: agglomerates that span a re-matched
-        // interface would join cells that are no longer neighbours)
-        let kept = match &self.agg {
-            Some(a) => {
-                keep_cells
-                    && a.levels.first().is_some_and(|l| l.n_fine == m.n())
-                    && self.agg_regions == m.addr.regions
-            }
-            None => false,
-        };
+        let kept = keep_cells && self.keeps_cells_on(&m.addr);
+        let ahead = self.ahead.take();
         let (agg, pats) = if kept {
             let a = self.agg.clone().unwrap();
             match m.addr.appended_at {
-                Some(base) => self.extended(&a, m, base),
+                Some(base) => match ahead {
+                    Some((id, agg, pats)) if id == m.addr.id => (agg, pats),
+                    _ => self.extended(&a, &m.addr, base),
+                },
                 None => {
                     let agg = super::agglomeration::reface(&a, &m.addr.lower, &m.addr.upper);
                     let pats = patterns(&agg);
@@ -302,18 +303,43 @@ impl Gamg {
         self.agg_regions = m.addr.regions.clone();
     }
 
-    /// The kept agglomeration `a` on `m`'s addressing, whose first `base.0` faces are those
-    /// of the addressing `base.1` (a re-stitched mesh's base faces): each level's static part
-    /// is built once (again for another base), then only the new faces are added to it,
-    /// level by level, with its compressed-row pattern.
+    /// Whether the cell agglomeration is kept for a matrix on `addr` (the same cells, the
+    /// faces maybe others): only if built with the same regions, as agglomerates that span a
+    /// re-matched interface would join cells that are no longer neighbours.
+    fn keeps_cells_on(&self, addr: &LduAddressing) -> bool {
+        self.agg.as_ref().is_some_and(|a| {
+            a.levels.first().is_some_and(|l| l.n_fine == addr.n_cells)
+                && self.agg_regions == addr.regions
+        })
+    }
+
+    /// [`LinearSolver::prepare_addressing`]: the kept hierarchy extended to a re-stitched
+    /// addressing, as the next solve on it would extend it.
+    fn extend_ahead(&mut self, addr: &LduAddressing) {
+        self.ahead = None;
+        let Some(base) = addr.appended_at else {
+            return;
+        };
+        if !self.params.cache_agglomeration || !self.keeps_cells_on(addr) {
+            return;
+        }
+        let a = self.agg.clone().unwrap();
+        let (agg, pats) = self.extended(&a, addr, base);
+        self.ahead = Some((addr.id, agg, pats));
+    }
+
+    /// The kept agglomeration `a` on the addressing `addr`, whose first `base.0` faces are
+    /// those of the addressing `base.1` (a re-stitched mesh's base faces): each level's
+    /// static part is built once (again for another base), then only the new faces are added
+    /// to it, level by level, with its compressed-row pattern.
     fn extended(
         &mut self,
         a: &Agglomeration,
-        m: &LduMatrix,
+        addr: &LduAddressing,
         base: (usize, u64),
     ) -> (Agglomeration, Vec<Arc<CsrPattern>>) {
         let nb = base.0;
-        let (sl, su) = (&m.addr.lower[..nb], &m.addr.upper[..nb]);
+        let (sl, su) = (&addr.lower[..nb], &addr.upper[..nb]);
         let valid = self
             .statics
             .as_ref()
@@ -336,7 +362,7 @@ impl Gamg {
         let mut pats = Vec::with_capacity(a.levels.len());
         for st in &statics.levels {
             let (dl, du): (&[u32], &[u32]) = match levels.last() {
-                None => (&m.addr.lower[nb..], &m.addr.upper[nb..]),
+                None => (&addr.lower[nb..], &addr.upper[nb..]),
                 Some(p) => {
                     let p: &AggLevel = p;
                     let k = pats.len() - 1;
@@ -686,6 +712,10 @@ impl Gamg {
 }
 
 impl LinearSolver for Gamg {
+    fn prepare_addressing(&mut self, addr: &LduAddressing) {
+        self.extend_ahead(addr);
+    }
+
     fn solve(&mut self, m: &LduMatrix, x: &mut [f64], b: &[f64]) -> SolverPerformance {
         assert_eq!(x.len(), m.n(), "GAMG: x has the wrong length");
         assert_eq!(b.len(), m.n(), "GAMG: b has the wrong length");
@@ -994,6 +1024,59 @@ mod tests {
             }
         }
         assert!(ext.statics.is_some() && reb.statics.is_none());
+    }
+
+    /// The levels of a re-stitched addressing extended ahead ([`LinearSolver::prepare_addressing`],
+    /// as a rotor/stator run does beside the Θ solve) are the ones the next solve on that
+    /// addressing uses, and it solves bit for bit as the solver that extends them itself;
+    /// levels made for another addressing are not used.
+    #[test]
+    fn levels_extended_ahead_are_taken_by_the_next_solve() {
+        let n = 16;
+        let m0 = shifted_pair(n, 0);
+        let per = n * n * 2;
+        let own: Vec<(u32, u32)> = (0..m0.addr.n_faces())
+            .map(|f| (m0.addr.lower[f], m0.addr.upper[f]))
+            .filter(|&(a, b)| ((a as usize) < per) == ((b as usize) < per))
+            .collect();
+        let (bl, bu): (Vec<u32>, Vec<u32>) = own.into_iter().unzip();
+        let base = crate::matrix::LduAddressing::new(2 * per, bl, bu);
+        let mut ahead = Gamg::new("p", params(1e-10));
+        let mut plain = Gamg::new("p", params(1e-10));
+        for (i, shift) in [0, 3, 7, 3].into_iter().enumerate() {
+            let m = shifted_pair_as(n, shift, Some(&base));
+            // (after the first solve, which agglomerates: a wrong addressing's levels first,
+            // on the third re-match, to be dropped)
+            if i == 2 {
+                let other = shifted_pair_as(n, 5, Some(&base));
+                ahead.prepare_addressing(&other.addr);
+                assert!(ahead.ahead.is_some());
+            } else if i > 0 {
+                ahead.prepare_addressing(&m.addr);
+            }
+            let made: Option<Vec<Arc<CsrPattern>>> = ahead
+                .ahead
+                .as_ref()
+                .filter(|(id, _, _)| *id == m.addr.id)
+                .map(|(_, _, p)| p.clone());
+            assert_eq!(made.is_some(), i == 1 || i == 3, "re-match {i}");
+            let xr = reference_field(m.n());
+            let b = rhs_of(&m, &xr);
+            let (mut xa, mut xp) = (vec![0.0; m.n()], vec![0.0; m.n()]);
+            let (pa, pp) = (ahead.solve(&m, &mut xa, &b), plain.solve(&m, &mut xp, &b));
+            assert!(pa.converged, "{pa}");
+            assert_eq!(pa.n_iterations, pp.n_iterations, "re-match {i}");
+            assert_eq!(xa, xp, "re-match {i}: not bit for bit");
+            assert!(ahead.ahead.is_none());
+            if let Some(p) = made {
+                for (lev, pat) in ahead.levels.iter().zip(&p) {
+                    assert!(
+                        Arc::ptr_eq(&lev.csr.pat, pat),
+                        "re-match {i}: not the levels made ahead"
+                    );
+                }
+            }
+        }
     }
 
     #[test]

@@ -370,8 +370,12 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
                             };
                             ivs.carry_fluxes(&mm.stitched, &mut f.phi);
                             ivs.carry_rest(&mm.stitched, &geo.face_areas, &mut f);
+                            // (and the linear solvers' work on it, e.g. GAMG's levels)
+                            let addressing = mm.addressing(mesh);
+                            tc.solvers.prepare_addressing(&addressing);
                             Ahead {
-                                addressing: mm.addressing(mesh),
+                                addressing,
+                                derived: TwoPhaseCase::mesh_derived(tc.setup.g, mesh, geo),
                                 reconstruction: rec.map(|a| {
                                     Arc::new((*a).clone().refit(
                                         mesh,
@@ -597,6 +601,7 @@ pub fn write_state(
 /// face fields' interface values with the fields taken over (to be carried).
 struct Ahead {
     addressing: LduAddressing,
+    derived: super::solver::MeshDerived,
     reconstruction: Option<Arc<super::solver::Reconstruction>>,
     faces: FaceFields,
 }
@@ -753,9 +758,14 @@ fn move_mesh(
             mm.cell_regions(),
         )
     });
-    let (ahead_addr, ahead_rec, ahead_faces) = match ahead {
-        Some(a) => (Some(a.addressing), Some(a.reconstruction), Some(a.faces)),
-        None => (None, None, None),
+    let (ahead_addr, ahead_derived, ahead_rec, ahead_faces) = match ahead {
+        Some(a) => (
+            Some(a.addressing),
+            Some(a.derived),
+            Some(a.reconstruction),
+            Some(a.faces),
+        ),
+        None => (None, None, None, None),
     };
     // (the face fields still to carry, or those carried beside the last Θ solve)
     let (faces, carried) = match ahead_faces {
@@ -786,7 +796,7 @@ fn move_mesh(
     // the new stitched geometry before the hand-over (the per-area coefficients divide by
     // its |S|)
     mm.hand_over(&mut tc.mesh, &mut tc.geo);
-    tc.mesh_changed();
+    tc.mesh_changed(ahead_derived);
     // the flux reconstruction's geometry refitted (the turned cells' and the interface
     // cells' anew, the other static cells' kept) and the matrix addressing built, beside
     // the carrying over of the face fields
@@ -821,7 +831,11 @@ fn move_mesh(
             if let (Some(ivs), Some(f)) = (ivs.as_ref(), faces.as_mut()) {
                 ivs.carry_rest(s, &geo.face_areas, f);
             }
-            ahead_addr.unwrap_or_else(|| mmr.addressing(mesh))
+            ahead_addr.unwrap_or_else(|| {
+                let addr = mmr.addressing(mesh);
+                tc.solvers.prepare_addressing(&addr);
+                addr
+            })
         },
     );
     let f = carried.unwrap_or_else(|| {
@@ -843,7 +857,6 @@ fn move_mesh(
     tc.addr = Arc::new(addr);
     tc.mesh_phi = Some(mm.mesh_phi.clone());
     tc.wall_velocity = Some(mm.face_velocity.clone());
-    tc.update_gh();
     // movingWallVelocity: the wall moves with the mesh (both phases)
     for (pi, p) in mm.base.patches.iter().enumerate() {
         for k in 0..2 {

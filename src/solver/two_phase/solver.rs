@@ -294,6 +294,16 @@ pub struct TwoPhaseCase {
     pub rotor_turn: Option<(nalgebra::Matrix3<f64>, std::sync::Arc<Vec<u32>>)>,
 }
 
+/// What a case needs of its mesh beside the mesh itself ([`TwoPhaseCase::mesh_derived`]).
+pub struct MeshDerived {
+    /// The cells next to a non-conformal interface ([`interface_cells`]).
+    pub interface_at: Option<Vec<bool>>,
+    /// g·x at the cell centres.
+    pub gh: Vec<f64>,
+    /// g·x at the face centres.
+    pub ghf: Vec<f64>,
+}
+
 /// The fields of a run.
 pub struct TwoPhaseState {
     /// α of the dispersed phase (`alpha.<particles>`).
@@ -463,10 +473,22 @@ impl TwoPhaseCase {
         }
     }
 
-    /// What depends on the mesh's connectivity alone brought up to date after `mesh` was
-    /// replaced (a re-stitched rotor/stator interface): the interface cells.
-    pub fn mesh_changed(&mut self) {
-        self.interface_at = interface_cells(&self.mesh);
+    /// What depends on the mesh alone brought up to date after `mesh` and `geo` were
+    /// replaced (a re-stitched rotor/stator interface): the interface cells and g·x at the
+    /// cell and face centres, from `ahead` where they were made for this mesh beforehand
+    /// ([`TwoPhaseCase::mesh_derived`], e.g. beside the last step's Θ solve).
+    pub fn mesh_changed(&mut self, ahead: Option<MeshDerived>) {
+        let m = ahead.unwrap_or_else(|| Self::mesh_derived(self.setup.g, &self.mesh, &self.geo));
+        (self.interface_at, self.gh, self.ghf) = (m.interface_at, m.gh, m.ghf);
+    }
+
+    /// What [`TwoPhaseCase::mesh_changed`] needs of a mesh, made from the mesh alone.
+    pub fn mesh_derived(g: Vec3, mesh: &PolyMesh, geo: &Geometry) -> MeshDerived {
+        MeshDerived {
+            interface_at: interface_cells(mesh),
+            gh: geo.cell_centres.iter().map(|x| g.dot(x)).collect(),
+            ghf: geo.face_centres.iter().map(|x| g.dot(x)).collect(),
+        }
     }
 
     /// [`velocity_gradient`] of `u` on this case's mesh (its interface cells kept).
@@ -477,13 +499,6 @@ impl TwoPhaseCase {
             "mesh_changed not called"
         );
         fvc::tensor::grad_vector_with(&self.mesh, &self.geo, u, self.interface_at.as_deref())
-    }
-
-    /// g·x at cell and face centres (again after the mesh moved).
-    pub fn update_gh(&mut self) {
-        let g = self.setup.g;
-        self.gh = self.geo.cell_centres.iter().map(|x| g.dot(x)).collect();
-        self.ghf = self.geo.face_centres.iter().map(|x| g.dot(x)).collect();
     }
 
     /// MRF: the frame flux (Ω × (x − x0))·S of the zones' faces as the "mesh flux", so that
