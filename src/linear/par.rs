@@ -27,7 +27,10 @@ pub(crate) const CHUNK: usize = if cfg!(test) { 256 } else { 4096 };
 pub(crate) const PAR_MIN: usize = if cfg!(test) { 512 } else { 16384 };
 
 /// From this many entries (and below [`PAR_MIN`]) loops are two parts (the team's halves).
-pub(crate) const TEAM_MIN: usize = if cfg!(test) { 64 } else { 2048 };
+/// 512 rather than 2048 (session 32): V1's GAMG levels of 1274 and 630 rows on the team too,
+/// 3-5 % less wall time at 2 threads over four `scripts/bench-builds.sh` invocations (every
+/// round-by-round ratio below 1, each within that day's noise); 256 was no better.
+pub(crate) const TEAM_MIN: usize = if cfg!(test) { 64 } else { 512 };
 
 /// Where a loop of `n` < [`PAR_MIN`] entries is cut in two (None: one part): at the first
 /// multiple of 8 from n/2 (whole cache lines of f64 to each part).

@@ -1,4 +1,4 @@
-//! A two-thread team for the kernels of mid-size matrices (2 048 to 16 383 rows).
+//! A two-thread team for the kernels of mid-size matrices (512 to 16 383 rows).
 //!
 //! rayon hands work to a sleeping worker through the operating system (a futex wake-up,
 //! 5-50 µs on this project's machines), longer than a Gauss-Seidel sweep of a 5 120-cell
