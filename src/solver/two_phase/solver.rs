@@ -2338,13 +2338,14 @@ impl TwoPhaseCase {
         // diffusion flux
         let lap_flux = lap.flux(&st.alpha, mesh);
         let a = &st.alpha.internal;
+        let alpha_b = af_boundary_all(mesh, &st.alpha);
         for f in 0..mesh.n_faces() {
             st.alpha_phi[f] = if f < ni {
                 let (o, n) = (mesh.owner[f] as usize, mesh.neighbour[f] as usize);
                 let up = |phi: f64| if phi >= 0.0 { a[o] } else { a[n] };
                 up(phi_mix[f]) * phi_mix[f] + up(phi_rel[f]) * phi_rel[f]
             } else {
-                af_boundary(mesh, &st.alpha, f) * phi_mix[f]
+                alpha_b[f - ni] * phi_mix[f]
             } - lap_flux[f];
             if f < ni {
                 st.alpha_phi[f] += corr_flux[f];
@@ -2470,7 +2471,8 @@ impl TwoPhaseCase {
             }
         };
         let rho_m_b = |f: usize| rho_m_f[f];
-        let a_d_b = |f: usize| af_boundary(mesh, &st.alpha, f);
+        let alpha_b = af_boundary_all(mesh, &st.alpha);
+        let a_d_b = |f: usize| alpha_b[f - mesh.n_internal_faces()];
         // each phase's face coefficients, independent of the other's: built side by side
         // where there are threads (the same operations in the same order either way)
         let st_r: &TwoPhaseState = st;
@@ -2940,16 +2942,20 @@ pub(crate) fn bound_alpha(
 }
 
 /// The boundary value of α on boundary face `f` (the owner's value off patches with values).
-fn af_boundary(mesh: &PolyMesh, alpha: &GeoField<f64>, f: usize) -> f64 {
+/// α at every boundary face, in face order from the first boundary face: the patch's value
+/// where the patch holds values, the owner cell's elsewhere (one pass over the patches, not a
+/// patch search per face).
+fn af_boundary_all(mesh: &PolyMesh, alpha: &GeoField<f64>) -> Vec<f64> {
+    let ni = mesh.n_internal_faces();
+    let mut out: Vec<f64> = (ni..mesh.n_faces())
+        .map(|f| alpha.internal[mesh.owner[f] as usize])
+        .collect();
     for (pi, p) in mesh.patches.iter().enumerate() {
-        if p.range().contains(&f) {
-            if alpha.boundary[pi].len() == p.size {
-                return alpha.boundary[pi][f - p.start];
-            }
-            break;
+        if alpha.boundary[pi].len() == p.size {
+            out[p.start - ni..p.start - ni + p.size].copy_from_slice(&alpha.boundary[pi]);
         }
     }
-    alpha.internal[mesh.owner[f] as usize]
+    out
 }
 
 #[cfg(test)]
