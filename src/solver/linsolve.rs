@@ -6,13 +6,22 @@ use crate::case::SolverControls;
 use crate::io::foam::FoamError;
 use crate::linear::{self, LinearSolver, SolverPerformance};
 use crate::matrix::LduMatrix;
-use std::collections::HashMap;
-use std::sync::{Arc, Mutex};
+use std::collections::{HashMap, HashSet};
+use std::sync::{Arc, Condvar, Mutex};
+
+/// The cached solvers, and the keys of those out for [`SolverCache::prepare_addressing`].
+#[derive(Default)]
+struct Solvers {
+    map: HashMap<String, Box<dyn LinearSolver>>,
+    preparing: HashSet<String>,
+}
 
 /// Linear solvers of a run, by field and fvSolution entry.
 #[derive(Default)]
 pub struct SolverCache {
-    solvers: Mutex<HashMap<String, Box<dyn LinearSolver>>>,
+    solvers: Mutex<Solvers>,
+    /// Signalled when a solver out for preparation is back.
+    back: Condvar,
     /// OpenFOAM's `faceAreaPair` weights of the mesh's internal faces, given to every GAMG
     /// created ([`SolverCache::set_face_weights`]).
     face_weights: Mutex<Option<Arc<Vec<f64>>>>,
@@ -35,34 +44,41 @@ impl SolverCache {
         self.solvers
             .lock()
             .unwrap_or_else(|e| e.into_inner())
+            .map
             .clear();
     }
 
     /// Every cached solver does ahead the work of its next solve that depends on the
     /// addressing `addr` alone ([`linear::LinearSolver::prepare_addressing`]: GAMG's coarse
     /// levels of a re-stitched mesh), e.g. beside another field's solve. Each solver is taken
-    /// out of the cache for it, as for a solve, so solves of other fields go on meanwhile.
+    /// out of the cache for it, one at a time, so solves of other fields go on meanwhile; a
+    /// solve that wants one while it is out waits for it (never makes a fresh one: results
+    /// do not depend on the timing), and one out for a solve is passed over.
     pub fn prepare_addressing(&self, addr: &crate::matrix::LduAddressing) {
         let keys: Vec<String> = self
             .solvers
             .lock()
             .unwrap_or_else(|e| e.into_inner())
+            .map
             .keys()
             .cloned()
             .collect();
         for key in keys {
-            let taken = self
-                .solvers
-                .lock()
-                .unwrap_or_else(|e| e.into_inner())
-                .remove(&key);
+            let taken = {
+                let mut g = self.solvers.lock().unwrap_or_else(|e| e.into_inner());
+                let s = g.map.remove(&key);
+                if s.is_some() {
+                    g.preparing.insert(key.clone());
+                }
+                s
+            };
             if let Some(mut s) = taken {
                 s.prepare_addressing(addr);
-                self.solvers
-                    .lock()
-                    .unwrap_or_else(|e| e.into_inner())
-                    .entry(key)
-                    .or_insert(s);
+                let mut g = self.solvers.lock().unwrap_or_else(|e| e.into_inner());
+                g.preparing.remove(&key);
+                g.map.entry(key).or_insert(s);
+                drop(g);
+                self.back.notify_all();
             }
         }
     }
@@ -89,11 +105,18 @@ impl SolverCache {
         let key = format!("{field}/{entry}/{}/{kind}", m.n());
         // the solver is taken out of the map for the solve, so that solves of other fields
         // (a vector's components) can run at the same time
-        let taken = self
-            .solvers
-            .lock()
-            .unwrap_or_else(|e| e.into_inner())
-            .remove(&key);
+        let taken = {
+            let mut g = self.solvers.lock().unwrap_or_else(|e| e.into_inner());
+            loop {
+                if let Some(s) = g.map.remove(&key) {
+                    break Some(s);
+                }
+                if !g.preparing.contains(&key) {
+                    break None;
+                }
+                g = self.back.wait(g).unwrap_or_else(|e| e.into_inner());
+            }
+        };
         let mut solver = match taken {
             Some(s) => s,
             None => linear::select_with(
@@ -116,6 +139,7 @@ impl SolverCache {
         self.solvers
             .lock()
             .unwrap_or_else(|e| e.into_inner())
+            .map
             .insert(key, solver);
         Ok(perf)
     }
@@ -263,6 +287,71 @@ mod tests {
             .zip(&exact)
             .fold(0.0f64, |a, (u, v)| a.max((u - v).abs()));
         assert!(err < 1e-7, "max error {err:e}");
+    }
+
+    /// A solve that wants a solver while `prepare_addressing` has it out (on another thread,
+    /// as beside the Θ solve) waits for that one and never makes a fresh one, so results do
+    /// not depend on the timing.
+    #[test]
+    fn a_solve_waits_for_its_solver_out_for_preparation() {
+        use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+        struct Slow {
+            solves: Arc<AtomicUsize>,
+            out: Arc<AtomicBool>,
+        }
+        impl LinearSolver for Slow {
+            fn solve(&mut self, _m: &LduMatrix, _x: &mut [f64], _b: &[f64]) -> SolverPerformance {
+                self.solves.fetch_add(1, Ordering::SeqCst);
+                SolverPerformance {
+                    solver: "slow".into(),
+                    field: "p".into(),
+                    initial_residual: 0.0,
+                    final_residual: 0.0,
+                    n_iterations: 0,
+                    converged: true,
+                }
+            }
+            fn prepare_addressing(&mut self, _addr: &crate::matrix::LduAddressing) {
+                self.out.store(true, Ordering::SeqCst);
+                std::thread::sleep(std::time::Duration::from_millis(150));
+            }
+        }
+        let (m, b) = poisson_box(4, 4, 2);
+        let text = "FoamFile { version 2.0; format ascii; class dictionary; object fvSolution; }\n\
+                    solvers { p { solver PCG; preconditioner DIC; tolerance 1e-9; relTol 0; } }\n";
+        let sol = FvSolution {
+            dict: parse_str(text, "system/fvSolution").unwrap().dict,
+        };
+        let controls = sol.solver("p").unwrap();
+        let cache = SolverCache::default();
+        let (solves, out) = (
+            Arc::new(AtomicUsize::new(0)),
+            Arc::new(AtomicBool::new(false)),
+        );
+        let kind = if m.symmetric() {
+            "symmetric"
+        } else {
+            "asymmetric"
+        };
+        cache.solvers.lock().unwrap().map.insert(
+            format!("p/p/{}/{kind}", m.n()),
+            Box::new(Slow {
+                solves: solves.clone(),
+                out: out.clone(),
+            }),
+        );
+        std::thread::scope(|sc| {
+            sc.spawn(|| cache.prepare_addressing(&m.addr));
+            while !out.load(Ordering::SeqCst) {
+                std::thread::yield_now();
+            }
+            let mut x = vec![0.0; m.n()];
+            let perf = cache.solve(&m, &mut x, &b, &controls, "p", "p").unwrap();
+            assert_eq!(perf.solver, "slow", "a fresh solver was made: {perf}");
+        });
+        assert_eq!(solves.load(Ordering::SeqCst), 1);
+        assert_eq!(cache.solvers.lock().unwrap().map.len(), 1);
+        assert!(cache.solvers.lock().unwrap().preparing.is_empty());
     }
 }
 
