@@ -686,17 +686,24 @@ boundaryField {{ {patches} }}"
             .collect()
     }
 
-    /// An `empty` patch takes no coefficients in a new matrix; a term of a field that does not
-    /// say `empty` there still gets them (made where it sets them), sums keep them, and
-    /// `add_sp` is `add_scaled(sp, 1)` to the last bit.
-    #[test]
-    fn empty_patches_take_no_coefficients_unless_a_term_sets_them() {
-        let mut mesh = box_mesh(4, 3, 1);
+    /// A one-cell-thick box mesh whose z patches are `empty` (a 2-D case), its geometry and
+    /// addressing.
+    fn box_with_empty_z(nx: usize, ny: usize) -> (PolyMesh, Geometry, Arc<LduAddressing>) {
+        let mut mesh = box_mesh(nx, ny, 1);
         for p in mesh.patches.iter_mut().filter(|p| p.name.starts_with('z')) {
             p.patch_type = "empty".into();
         }
         let geo = Geometry::new(&mesh);
         let addr = Arc::new(LduAddressing::from_mesh(&mesh));
+        (mesh, geo, addr)
+    }
+
+    /// An `empty` patch takes no coefficients in a new matrix; a term of a field that does not
+    /// say `empty` there still gets them (made where it sets them), sums keep them, and
+    /// `add_sp` is `add_scaled(sp, 1)` to the last bit.
+    #[test]
+    fn empty_patches_take_no_coefficients_unless_a_term_sets_them() {
+        let (mesh, geo, addr) = box_with_empty_z(4, 3);
         let sizes = |m: &FvMatrix<f64>| -> Vec<(usize, usize)> {
             (0..mesh.patches.len())
                 .map(|pi| (m.internal_coeffs[pi].len(), m.boundary_coeffs[pi].len()))
@@ -753,12 +760,7 @@ boundaryField {{ {patches} }}"
     /// gradient and `empty` patches, on a matrix that already holds a convection term.
     #[test]
     fn add_laplacian_uncorrected_is_add_scaled_of_the_laplacian() {
-        let mut mesh = box_mesh(5, 4, 1);
-        for p in mesh.patches.iter_mut().filter(|p| p.name.starts_with('z')) {
-            p.patch_type = "empty".into();
-        }
-        let geo = Geometry::new(&mesh);
-        let addr = Arc::new(LduAddressing::from_mesh(&mesh));
+        let (mesh, geo, addr) = box_with_empty_z(5, 4);
         fn with_bcs<T: FieldValue>(
             mesh: &PolyMesh,
             geo: &Geometry,

@@ -935,6 +935,19 @@ mod tests {
         m
     }
 
+    /// The base addressing of [`shifted_pair_as`]: the boxes' own faces (those of the sorted
+    /// pairs that do not couple the boxes), to which a re-match appends the coupling faces.
+    fn pair_base(n: usize) -> crate::matrix::LduAddressing {
+        let m0 = shifted_pair(n, 0);
+        let per = n * n * 2;
+        let own: Vec<(u32, u32)> = (0..m0.addr.n_faces())
+            .map(|f| (m0.addr.lower[f], m0.addr.upper[f]))
+            .filter(|&(a, b)| ((a as usize) < per) == ((b as usize) < per))
+            .collect();
+        let (bl, bu): (Vec<u32>, Vec<u32>) = own.into_iter().unzip();
+        crate::matrix::LduAddressing::new(2 * per, bl, bu)
+    }
+
     /// An agglomeration kept across a re-matched interface stays as good as a fresh one:
     /// with cell regions no agglomerate spans the interface, so the one built for the first
     /// matching needs no more V-cycles at another angle than one built there.
@@ -988,15 +1001,7 @@ mod tests {
         let n = 20;
         let mut ext = Gamg::new("p", params(1e-10));
         let mut reb = Gamg::new("p", params(1e-10));
-        // the boxes' own faces (those of the sorted pairs that do not couple the boxes)
-        let m0 = shifted_pair(n, 0);
-        let per = n * n * 2;
-        let own: Vec<(u32, u32)> = (0..m0.addr.n_faces())
-            .map(|f| (m0.addr.lower[f], m0.addr.upper[f]))
-            .filter(|&(a, b)| ((a as usize) < per) == ((b as usize) < per))
-            .collect();
-        let (bl, bu): (Vec<u32>, Vec<u32>) = own.into_iter().unzip();
-        let base = crate::matrix::LduAddressing::new(2 * per, bl, bu);
+        let base = pair_base(n);
         for (i, shift) in [0, 3, 4, 11, 0].into_iter().enumerate() {
             let (ma, ms) = (
                 shifted_pair_as(n, shift, Some(&base)),
@@ -1033,14 +1038,7 @@ mod tests {
     #[test]
     fn levels_extended_ahead_are_taken_by_the_next_solve() {
         let n = 16;
-        let m0 = shifted_pair(n, 0);
-        let per = n * n * 2;
-        let own: Vec<(u32, u32)> = (0..m0.addr.n_faces())
-            .map(|f| (m0.addr.lower[f], m0.addr.upper[f]))
-            .filter(|&(a, b)| ((a as usize) < per) == ((b as usize) < per))
-            .collect();
-        let (bl, bu): (Vec<u32>, Vec<u32>) = own.into_iter().unzip();
-        let base = crate::matrix::LduAddressing::new(2 * per, bl, bu);
+        let base = pair_base(n);
         let mut ahead = Gamg::new("p", params(1e-10));
         let mut plain = Gamg::new("p", params(1e-10));
         for (i, shift) in [0, 3, 7, 3].into_iter().enumerate() {
