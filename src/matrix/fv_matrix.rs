@@ -211,9 +211,7 @@ impl<T: FieldValue> FvMatrix<T> {
     /// [`Self::component_system`] of a matrix not needed afterwards: its coefficients become
     /// the scalar system's without a copy.
     pub fn into_component_system(mut self, k: usize, mesh: &PolyMesh) -> (LduMatrix, Vec<f64>) {
-        let empty = LduMatrix::empty(self.ldu.addr.clone());
-        let m = std::mem::replace(&mut self.ldu, empty);
-        self.component_system_of(m, k, mesh)
+        self.take_component_system(k, mesh)
     }
 
     /// [`Self::component_system`] without a copy of the coefficients: they move into the
