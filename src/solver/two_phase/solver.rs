@@ -1060,8 +1060,10 @@ impl Reconstruction {
     /// The same on a re-stitched mesh `mesh`/`geo` whose cells outside `changed` kept their
     /// faces (the static cells away from the interface, see
     /// [`crate::motion::MovingMesh::restitched_cells`]: their base faces keep their order):
-    /// their tensors are taken over, the others' and every unit normal recomputed. Equal, bit
-    /// for bit, to [`Reconstruction::new`] of the new mesh. The old reconstruction's arrays
+    /// their tensors are taken over, the others' recomputed; so are the unit normals of the
+    /// faces no changed cell touches where the face count is the old one (the same number of
+    /// sub-faces: the boundary block did not move), else every unit normal is recomputed.
+    /// Equal, bit for bit, to [`Reconstruction::new`] of the new mesh. The old reconstruction's arrays
     /// are reused (no zeroed tensor for every cell, no fresh array of unit normals): only the
     /// changed cells' tensors are summed, in face order.
     pub fn refit(self, mesh: &PolyMesh, geo: &Geometry, changed: &[bool]) -> Self {
@@ -1074,6 +1076,10 @@ impl Reconstruction {
         );
         let Reconstruction { mut inv, mut unit } = self;
         let nf = mesh.n_faces();
+        // the same number of faces: the same sub-face count, so every face of an unchanged
+        // cell is the face it was (base faces keep their order, the boundary block its
+        // place) and keeps its unit normal; else every unit normal anew
+        let same_faces = unit.len() == nf;
         unit.resize(nf, Vec3::zeros());
         // the changed cells' slots in a compact array of sums
         let mut slot = vec![u32::MAX; mesh.n_cells];
@@ -1085,6 +1091,16 @@ impl Reconstruction {
         let mut t = vec![Matrix3::<f64>::zeros(); n_changed as usize];
         let ni = mesh.n_internal_faces();
         for f in 0..nf {
+            let so = slot[mesh.owner[f] as usize];
+            let sn = if f < ni {
+                slot[mesh.neighbour[f] as usize]
+            } else {
+                u32::MAX
+            };
+            let touched = so != u32::MAX || sn != u32::MAX;
+            if !touched && same_faces {
+                continue;
+            }
             let s = &geo.face_areas[f];
             let m = s.norm();
             if m == 0.0 {
@@ -1092,13 +1108,7 @@ impl Reconstruction {
                 continue;
             }
             unit[f] = s / m;
-            let so = slot[mesh.owner[f] as usize];
-            let sn = if f < ni {
-                slot[mesh.neighbour[f] as usize]
-            } else {
-                u32::MAX
-            };
-            if so == u32::MAX && sn == u32::MAX {
+            if !touched {
                 continue;
             }
             let ss = s * s.transpose() / m;
