@@ -353,37 +353,58 @@ pub fn run(case: &Path, quiet: bool, stop: Arc<AtomicBool>) -> Result<f64, FoamE
                         .clone();
                     Some(Box::new(move |tc: &TwoPhaseCase, st: &TwoPhaseState| {
                         let t0 = std::time::Instant::now();
-                        // the defects on the fields' configuration, then the new one
-                        let defect = defects(tc, st);
-                        let r = mm.move_to(t1).map(|()| {
-                            let ivs = Ivs::of(mm.previous(), &tc.geo, st, &defect);
+                        // the defects on the fields' configuration beside the move to the
+                        // new one; then four independent parts by rayon::join: the time
+                        // loop's thread takes what is left of them once its Θ is solved,
+                        // instead of waiting for this thread to do them in turn
+                        let (defect, moved) = rayon::join(|| defects(tc, st), || mm.move_to(t1));
+                        let mm: &MovingMesh = mm;
+                        let r = moved.map(|()| {
                             let (mesh, geo) = (&mm.stitched.mesh, &mm.stitched.geo);
-                            // the face fields carried into copies (the solver's stay as they
-                            // are until the next step takes these)
-                            let mut f = FaceFields {
-                                phi: st.phi.clone(),
-                                defect,
-                                defect_old: st.ddt_defect.clone(),
-                                phi_star: st.phi_star.clone(),
-                                dps: st.dps.clone(),
-                                mob_d: st.mob_d.clone(),
+                            let carry = || {
+                                let ivs = Ivs::of(mm.previous(), &tc.geo, st, &defect);
+                                // the face fields carried into copies (the solver's stay as
+                                // they are until the next step takes these)
+                                let mut f = FaceFields {
+                                    phi: st.phi.clone(),
+                                    defect,
+                                    defect_old: st.ddt_defect.clone(),
+                                    phi_star: st.phi_star.clone(),
+                                    dps: st.dps.clone(),
+                                    mob_d: st.mob_d.clone(),
+                                };
+                                ivs.carry_fluxes(&mm.stitched, &mut f.phi);
+                                ivs.carry_rest(&mm.stitched, &geo.face_areas, &mut f);
+                                f
                             };
-                            ivs.carry_fluxes(&mm.stitched, &mut f.phi);
-                            ivs.carry_rest(&mm.stitched, &geo.face_areas, &mut f);
-                            // (and the linear solvers' work on it, e.g. GAMG's levels)
-                            let addressing = mm.addressing(mesh);
-                            tc.solvers.prepare_addressing(&addressing);
-                            Ahead {
-                                addressing,
-                                derived: TwoPhaseCase::mesh_derived(tc.setup.g, mesh, geo),
-                                reconstruction: rec.map(|a| {
+                            // the matrix addressing and the linear solvers' work on it
+                            // (e.g. GAMG's levels)
+                            let addressing = || {
+                                let a = mm.addressing(mesh);
+                                tc.solvers.prepare_addressing(&a);
+                                a
+                            };
+                            let derived = || TwoPhaseCase::mesh_derived(tc.setup.g, mesh, geo);
+                            let refit = || {
+                                rec.map(|a| {
                                     Arc::new((*a).clone().refit(
                                         mesh,
                                         geo,
                                         &mm.restitched_cells(mesh),
                                     ))
-                                }),
-                                faces: f,
+                                })
+                            };
+                            // the longest part (the addressing) first on this thread, the
+                            // rest left for the other to take
+                            let (addressing, (faces, (derived, reconstruction))) =
+                                rayon::join(addressing, || {
+                                    rayon::join(carry, || rayon::join(derived, refit))
+                                });
+                            Ahead {
+                                addressing,
+                                derived,
+                                reconstruction,
+                                faces,
                             }
                         });
                         *beside += t0.elapsed().as_secs_f64();
