@@ -1063,9 +1063,9 @@ impl Reconstruction {
     /// their tensors are taken over, the others' recomputed; so are the unit normals of the
     /// faces no changed cell touches where the face count is the old one (the same number of
     /// sub-faces: the boundary block did not move), else every unit normal is recomputed.
-    /// Equal, bit for bit, to [`Reconstruction::new`] of the new mesh. The old reconstruction's arrays
-    /// are reused (no zeroed tensor for every cell, no fresh array of unit normals): only the
-    /// changed cells' tensors are summed, in face order.
+    /// Equal, bit for bit, to [`Reconstruction::new`] of the new mesh. The old
+    /// reconstruction's arrays are reused (no zeroed tensor for every cell, no fresh array of
+    /// unit normals): only the changed cells' tensors are summed, in face order.
     pub fn refit(self, mesh: &PolyMesh, geo: &Geometry, changed: &[bool]) -> Self {
         use nalgebra::Matrix3;
         assert_eq!(changed.len(), mesh.n_cells, "refit: one flag a cell");
