@@ -2951,7 +2951,6 @@ pub(crate) fn bound_alpha(
     r
 }
 
-/// The boundary value of α on boundary face `f` (the owner's value off patches with values).
 /// α at every boundary face, in face order from the first boundary face: the patch's value
 /// where the patch holds values, the owner cell's elsewhere (one pass over the patches, not a
 /// patch search per face).
