@@ -32,6 +32,10 @@ pub(crate) const PAR_MIN: usize = if cfg!(test) { 512 } else { 16384 };
 /// round-by-round ratio below 1, each within that day's noise); 256 was no better.
 pub(crate) const TEAM_MIN: usize = if cfg!(test) { 64 } else { 512 };
 
+/// Up to this many entries the element-wise loops of [`for_cells`] run as the team's two
+/// halves in a pool of at most two threads, whatever [`PAR_MIN`] says.
+pub(crate) const TEAM_MAX_ELEMENTWISE: usize = if cfg!(test) { 2048 } else { 65536 };
+
 /// Where a loop of `n` < [`PAR_MIN`] entries is cut in two (None: one part): at the first
 /// multiple of 8 from n/2 (whole cache lines of f64 to each part).
 #[inline]
@@ -229,7 +233,8 @@ where
 
 /// `f(start, parts)` over the same entries of the `K` equal-length slices `outs`, each entry
 /// written once from its own index (no reduction, so the split cannot change a result):
-/// rayon over chunks of [`CHUNK`] from [`PAR_MIN`] entries on, the team's two halves from
+/// rayon over chunks of [`CHUNK`] from [`PAR_MIN`] entries on (from
+/// [`TEAM_MAX_ELEMENTWISE`] in a pool of at most two threads), the team's two halves from
 /// [`TEAM_MIN`], one part below.
 pub(crate) fn for_cells<T: Send, const K: usize, F>(outs: [&mut [T]; K], f: F)
 where
@@ -249,7 +254,11 @@ where
         });
         f(a, sl);
     };
-    if n >= PAR_MIN {
+    // (no reduction: where the cut falls cannot change a result, so a pool of two threads
+    // keeps the team's halves up to TEAM_MAX_ELEMENTWISE: a 2-D mesh's face loops, half of
+    // them empty faces, pass PAR_MIN at a few thousand cells)
+    let team_halves = n < TEAM_MAX_ELEMENTWISE && rayon::current_num_threads() <= 2;
+    if n >= PAR_MIN && !team_halves {
         (0..n.div_ceil(CHUNK))
             .into_par_iter()
             .for_each(|c| part(c * CHUNK, ((c + 1) * CHUNK).min(n)));
@@ -349,9 +358,16 @@ mod tests {
 
     #[test]
     fn for_cells_writes_every_entry_once_on_any_pool() {
-        // one part, the team's halves, rayon's chunks
-        for n in [TEAM_MIN - 1, TEAM_MIN, PAR_MIN - 1, PAR_MIN + 3 * CHUNK + 5] {
-            for t in [1, 2] {
+        // one part, the team's halves, rayon's chunks (from PAR_MIN with 3 threads, from
+        // TEAM_MAX_ELEMENTWISE with 1 or 2)
+        for n in [
+            TEAM_MIN - 1,
+            TEAM_MIN,
+            PAR_MIN - 1,
+            PAR_MIN + 3 * CHUNK + 5,
+            TEAM_MAX_ELEMENTWISE + 3 * CHUNK + 5,
+        ] {
+            for t in [1, 2, 3] {
                 let (a, b) = rayon::ThreadPoolBuilder::new()
                     .num_threads(t)
                     .build()

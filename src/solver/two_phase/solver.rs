@@ -1621,15 +1621,23 @@ impl TwoPhaseCase {
             self.update_granular_wall_bcs(st, &props, t, self.wall_velocity.as_deref())?;
             let ph_d = &self.setup.phases[d];
             let ph_c = &self.setup.phases[c];
-            for cell in 0..ncells {
-                let slip = (st.u[d].internal[cell] - st.u[c].internal[cell]).norm();
-                st.k_drag[cell] = self.setup.drag.k(
-                    st.alpha.internal[cell].max(0.0),
-                    slip,
-                    rho_cells[c][cell],
-                    ph_c.mu,
-                    ph_d.diameter,
-                );
+            // (cell by cell, each entry from its own cell: the team's halves where there are
+            // threads, the same values either way)
+            {
+                let (u, alpha) = (&st.u, &st.alpha.internal);
+                crate::linear::par::for_cells([&mut st.k_drag[..]], |s, [kd]| {
+                    for (i, kc) in kd.iter_mut().enumerate() {
+                        let cell = s + i;
+                        let slip = (u[d].internal[cell] - u[c].internal[cell]).norm();
+                        *kc = self.setup.drag.k(
+                            alpha[cell].max(0.0),
+                            slip,
+                            rho_cells[c][cell],
+                            ph_c.mu,
+                            ph_d.diameter,
+                        );
+                    }
+                });
             }
             self.check_finite(st, t)?;
             let alpha_k = |k: usize, cell: usize| -> f64 {
@@ -1645,10 +1653,13 @@ impl TwoPhaseCase {
             let mut lambda_cells: [Vec<f64>; 2] = [vec![0.0; ncells], vec![0.0; ncells]];
             mu_cells[d] = props.mu.clone();
             lambda_cells[d] = props.lambda.clone();
-            for cell in 0..ncells {
-                let nut = st.k_eps.as_ref().map_or(0.0, |t| t.nut[cell]);
-                mu_cells[c][cell] = alpha_k(c, cell).max(0.0) * (ph_c.mu + rho[c][cell] * nut);
-            }
+            crate::linear::par::for_cells([&mut mu_cells[c][..]], |s, [m]| {
+                for (i, mc) in m.iter_mut().enumerate() {
+                    let cell = s + i;
+                    let nut = st.k_eps.as_ref().map_or(0.0, |t| t.nut[cell]);
+                    *mc = alpha_k(c, cell).max(0.0) * (ph_c.mu + rho[c][cell] * nut);
+                }
+            });
             let mut ddt_coeff: [Vec<f64>; 2] = [vec![0.0; ncells], vec![0.0; ncells]];
             // virtual mass (constantCoefficient): F_vm = Cvm ρ_c α_d (DU_c/Dt − DU_d/Dt) on
             // the particles and its opposite on the gas; each phase's own acceleration
@@ -1669,13 +1680,22 @@ impl TwoPhaseCase {
                     v.x * t[2] + v.y * t[5] + v.z * t[8],
                 )
             };
-            for k in 0..2 {
-                let res = self.setup.phases[k].residual_alpha;
-                for cell in 0..ncells {
-                    let a = alpha_k(k, cell).max(0.0);
-                    ddt_coeff[k][cell] = ddt_old.c[k]
-                        * ((a + (res - a).max(0.0)) * rho[k][cell] / dt + vm[cell] / dt);
-                }
+            {
+                let [dc0, dc1] = &mut ddt_coeff;
+                let (res0, res1) = (
+                    self.setup.phases[0].residual_alpha,
+                    self.setup.phases[1].residual_alpha,
+                );
+                crate::linear::par::for_cells([&mut dc0[..], &mut dc1[..]], |s, [o0, o1]| {
+                    for (k, (out, res)) in [(o0, res0), (o1, res1)].into_iter().enumerate() {
+                        for (i, x) in out.iter_mut().enumerate() {
+                            let cell = s + i;
+                            let a = alpha_k(k, cell).max(0.0);
+                            *x = ddt_old.c[k]
+                                * ((a + (res - a).max(0.0)) * rho[k][cell] / dt + vm[cell] / dt);
+                        }
+                    }
+                });
             }
             // the two phases' matrices are independent: built side by side where there are
             // threads (the same operations in the same order either way)
@@ -1777,9 +1797,9 @@ impl TwoPhaseCase {
             let eqns: Vec<FvMatrix<Vec3>> = vec![m0, m1];
             // momentum predictor
             // the hydrostatic density ρ_h (ρ_m, or ρ_c with `hydrostaticDensity continuous`)
-            let rho_m: Vec<f64> = (0..ncells)
-                .map(|cell| self.rho_h(alpha_k(d, cell), rho[d][cell], rho[c][cell]))
-                .collect();
+            let rho_m: Vec<f64> = crate::linear::par::map_cells(ncells, |cell| {
+                self.rho_h(alpha_k(d, cell), rho[d][cell], rho[c][cell])
+            });
             if self.momentum_predictor {
                 let gp = fvc::grad(mesh, geo, &st.p_rgh);
                 let mut rho_m_field = st.alpha.clone_as("rho_m");
@@ -2043,6 +2063,22 @@ impl TwoPhaseCase {
                 ),
             ))
         };
+        // (a branch-free scan of everything first, the search only where it fails)
+        let all = |x: &[f64]| x.iter().fold(true, |ok, v| ok & v.is_finite());
+        let all_vec = |x: &[Vec3]| {
+            x.iter().fold(true, |ok, v| {
+                ok & v.x.is_finite() & v.y.is_finite() & v.z.is_finite()
+            })
+        };
+        if all(&st.alpha.internal)
+            && all_vec(&st.u[0].internal)
+            && all_vec(&st.u[1].internal)
+            && all(&st.p_rgh.internal)
+            && all(&st.k_drag)
+            && st.theta.as_ref().is_none_or(|th| all(&th.internal))
+        {
+            return Ok(());
+        }
         let dn = &self.setup.phases[self.d()].name;
         if let Some(c) = st.alpha.internal.iter().position(|a| !a.is_finite()) {
             return bad(&format!("alpha.{dn}"), c);
@@ -2208,17 +2244,21 @@ impl TwoPhaseCase {
         let mut phi_rel = vec![0.0; mesh.n_faces()];
         let phi_g = self.relative(&st.phi[c]);
         let a_lin = face_scalar(mesh, geo, &st.alpha.internal, Some(&st.alpha));
-        for f in 0..ni {
-            let a = a_lin[f].clamp(0.0, 1.0);
-            phi_mix[f] = a * phi_d[f] + (1.0 - a) * phi_g[f];
-            let r = phi_d[f] - phi_g[f];
-            let up = if r >= 0.0 {
-                mesh.neighbour[f] as usize
-            } else {
-                mesh.owner[f] as usize
-            };
-            phi_rel[f] = r * (1.0 - st.alpha.internal[up]).clamp(0.0, 1.0);
-        }
+        // (face by face: in parts where there are threads)
+        crate::linear::par::for_cells([&mut phi_mix[..ni], &mut phi_rel[..ni]], |s, [pm, pr]| {
+            for i in 0..pm.len() {
+                let f = s + i;
+                let a = a_lin[f].clamp(0.0, 1.0);
+                pm[i] = a * phi_d[f] + (1.0 - a) * phi_g[f];
+                let r = phi_d[f] - phi_g[f];
+                let up = if r >= 0.0 {
+                    mesh.neighbour[f] as usize
+                } else {
+                    mesh.owner[f] as usize
+                };
+                pr[i] = r * (1.0 - st.alpha.internal[up]).clamp(0.0, 1.0);
+            }
+        });
         // the two convection matrices side by side (independent)
         let div = |phi: &[f64]| {
             fvm::div(
@@ -2349,18 +2389,21 @@ impl TwoPhaseCase {
         let lap_flux = lap.flux(&st.alpha, mesh);
         let a = &st.alpha.internal;
         let alpha_b = af_boundary_all(mesh, &st.alpha);
-        for f in 0..mesh.n_faces() {
-            st.alpha_phi[f] = if f < ni {
-                let (o, n) = (mesh.owner[f] as usize, mesh.neighbour[f] as usize);
-                let up = |phi: f64| if phi >= 0.0 { a[o] } else { a[n] };
-                up(phi_mix[f]) * phi_mix[f] + up(phi_rel[f]) * phi_rel[f]
-            } else {
-                alpha_b[f - ni] * phi_mix[f]
-            } - lap_flux[f];
-            if f < ni {
-                st.alpha_phi[f] += corr_flux[f];
+        crate::linear::par::for_cells([&mut st.alpha_phi[..]], |s, [ap]| {
+            for (i, x) in ap.iter_mut().enumerate() {
+                let f = s + i;
+                *x = if f < ni {
+                    let (o, n) = (mesh.owner[f] as usize, mesh.neighbour[f] as usize);
+                    let up = |phi: f64| if phi >= 0.0 { a[o] } else { a[n] };
+                    up(phi_mix[f]) * phi_mix[f] + up(phi_rel[f]) * phi_rel[f]
+                } else {
+                    alpha_b[f - ni] * phi_mix[f]
+                } - lap_flux[f];
+                if f < ni {
+                    *x += corr_flux[f];
+                }
             }
-        }
+        });
         // α from its face fluxes, V (α − α⁰)/Δt + Σ_f F_f = 0 exactly: the linear solver's
         // tolerance then leaves no trace in Σ α V (the fluxes telescope)
         st.alpha.internal.copy_from_slice(old);
@@ -2463,11 +2506,11 @@ impl TwoPhaseCase {
                 1.0 - a
             }
         };
-        let mag_s: Vec<f64> = geo.face_areas.iter().map(|s| s.norm()).collect();
+        let mag_s: Vec<f64> = crate::linear::par::map_cells(nf, |f| geo.face_areas[f].norm());
         // ρ_m at faces and its snGrad
-        let rho_m_f: Vec<f64> = (0..nf)
-            .map(|f| self.rho_h(alpha_f(d, f), rho_faces[d][f], rho_faces[c][f]))
-            .collect();
+        let rho_m_f: Vec<f64> = crate::linear::par::map_cells(nf, |f| {
+            self.rho_h(alpha_f(d, f), rho_faces[d][f], rho_faces[c][f])
+        });
         // zero-area faces (the interface patches of a stitched mesh, slivers) carry
         // nothing: their delta coefficients need not be finite
         let sn = |x: &[f64], xb: &dyn Fn(usize) -> f64, f: usize| -> f64 {
@@ -2612,20 +2655,27 @@ impl TwoPhaseCase {
             }
         }
         // elimination and the pressure equation
-        let mut gamma = Vec::with_capacity(nf);
-        let mut cflux = Vec::with_capacity(nf);
-        let mut det = Vec::with_capacity(nf);
-        for f in 0..nf {
-            let (ad, ac) = (alpha_f(d, f), alpha_f(c, f));
-            let dt_ = 1.0 - bb[d][f] * bb[c][f];
-            det.push(dt_);
-            let cd = (big_b[d][f] + bb[d][f] * big_b[c][f]) / dt_;
-            let cc = (big_b[c][f] + bb[c][f] * big_b[d][f]) / dt_;
-            let dd_ = (a[d][f] + bb[d][f] * a[c][f]) / dt_;
-            let dc_ = (a[c][f] + bb[c][f] * a[d][f]) / dt_;
-            gamma.push(ad * dd_ + ac * dc_);
-            cflux.push(ad * cd + ac * cc);
-        }
+        // (face by face, each entry from its own face: in parts where there are threads)
+        let mut gamma = vec![0.0; nf];
+        let mut cflux = vec![0.0; nf];
+        let mut det = vec![0.0; nf];
+        crate::linear::par::for_cells(
+            [&mut gamma[..], &mut cflux[..], &mut det[..]],
+            |s, [gm, cf, de]| {
+                for (i, ((g, x), dv)) in gm.iter_mut().zip(cf).zip(de).enumerate() {
+                    let f = s + i;
+                    let (ad, ac) = (alpha_f(d, f), alpha_f(c, f));
+                    let dt_ = 1.0 - bb[d][f] * bb[c][f];
+                    *dv = dt_;
+                    let cd = (big_b[d][f] + bb[d][f] * big_b[c][f]) / dt_;
+                    let cc = (big_b[c][f] + bb[c][f] * big_b[d][f]) / dt_;
+                    let dd_ = (a[d][f] + bb[d][f] * a[c][f]) / dt_;
+                    let dc_ = (a[c][f] + bb[c][f] * a[d][f]) / dt_;
+                    *g = ad * dd_ + ac * dc_;
+                    *x = ad * cd + ac * cc;
+                }
+            },
+        );
         // empty faces carry nothing
         for (pi, p) in mesh.patches.iter().enumerate() {
             if st.p_rgh.bcs[pi].is_empty() {
@@ -2723,25 +2773,43 @@ impl TwoPhaseCase {
             }
         }
         // phase fluxes from the solved pressure
-        for f in 0..nf {
-            let g = if gamma[f] > 0.0 {
-                gflux[f] / gamma[f]
-            } else {
-                0.0
-            };
-            let pd = (big_b[d][f] + bb[d][f] * big_b[c][f] - (a[d][f] + bb[d][f] * a[c][f]) * g)
-                / det[f];
-            let pc = (big_b[c][f] + bb[c][f] * big_b[d][f] - (a[c][f] + bb[c][f] * a[d][f]) * g)
-                / det[f];
-            st.phi[d][f] = pd;
-            st.phi[c][f] = pc;
-            st.dps[f] = if fixed[d][f] { 0.0 } else { rp_d[f] / det[f] };
-            st.mob_d[f] = if fixed[d][f] || mag_s[f] == 0.0 {
-                0.0
-            } else {
-                ra_d_f[f] / det[f]
-            };
-            st.phi_star[f] = pd + ps_part[f] / det[f];
+        {
+            let [phi0, phi1] = &mut st.phi;
+            let (phi_d, phi_c) = if d == 0 { (phi0, phi1) } else { (phi1, phi0) };
+            crate::linear::par::for_cells(
+                [
+                    &mut phi_d[..],
+                    &mut phi_c[..],
+                    &mut st.dps[..],
+                    &mut st.mob_d[..],
+                    &mut st.phi_star[..],
+                ],
+                |s, [pd_, pc_, dps, mob, pstar]| {
+                    for i in 0..pd_.len() {
+                        let f = s + i;
+                        let g = if gamma[f] > 0.0 {
+                            gflux[f] / gamma[f]
+                        } else {
+                            0.0
+                        };
+                        let pd = (big_b[d][f] + bb[d][f] * big_b[c][f]
+                            - (a[d][f] + bb[d][f] * a[c][f]) * g)
+                            / det[f];
+                        let pc = (big_b[c][f] + bb[c][f] * big_b[d][f]
+                            - (a[c][f] + bb[c][f] * a[d][f]) * g)
+                            / det[f];
+                        pd_[i] = pd;
+                        pc_[i] = pc;
+                        dps[i] = if fixed[d][f] { 0.0 } else { rp_d[f] / det[f] };
+                        mob[i] = if fixed[d][f] || mag_s[f] == 0.0 {
+                            0.0
+                        } else {
+                            ra_d_f[f] / det[f]
+                        };
+                        pstar[i] = pd + ps_part[f] / det[f];
+                    }
+                },
+            );
         }
         for (pi, p) in mesh.patches.iter().enumerate() {
             if st.p_rgh.bcs[pi].is_empty() {
