@@ -215,18 +215,20 @@ pub fn interpolate_with(
 
 /// Linear interpolation of a cell scalar to all faces (cell value on boundary faces).
 pub fn interpolate(mesh: &PolyMesh, geo: &Geometry, x: &[f64]) -> Vec<f64> {
-    // every face written once (no zeroed array first)
     let (ni, nf) = (mesh.n_internal_faces(), mesh.n_faces());
+    // (face by face: in parts where there are threads)
     let (own, nei, w) = (&mesh.owner[..nf], &mesh.neighbour[..ni], &geo.weights[..ni]);
-    let mut out = Vec::with_capacity(nf);
-    out.extend(
-        own[..ni]
-            .iter()
-            .zip(nei)
-            .zip(w)
-            .map(|((&o, &n), &w)| w * x[o as usize] + (1.0 - w) * x[n as usize]),
-    );
-    out.extend(own[ni..].iter().map(|&o| x[o as usize]));
+    let mut out = vec![0.0; nf];
+    crate::linear::par::for_cells([&mut out[..]], |s, [o]| {
+        for (i, v) in o.iter_mut().enumerate() {
+            let f = s + i;
+            *v = if f < ni {
+                w[f] * x[own[f] as usize] + (1.0 - w[f]) * x[nei[f] as usize]
+            } else {
+                x[own[f] as usize]
+            };
+        }
+    });
     out
 }
 

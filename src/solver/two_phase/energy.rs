@@ -106,7 +106,27 @@ impl TwoPhaseCase {
 
     /// The densities of both phases, per cell and per face (constants repeated where the
     /// phase's density is constant).
-    pub(super) fn densities(&self, st: &TwoPhaseState) -> ([Vec<f64>; 2], [Vec<f64>; 2]) {
+    pub(super) fn densities(&self, st: &TwoPhaseState) -> std::sync::Arc<super::solver::Densities> {
+        let (nc, nf) = (self.mesh.n_cells, self.mesh.n_faces());
+        let varies = st.thermal.as_ref().is_some_and(|th| th.varies);
+        // constant densities: the arrays of the last call where the mesh's counts are the same
+        // (the arrays only hold the two constants)
+        if !varies {
+            let mut memo = self.density_memo.lock().unwrap_or_else(|e| e.into_inner());
+            if let Some(m) = memo
+                .as_ref()
+                .filter(|m| m.0[0].len() == nc && m.1[0].len() == nf)
+            {
+                return m.clone();
+            }
+            let m = std::sync::Arc::new(self.densities_of(st));
+            *memo = Some(m.clone());
+            return m;
+        }
+        std::sync::Arc::new(self.densities_of(st))
+    }
+
+    fn densities_of(&self, st: &TwoPhaseState) -> super::solver::Densities {
         let (nc, nf) = (self.mesh.n_cells, self.mesh.n_faces());
         let mut cells = [
             vec![self.setup.phases[0].rho; nc],

@@ -247,6 +247,10 @@ pub struct TwoPhaseCase {
     /// The kinetic-theory state of each cell at the α of the last [`TwoPhaseCase::contacts`]
     /// call.
     contact_memo: std::sync::Mutex<Option<Arc<Vec<crate::models::kinetic_theory::Contact>>>>,
+    /// The phases' constant densities at the cells and faces of the last
+    /// [`TwoPhaseCase::densities`] call where neither varies (rebuilt where the cell or face
+    /// count changes).
+    pub(super) density_memo: std::sync::Mutex<Option<Arc<Densities>>>,
     /// [`interface_cells`] of `mesh` (see [`TwoPhaseCase::mesh_changed`]).
     interface_at: Option<Vec<bool>>,
     /// Mesh.
@@ -293,6 +297,9 @@ pub struct TwoPhaseCase {
     /// outer iteration starts from the old velocities turned with their cells.
     pub rotor_turn: Option<(nalgebra::Matrix3<f64>, std::sync::Arc<Vec<u32>>)>,
 }
+
+/// Each phase's density at the cells (`.0`) and at the faces (`.1`).
+pub type Densities = ([Vec<f64>; 2], [Vec<f64>; 2]);
 
 /// What a case needs of its mesh beside the mesh itself ([`TwoPhaseCase::mesh_derived`]).
 pub struct MeshDerived {
@@ -442,6 +449,7 @@ impl TwoPhaseCase {
         Ok(TwoPhaseCase {
             reconstruction: std::sync::Mutex::new(None),
             contact_memo: std::sync::Mutex::new(None),
+            density_memo: std::sync::Mutex::new(None),
             interface_at: interface_cells(&mesh),
             setup,
             mesh,
@@ -1594,8 +1602,9 @@ impl TwoPhaseCase {
             }
             self.update_coupled_bcs(st)?;
             self.update_gas_density(st);
-            let (rho_cells, rho_faces) = self.densities(st);
-            let rho = &rho_cells;
+            let dens = self.densities(st);
+            let (rho_cells, rho_faces) = (&dens.0, &dens.1);
+            let rho = rho_cells;
             // 2. properties
             // both phases' velocity gradients, side by side where there are threads (the
             // gas's velocity and its boundary values do not change before its momentum
@@ -1801,7 +1810,6 @@ impl TwoPhaseCase {
                 self.rho_h(alpha_k(d, cell), rho[d][cell], rho[c][cell])
             });
             if self.momentum_predictor {
-                let gp = fvc::grad(mesh, geo, &st.p_rgh);
                 let mut rho_m_field = st.alpha.clone_as("rho_m");
                 rho_m_field.internal = rho_m.clone();
                 for (pi, p) in mesh.patches.iter().enumerate() {
@@ -1815,20 +1823,27 @@ impl TwoPhaseCase {
                         }
                     }
                 }
-                let grho = fvc::grad(mesh, geo, &rho_m_field);
-                let gps = {
-                    let mut ps = st.alpha.clone_as("ps");
-                    ps.internal = props.ps.clone();
-                    for (pi, p) in mesh.patches.iter().enumerate() {
-                        if ps.boundary[pi].len() == p.size {
-                            for (j, f) in p.range().enumerate() {
-                                let _ = j;
-                                ps.boundary[pi][j] = props.ps[mesh.owner[f] as usize];
-                            }
+                let mut ps = st.alpha.clone_as("ps");
+                ps.internal = props.ps.clone();
+                for (pi, p) in mesh.patches.iter().enumerate() {
+                    if ps.boundary[pi].len() == p.size {
+                        for (j, f) in p.range().enumerate() {
+                            ps.boundary[pi][j] = props.ps[mesh.owner[f] as usize];
                         }
                     }
-                    fvc::grad(mesh, geo, &ps)
-                };
+                }
+                // the three gradients side by side where there are threads (independent)
+                let (gp, (grho, gps)) = crate::linear::par::join(
+                    ncells,
+                    || fvc::grad(mesh, geo, &st.p_rgh),
+                    || {
+                        crate::linear::par::join(
+                            ncells,
+                            || fvc::grad(mesh, geo, &rho_m_field),
+                            || fvc::grad(mesh, geo, &ps),
+                        )
+                    },
+                );
                 for k in 0..2 {
                     let o = 1 - k;
                     let mut m: FvMatrix<Vec3> = eqns[k].clone();
@@ -1860,20 +1875,21 @@ impl TwoPhaseCase {
             self.check_finite(st, t)?;
             // energy (non-isothermal runs), then the gas density from the new T
             if st.thermal.is_some() {
-                self.solve_energy(st, &rho_cells, &rho_faces, dt, final_outer, log)?;
+                self.solve_energy(st, rho_cells, rho_faces, dt, final_outer, log)?;
                 self.update_gas_density(st);
             }
             // 4. pressure correctors
             for corr in 0..n_corr {
-                let (rho_cells, rho_faces) = self.densities(st);
+                let dens = self.densities(st);
+                let (rho_cells, rho_faces) = (&dens.0, &dens.1);
                 self.pressure_corrector(
                     st,
                     &eqns,
                     (&ddt_coeff, &ddt_old),
                     &props,
                     &rho_m,
-                    &rho_cells,
-                    &rho_faces,
+                    rho_cells,
+                    rho_faces,
                     dt,
                     final_outer && corr + 1 == n_corr,
                     log,
@@ -1885,7 +1901,7 @@ impl TwoPhaseCase {
                     st.p_rgh.correct_bcs(mesh, geo);
                 }
                 if st.thermal.as_ref().is_some_and(|th| th.varies) {
-                    self.update_p(st, &rho_cells, &rho_faces);
+                    self.update_p(st, rho_cells, rho_faces);
                     self.update_gas_density(st);
                 }
             }
@@ -1927,13 +1943,14 @@ impl TwoPhaseCase {
             r?;
             // 6. the gas's k–ε, on the final outer iteration (OpenFOAM's turbOnFinalIterOnly)
             if final_outer && st.k_eps.is_some() {
-                let (rho_cells, rho_faces) = self.densities(st);
+                let dens = self.densities(st);
+                let (rho_cells, rho_faces) = (&dens.0, &dens.1);
                 super::k_epsilon::solve_k_epsilon(self, st, &rho_cells[c], &rho_faces[c], dt, log)?;
             }
         }
         // p from p_rgh
-        let (rho_cells, rho_faces) = self.densities(st);
-        self.update_p(st, &rho_cells, &rho_faces);
+        let dens = self.densities(st);
+        self.update_p(st, &dens.0, &dens.1);
         // conservation and bounds
         let out: f64 = (ni..nf).map(|f| alpha_phi_sum[f]).sum::<f64>() * dt;
         st.particle_volume_out += out;
@@ -2847,9 +2864,9 @@ impl TwoPhaseCase {
             st.u[k].correct_bcs(mesh, geo);
         }
         // continuity error of the mixture
-        let mix: Vec<f64> = (0..nf)
-            .map(|f| alpha_f(d, f) * st.phi[d][f] + alpha_f(c, f) * st.phi[c][f])
-            .collect();
+        let mix: Vec<f64> = crate::linear::par::map_cells(nf, |f| {
+            alpha_f(d, f) * st.phi[d][f] + alpha_f(c, f) * st.phi[c][f]
+        });
         let mut cont = fvc::div_flux(mesh, geo, &mix);
         // with the compressibility of the solved fluxes
         if let Some((ex, _)) =
