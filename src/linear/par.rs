@@ -300,6 +300,22 @@ where
     v
 }
 
+/// Whether every entry of `x` passes `ok` (the team's two halves from [`TEAM_MIN`] entries;
+/// no order to keep: the answer is the same however the entries are cut).
+pub(crate) fn all<T: Sync, F: Fn(&T) -> bool + Sync>(x: &[T], ok: F) -> bool {
+    let scan = |p: &[T]| p.iter().fold(true, |a, v| a & ok(v));
+    let n = x.len();
+    let team_halves = n < TEAM_MAX_ELEMENTWISE && rayon::current_num_threads() <= 2;
+    if n >= PAR_MIN && !team_halves {
+        x.par_chunks(CHUNK).all(scan)
+    } else if let Some(h) = half(n) {
+        let [a, b] = team::map2(|i| if i == 0 { scan(&x[..h]) } else { scan(&x[h..]) });
+        a && b
+    } else {
+        scan(x)
+    }
+}
+
 /// A pointer the parts of a parallel loop share (each writes its own entries).
 struct SendPtr<T>(*mut T);
 impl<T> Clone for SendPtr<T> {
@@ -395,6 +411,35 @@ mod tests {
                     b.iter().enumerate().all(|(i, v)| *v == [i as u32, 1]),
                     "n = {n}"
                 );
+            }
+        }
+    }
+
+    #[test]
+    fn all_finds_a_failing_entry_anywhere_on_any_pool() {
+        for n in [
+            0,
+            TEAM_MIN - 1,
+            PAR_MIN - 1,
+            TEAM_MAX_ELEMENTWISE + 3 * CHUNK + 5,
+        ] {
+            for t in [1, 2, 3] {
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(t)
+                    .build()
+                    .unwrap()
+                    .install(|| {
+                        let mut x = vec![1.0f64; n];
+                        assert!(all(&x, |v| v.is_finite()), "n = {n}");
+                        for bad in [0, n / 2, n.saturating_sub(1)] {
+                            if n == 0 {
+                                continue;
+                            }
+                            x[bad] = f64::NAN;
+                            assert!(!all(&x, |v| v.is_finite()), "n = {n}, bad = {bad}");
+                            x[bad] = 1.0;
+                        }
+                    });
             }
         }
     }

@@ -2081,11 +2081,9 @@ impl TwoPhaseCase {
             ))
         };
         // (a branch-free scan of everything first, the search only where it fails)
-        let all = |x: &[f64]| x.iter().fold(true, |ok, v| ok & v.is_finite());
+        let all = |x: &[f64]| crate::linear::par::all(x, |v| v.is_finite());
         let all_vec = |x: &[Vec3]| {
-            x.iter().fold(true, |ok, v| {
-                ok & v.x.is_finite() & v.y.is_finite() & v.z.is_finite()
-            })
+            crate::linear::par::all(x, |v| v.x.is_finite() & v.y.is_finite() & v.z.is_finite())
         };
         if all(&st.alpha.internal)
             && all_vec(&st.u[0].internal)
@@ -2199,7 +2197,9 @@ impl TwoPhaseCase {
                 _ => (1.0, u0.to_vec(), p0.clone()),
             }
         };
-        let ((c0, u0, phi0), (c1, u1, phi1)) = (level(0), level(1));
+        // (the two phases side by side where there are threads: independent)
+        let ((c0, u0, phi0), (c1, u1, phi1)) =
+            crate::linear::par::join(st.alpha.internal.len(), || level(0), || level(1));
         DdtOld {
             c: [c0, c1],
             u: [u0, u1],
