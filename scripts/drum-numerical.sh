@@ -18,7 +18,7 @@
 #                             [--variants "slidingWall rotorStator staticRotor mrf"]
 #                             [--max-dt DT] [--outer N] [--p-smoother S] [--alpha-subcycles N]
 #                             [--ddt-u SCHEME] [--div-u SCHEME] [--threads N]
-#                             [--side-by-side]
+#                             [--side-by-side] [--rounds N]
 #                             [--compare-with DIR]
 #                             [--fluctuation-coeff C] [--refine N]
 #                             [--u-tolerance TOL] [--p-tolerance TOL]
@@ -40,6 +40,12 @@
 # --side-by-side  run the variants at the same time instead of one after another (e.g.
 #               --variants "rotorStator staticRotor": 2 runs of 1 thread on 2 cores), so that
 #               the machine's drift falls on all of them alike: the wall-time ratios to quote
+# --rounds N    run the variants N times in turn (round 1 as always, rounds 2..N in
+#               WORK/rounds/<r>/<variant>, each from a fresh case) and print each round's
+#               wall times, the round-by-round ratios rotor/stator / sliding wall and
+#               rotor/stator / static rotor with their medians (this machine drifts by
+#               ±10-20 % between runs minutes apart, so a single pair's ratio is noise), and
+#               whether each repeat's end-time fields are byte-identical to round 1's
 # --fluctuation-coeff C  SrivastavaSundaresan's fluctuationCoeff (the q_p^2 coefficient of the
 #               frictional denominator; the case ships 0, the seed's is 8/3)
 # --refine N    every cell count of the drum mesh times N (N = 2: four times the cells; the
@@ -49,7 +55,7 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 end=40; ts=30; work=/tmp/granfoam-drum-numerical; variants="slidingWall rotorStator staticRotor mrf"
-maxdt=""; threads=""; other=""; fcoeff=""; outer=""; side_by_side=0; psmoother=""; utol=""; ptol=""; subcycles=""; ddtu=""; divu=""
+maxdt=""; threads=""; other=""; fcoeff=""; outer=""; side_by_side=0; rounds=1; psmoother=""; utol=""; ptol=""; subcycles=""; ddtu=""; divu=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --end) end="$2"; shift 2 ;;
@@ -66,6 +72,7 @@ while [ $# -gt 0 ]; do
     --div-u) divu="$2"; shift 2 ;;
     --threads) threads="$2"; shift 2 ;;
     --side-by-side) side_by_side=1; shift ;;
+    --rounds) rounds="$2"; shift 2 ;;
     --compare-with) other="$2"; shift 2 ;;
     --fluctuation-coeff) fcoeff="$2"; shift 2 ;;
     --refine) export DRUM_REFINE="$2"; shift 2 ;;
@@ -79,8 +86,8 @@ set_count() { # FILE KEY N: replace the integer of a 'KEY N;' entry, check it to
   sed -i -E "s/^(\s*$2\s+)[0-9]+;/\1$3;/" "$1"
   grep -Eq "^\s*$2\s+$3;" "$1" || { echo "drum-numerical: $2 not set in $1" >&2; exit 2; }
 }
-prepare_variant() { # variant
-  local v="$1" d="$work/$1"
+prepare_variant() { # variant [DIR]: the case in DIR (default WORK/<variant>)
+  local v="$1" d="${2:-$work/$1}"
   "$root/foam-cases/drum-numerical/prepare.sh" "$d" "$v" "$end" > /dev/null
   [ -n "$maxdt" ] && sed -i "s/^maxDeltaT .*/maxDeltaT       $maxdt;/" "$d/system/controlDict"
   [ -z "$outer" ] || set_count "$d/system/fvSolution" nOuterCorrectors "$outer"
@@ -110,8 +117,8 @@ prepare_variant() { # variant
   [ -n "$fcoeff" ] && sed -i "s/^\(\s*fluctuationCoeff\s\+\)[^;]*;/\1$fcoeff;/" "$d/constant/turbulenceProperties.particles"
   return 0
 }
-run_variant() { # variant: run it, its wall time to WORK/<variant>/wall.txt
-  local d="$work/$1" t0 t1
+run_variant() { # variant [DIR]: run it, its wall time to DIR/wall.txt (default WORK/<variant>)
+  local d="${2:-$work/$1}" t0 t1
   t0=$(date +%s.%N)
   if [ -n "$threads" ]; then
     (cd "$d" && RAYON_NUM_THREADS="$threads" "$gf" run -case . > log.granfoam 2>&1)
@@ -170,6 +177,46 @@ for v in $variants; do
       --start "0 0 0.005" --end "0.1199 0 0.005" --points 121 -o "$d/profile-before.csv" > /dev/null
   fi
 done
+if [ "$rounds" -gt 1 ]; then
+  [ "$side_by_side" = 0 ] || { echo "drum-numerical: --rounds runs one after another, not with --side-by-side" >&2; exit 2; }
+  # shellcheck source=scripts/bench-lib.sh
+  . "$root/scripts/bench-lib.sh"
+  for r in $(seq 2 "$rounds"); do
+    for v in $variants; do
+      prepare_variant "$v" "$work/rounds/$r/$v"
+      run_variant "$v" "$work/rounds/$r/$v"
+    done
+  done
+  last=$(ls "$work/${variants%% *}" | grep -E '^[0-9.e+-]+$' | sort -g | tail -1)
+  for v in $variants; do
+    walls="$(cat "$work/$v/wall.txt")"; same="yes"
+    for r in $(seq 2 "$rounds"); do
+      walls="$walls $(cat "$work/rounds/$r/$v/wall.txt")"
+      for f in "$work/$v/$last"/*; do
+        [ -f "$f" ] || continue
+        cmp -s "$f" "$work/rounds/$r/$v/$last/$(basename "$f")" || same="no (round $r, $(basename "$f"))"
+      done
+    done
+    # shellcheck disable=SC2086
+    echo "$v: wall s by round: $walls (min median $(stats $walls)); fields at $last byte-identical to round 1: $same"
+  done
+  ratios() { # A B: the round-by-round ratios A / B and their median
+    local a b r list=""
+    for r in $(seq 1 "$rounds"); do
+      if [ "$r" = 1 ]; then a=$(cat "$work/$1/wall.txt"); b=$(cat "$work/$2/wall.txt")
+      else a=$(cat "$work/rounds/$r/$1/wall.txt"); b=$(cat "$work/rounds/$r/$2/wall.txt"); fi
+      list="$list $(echo "scale=3; $a / $b" | bc)"
+    done
+    # shellcheck disable=SC2086
+    echo "$1 / $2 wall time by round:$list; median $(stats $list | awk '{ print $2 }') (target <= 1.05, issue 6)"
+  }
+  if [[ " $variants " == *" rotorStator "* && " $variants " == *" slidingWall "* ]]; then
+    ratios rotorStator slidingWall
+  fi
+  if [[ " $variants " == *" rotorStator "* && " $variants " == *" staticRotor "* ]]; then
+    ratios rotorStator staticRotor
+  fi
+fi
 if [ -f "$work/rotorStator/wall.txt" ] && [ -f "$work/slidingWall/wall.txt" ]; then
   rs=$(cat "$work/rotorStator/wall.txt"); sw=$(cat "$work/slidingWall/wall.txt")
   echo "rotorStator / slidingWall wall time: $(echo "scale=3; $rs / $sw" | bc)" \
