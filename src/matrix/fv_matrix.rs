@@ -205,7 +205,19 @@ impl<T: FieldValue> FvMatrix<T> {
     /// Component `k` as a scalar system: (matrix with ic_k on the diagonal and the coupled
     /// patches as interfaces, rhs with the non-coupled bc_k).
     pub fn component_system(&self, k: usize, mesh: &PolyMesh) -> (LduMatrix, Vec<f64>) {
-        self.component_system_of(self.ldu.clone(), k, mesh)
+        self.component_system_of(self.ldu.clone(), k, mesh, None)
+    }
+
+    /// [`Self::component_system`] of this matrix with a volume source `su` added (as
+    /// [`Self::add_volume_source`] would, bit for bit) without copying the matrix for it.
+    pub fn component_system_plus(
+        &self,
+        k: usize,
+        mesh: &PolyMesh,
+        su: &[T],
+        geo: &Geometry,
+    ) -> (LduMatrix, Vec<f64>) {
+        self.component_system_of(self.ldu.clone(), k, mesh, Some((su, geo)))
     }
 
     /// [`Self::component_system`] of a matrix not needed afterwards: its coefficients become
@@ -222,7 +234,7 @@ impl<T: FieldValue> FvMatrix<T> {
     pub fn take_component_system(&mut self, k: usize, mesh: &PolyMesh) -> (LduMatrix, Vec<f64>) {
         let empty = LduMatrix::empty(self.ldu.addr.clone());
         let m = std::mem::replace(&mut self.ldu, empty);
-        self.component_system_of(m, k, mesh)
+        self.component_system_of(m, k, mesh, None)
     }
 
     fn component_system_of(
@@ -230,8 +242,19 @@ impl<T: FieldValue> FvMatrix<T> {
         mut m: LduMatrix,
         k: usize,
         mesh: &PolyMesh,
+        plus: Option<(&[T], &Geometry)>,
     ) -> (LduMatrix, Vec<f64>) {
-        let mut b: Vec<f64> = self.source.iter().map(|s| s.cmpt(k)).collect();
+        let mut b: Vec<f64> = match plus {
+            // (the source as add_volume_source leaves it: s + su V, then its component)
+            Some((su, geo)) => self
+                .source
+                .iter()
+                .zip(&geo.cell_volumes)
+                .zip(su)
+                .map(|((s, v), x)| s.add(&x.scale(*v)).cmpt(k))
+                .collect(),
+            None => self.source.iter().map(|s| s.cmpt(k)).collect(),
+        };
         let mut coupling = Coupling {
             cells: vec![],
             partners: vec![],

@@ -151,10 +151,13 @@ impl SolverCache {
 /// side by side (a small mesh is below the size where the kernels themselves go parallel);
 /// each is solved exactly as alone, so the result does not depend on the number of threads.
 /// The performance lines are logged in component order. Boundary values are not corrected.
+/// `plus`: a volume source added to `m`'s (bit for bit as `FvMatrix::add_volume_source`,
+/// without a copy of `m`).
 #[allow(clippy::too_many_arguments)]
 pub fn solve_components(
     cache: &SolverCache,
     m: &crate::matrix::FvMatrix<crate::mesh::Vec3>,
+    plus: Option<(&[crate::mesh::Vec3], &crate::mesh::Geometry)>,
     u: &mut crate::fields::GeoField<crate::mesh::Vec3>,
     mesh: &crate::mesh::PolyMesh,
     directions: [bool; 3],
@@ -170,7 +173,10 @@ pub fn solve_components(
     let solved: Vec<Result<(Vec<f64>, String), FoamError>> = crate::linear::team::reserve(|| {
         ks.par_iter()
             .map(|&k| {
-                let (mk, bk) = m.component_system(k, mesh);
+                let (mk, bk) = match plus {
+                    Some((su, geo)) => m.component_system_plus(k, mesh, su, geo),
+                    None => m.component_system(k, mesh),
+                };
                 let mut x: Vec<f64> = internal.iter().map(|v| v[k]).collect();
                 let cname = format!("{name}{}", ["x", "y", "z"][k]);
                 let perf = cache.solve(&mk, &mut x, &bk, controls, &cname, entry)?;

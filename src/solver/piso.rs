@@ -775,6 +775,7 @@ fn solve_vector(
     super::linsolve::solve_components(
         &s.solvers,
         m,
+        None,
         u,
         &s.mesh,
         s.directions,

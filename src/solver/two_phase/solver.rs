@@ -1846,7 +1846,6 @@ impl TwoPhaseCase {
                 );
                 for k in 0..2 {
                     let o = 1 - k;
-                    let mut m: FvMatrix<Vec3> = eqns[k].clone();
                     let src: Vec<Vec3> = (0..ncells)
                         .map(|cell| {
                             let a = alpha_k(k, cell).max(0.0);
@@ -1862,9 +1861,11 @@ impl TwoPhaseCase {
                             f
                         })
                         .collect();
-                    m.add_volume_source(&src, geo);
+                    // (the predictor's source added to the equation's in the component
+                    // systems: the equation itself is kept for the pressure corrector)
                     self.solve_vector(
-                        &m,
+                        &eqns[k],
+                        Some(&src),
                         &mut st.u[k],
                         &format!("U.{}", self.setup.phases[k].name),
                         final_outer,
@@ -2121,9 +2122,11 @@ impl TwoPhaseCase {
         Ok(())
     }
 
+    /// `m` with the volume source `plus` (where given) solved for `u`.
     fn solve_vector(
         &self,
         m: &FvMatrix<Vec3>,
+        plus: Option<&[Vec3]>,
         u: &mut GeoField<Vec3>,
         name: &str,
         final_iter: bool,
@@ -2146,6 +2149,7 @@ impl TwoPhaseCase {
         crate::solver::linsolve::solve_components(
             &self.solvers,
             m,
+            plus.map(|su| (su, &self.geo)),
             u,
             &self.mesh,
             self.directions,
