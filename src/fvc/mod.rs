@@ -218,15 +218,19 @@ pub fn interpolate(mesh: &PolyMesh, geo: &Geometry, x: &[f64]) -> Vec<f64> {
     let (ni, nf) = (mesh.n_internal_faces(), mesh.n_faces());
     // (face by face: in parts where there are threads)
     let (own, nei, w) = (&mesh.owner[..nf], &mesh.neighbour[..ni], &geo.weights[..ni]);
-    let mut out = vec![0.0; nf];
-    crate::linear::par::for_cells([&mut out[..]], |s, [o]| {
-        for (i, v) in o.iter_mut().enumerate() {
-            let f = s + i;
-            *v = if f < ni {
-                w[f] * x[own[f] as usize] + (1.0 - w[f]) * x[nei[f] as usize]
-            } else {
-                x[own[f] as usize]
-            };
+    let [out] = crate::linear::par::new_cells(nf, |s, [o]| {
+        // the part's internal faces, then its boundary faces
+        let e = s + o.len();
+        let mid = ni.clamp(s, e);
+        let (oi, ob) = o.split_at_mut(mid - s);
+        if mid > s {
+            let (o_, n_, w_) = (&own[s..mid], &nei[s..mid], &w[s..mid]);
+            for (((v, &a), &b), &w) in oi.iter_mut().zip(o_).zip(n_).zip(w_) {
+                v.write(w * x[a as usize] + (1.0 - w) * x[b as usize]);
+            }
+        }
+        for (v, &a) in ob.iter_mut().zip(&own[mid..e]) {
+            v.write(x[a as usize]);
         }
     });
     out
@@ -235,4 +239,47 @@ pub fn interpolate(mesh: &PolyMesh, geo: &Geometry, x: &[f64]) -> Vec<f64> {
 /// Component-wise field helper: a·x for a cell scalar a.
 pub fn scale_cells<T: FieldValue>(a: &[f64], x: &[T]) -> Vec<T> {
     a.iter().zip(x).map(|(s, v)| v.scale(*s)).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::linear::test_util::box_mesh;
+
+    #[test]
+    fn interpolate_in_parts_is_the_face_loop() {
+        // flat boxes have more boundary than internal faces, so a part can start past the
+        // internal ones; the tiny box has one part
+        for (nx, ny, nz) in [(10, 10, 1), (4, 4, 4), (2, 1, 1)] {
+            let mesh = box_mesh(nx, ny, nz);
+            let geo = Geometry::new(&mesh);
+            let x: Vec<f64> = (0..mesh.n_cells).map(|c| (c as f64 * 0.37).sin()).collect();
+            let ni = mesh.n_internal_faces();
+            let want: Vec<f64> = (0..mesh.n_faces())
+                .map(|f| {
+                    let o = x[mesh.owner[f] as usize];
+                    if f < ni {
+                        let w = geo.weights[f];
+                        w * o + (1.0 - w) * x[mesh.neighbour[f] as usize]
+                    } else {
+                        o
+                    }
+                })
+                .collect();
+            for t in [1, 2] {
+                let got = rayon::ThreadPoolBuilder::new()
+                    .num_threads(t)
+                    .build()
+                    .unwrap()
+                    .install(|| interpolate(&mesh, &geo, &x));
+                assert_eq!(got.len(), want.len());
+                assert!(
+                    got.iter()
+                        .zip(&want)
+                        .all(|(a, b)| a.to_bits() == b.to_bits()),
+                    "{nx}x{ny}x{nz}, {t} threads"
+                );
+            }
+        }
+    }
 }

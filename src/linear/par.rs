@@ -286,18 +286,40 @@ where
     }
 }
 
-/// `(0..n).map(f).collect()` by [`for_cells`].
+/// `(0..n).map(f).collect()` by [`for_cells`] (no zeroed array first).
 pub(crate) fn map_cells<F>(n: usize, f: F) -> Vec<f64>
 where
     F: Fn(usize) -> f64 + Sync + Send,
 {
-    let mut v = vec![0.0; n];
-    for_cells([&mut v[..]], |s, [p]| {
+    let [v] = new_cells(n, |s, [p]| {
         for (i, x) in p.iter_mut().enumerate() {
-            *x = f(s + i);
+            x.write(f(s + i));
         }
     });
     v
+}
+
+/// `K` new arrays of `n` entries filled by [`for_cells`]: `f(start, parts)` must write every
+/// entry of its parts (`MaybeUninit::write`); nothing is zeroed first (a zeroed array is a
+/// memset of its size: 165 kB for a face array of the 2-D drum).
+pub(crate) fn new_cells<const K: usize, F>(n: usize, f: F) -> [Vec<f64>; K]
+where
+    F: Fn(usize, [&mut [std::mem::MaybeUninit<f64>]; K]) + Sync + Send,
+{
+    let mut vs: [Vec<f64>; K] = std::array::from_fn(|_| Vec::with_capacity(n));
+    {
+        let outs: [&mut [std::mem::MaybeUninit<f64>]; K] = {
+            let mut it = vs.iter_mut();
+            std::array::from_fn(|_| &mut it.next().unwrap().spare_capacity_mut()[..n])
+        };
+        for_cells(outs, f);
+    }
+    for v in vs.iter_mut() {
+        // SAFETY: for_cells hands every index of 0..n to exactly one call of `f`, which
+        // writes every entry of its parts (the contract above); f64 has no invalid values
+        unsafe { v.set_len(n) };
+    }
+    vs
 }
 
 /// Whether every entry of `x` passes `ok` (the team's two halves from [`TEAM_MIN`] entries;

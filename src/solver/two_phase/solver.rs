@@ -2677,26 +2677,20 @@ impl TwoPhaseCase {
         }
         // elimination and the pressure equation
         // (face by face, each entry from its own face: in parts where there are threads)
-        let mut gamma = vec![0.0; nf];
-        let mut cflux = vec![0.0; nf];
-        let mut det = vec![0.0; nf];
-        crate::linear::par::for_cells(
-            [&mut gamma[..], &mut cflux[..], &mut det[..]],
-            |s, [gm, cf, de]| {
-                for (i, ((g, x), dv)) in gm.iter_mut().zip(cf).zip(de).enumerate() {
-                    let f = s + i;
-                    let (ad, ac) = (alpha_f(d, f), alpha_f(c, f));
-                    let dt_ = 1.0 - bb[d][f] * bb[c][f];
-                    *dv = dt_;
-                    let cd = (big_b[d][f] + bb[d][f] * big_b[c][f]) / dt_;
-                    let cc = (big_b[c][f] + bb[c][f] * big_b[d][f]) / dt_;
-                    let dd_ = (a[d][f] + bb[d][f] * a[c][f]) / dt_;
-                    let dc_ = (a[c][f] + bb[c][f] * a[d][f]) / dt_;
-                    *g = ad * dd_ + ac * dc_;
-                    *x = ad * cd + ac * cc;
-                }
-            },
-        );
+        let [mut gamma, mut cflux, det] = crate::linear::par::new_cells(nf, |s, [gm, cf, de]| {
+            for (i, ((g, x), dv)) in gm.iter_mut().zip(cf).zip(de).enumerate() {
+                let f = s + i;
+                let (ad, ac) = (alpha_f(d, f), alpha_f(c, f));
+                let dt_ = 1.0 - bb[d][f] * bb[c][f];
+                dv.write(dt_);
+                let cd = (big_b[d][f] + bb[d][f] * big_b[c][f]) / dt_;
+                let cc = (big_b[c][f] + bb[c][f] * big_b[d][f]) / dt_;
+                let dd_ = (a[d][f] + bb[d][f] * a[c][f]) / dt_;
+                let dc_ = (a[c][f] + bb[c][f] * a[d][f]) / dt_;
+                g.write(ad * dd_ + ac * dc_);
+                x.write(ad * cd + ac * cc);
+            }
+        });
         // empty faces carry nothing
         for (pi, p) in mesh.patches.iter().enumerate() {
             if st.p_rgh.bcs[pi].is_empty() {
