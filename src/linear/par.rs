@@ -231,6 +231,14 @@ where
     }
 }
 
+/// Whether an element-wise loop of `n` entries (no reduction: where the cut falls cannot
+/// change a result) goes to rayon's chunks rather than the team's halves: from [`PAR_MIN`]
+/// entries, but in a pool of at most two threads only from [`TEAM_MAX_ELEMENTWISE`] (a 2-D
+/// mesh's face loops, half of them empty faces, pass PAR_MIN at a few thousand cells).
+fn elementwise_on_rayon(n: usize) -> bool {
+    n >= PAR_MIN && !(n < TEAM_MAX_ELEMENTWISE && rayon::current_num_threads() <= 2)
+}
+
 /// `f(start, parts)` over the same entries of the `K` equal-length slices `outs`, each entry
 /// written once from its own index (no reduction, so the split cannot change a result):
 /// rayon over chunks of [`CHUNK`] from [`PAR_MIN`] entries on (from
@@ -254,11 +262,7 @@ where
         });
         f(a, sl);
     };
-    // (no reduction: where the cut falls cannot change a result, so a pool of two threads
-    // keeps the team's halves up to TEAM_MAX_ELEMENTWISE: a 2-D mesh's face loops, half of
-    // them empty faces, pass PAR_MIN at a few thousand cells)
-    let team_halves = n < TEAM_MAX_ELEMENTWISE && rayon::current_num_threads() <= 2;
-    if n >= PAR_MIN && !team_halves {
+    if elementwise_on_rayon(n) {
         (0..n.div_ceil(CHUNK))
             .into_par_iter()
             .for_each(|c| part(c * CHUNK, ((c + 1) * CHUNK).min(n)));
@@ -327,8 +331,7 @@ where
 pub(crate) fn all<T: Sync, F: Fn(&T) -> bool + Sync>(x: &[T], ok: F) -> bool {
     let scan = |p: &[T]| p.iter().fold(true, |a, v| a & ok(v));
     let n = x.len();
-    let team_halves = n < TEAM_MAX_ELEMENTWISE && rayon::current_num_threads() <= 2;
-    if n >= PAR_MIN && !team_halves {
+    if elementwise_on_rayon(n) {
         x.par_chunks(CHUNK).all(scan)
     } else if let Some(h) = half(n) {
         let [a, b] = team::map2(|i| if i == 0 { scan(&x[..h]) } else { scan(&x[h..]) });
